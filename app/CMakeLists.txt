@@ -1,0 +1,13 @@
+# The thin executable: `clastic` with one subcommand per job. Each module's command is its own
+# cmd_*.cpp (or bench_*.cpp) file here.
+file(GLOB CLASTIC_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_executable(clastic ${CLASTIC_APP_SOURCES})
+target_link_libraries(clastic PRIVATE clastic::core clastic::constitutive CLI11::CLI11 fmt::fmt
+                                      OpenMP::OpenMP_CXX)
+foreach(lib clastic_dem clastic_fem clastic_calibration)
+  if(TARGET ${lib})
+    target_link_libraries(clastic PRIVATE ${lib})
+  endif()
+endforeach()
+clastic_warnings(clastic)
+install(TARGETS clastic)

@@ -1,0 +1,13 @@
+// `clastic bench <what>`: benchmarks that print their figures (speed is measured here, never in
+// timed tests). Each child is defined in its module's bench_*.cpp.
+#include "commands.hpp"
+
+namespace clastic::app {
+
+void add_bench_command(CLI::App& app) {
+  auto* bench = app.add_subcommand("bench", "Run a benchmark and print its figures");
+  bench->require_subcommand(1);
+  add_bench_constitutive(*bench);
+}
+
+} // namespace clastic::app

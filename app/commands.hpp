@@ -1,0 +1,30 @@
+// The subcommands of `clastic`. Each module's command lives in its own cmd_*.cpp and is added
+// here; main.cpp only parses, dispatches and turns errors into messages and exit codes.
+#pragma once
+
+#include "clastic/core/params.hpp"
+
+#include <CLI/CLI.hpp>
+
+#include <string>
+#include <vector>
+
+namespace clastic::app {
+
+/// Exit code set by the command that ran (0 unless it says otherwise).
+int& exit_code();
+/// The command line as typed, for record provenance.
+const std::string& command_line();
+
+/// Every declared parameter table, in documentation order (for `clastic params`).
+std::vector<const ParamTable*> all_param_tables();
+
+// One line per subcommand; each is defined in its own cmd_*.cpp.
+void add_params_command(CLI::App& app);
+void add_element_test_command(CLI::App& app);
+void add_bench_command(CLI::App& app); // `clastic bench <what>`, see cmd_bench.cpp
+
+// `clastic bench` children, each defined in its own bench_*.cpp.
+void add_bench_constitutive(CLI::App& bench);
+
+} // namespace clastic::app

@@ -1,0 +1,1 @@
+# clastic_calibration: fits MCC parameters to DEM records with NLopt (not yet started).

@@ -1,0 +1,97 @@
+#include "clastic/core/glossary.hpp"
+
+#include <fmt/format.h>
+
+namespace clastic {
+
+// Add new names here, one line each, before a module writes them. Names are short, lowercase,
+// with the symbol used in the literature (Muir Wood 1990 for soil mechanics, PFC for DEM).
+const std::vector<GlossaryEntry>& glossary() {
+  static const std::vector<GlossaryEntry> g = {
+      // --- time and steps
+      {"step", "-", "output step index (element test increment or DEM cycle)"},
+      {"time", "s", "simulated time"},
+      {"wall_time", "s", "wall-clock time since the run started"},
+      // --- stress invariants and components (compression positive)
+      {"p", "Pa", "mean effective stress (s1 + s2 + s3) / 3"},
+      {"q", "Pa", "deviator stress sqrt(3 J2); triaxial: s1 - s3"},
+      {"eta", "-", "stress ratio q / p"},
+      {"u", "Pa", "excess pore pressure (undrained tests)"},
+      {"sigma_1", "Pa", "major principal (or axial) effective stress"},
+      {"sigma_2", "Pa", "intermediate principal effective stress"},
+      {"sigma_3", "Pa", "minor principal (or radial) effective stress"},
+      {"sigma", "Pa", "stress tensor, Voigt order xx yy zz yz xz xy, per step (rows)"},
+      {"sigma_v", "Pa", "vertical stress"},
+      {"sigma_h", "Pa", "horizontal stress"},
+      {"k0", "-", "coefficient of earth pressure at rest sigma_h / sigma_v"},
+      // --- strains (compression positive, engineering shear in Voigt)
+      {"eps_v", "-", "volumetric strain e1 + e2 + e3"},
+      {"eps_q", "-", "deviatoric (shear) strain; triaxial: 2/3 (e1 - e3)"},
+      {"eps_a", "-", "axial strain"},
+      {"eps_r", "-", "radial strain"},
+      {"eps_1", "-", "principal strain 1 (axial in triaxial)"},
+      {"eps_2", "-", "principal strain 2"},
+      {"eps_3", "-", "principal strain 3"},
+      {"eps", "-", "strain tensor, Voigt order xx yy zz yz xz xy (engineering shear), per step"},
+      {"eps_v_p", "-", "plastic volumetric strain"},
+      {"eps_q_p", "-", "plastic deviatoric strain"},
+      // --- state
+      {"e", "-", "void ratio"},
+      {"v", "-", "specific volume 1 + e"},
+      {"pc", "Pa", "preconsolidation pressure (size of the MCC ellipse on the p axis)"},
+      {"yielding", "-", "1 where the step ended on the yield surface, else 0"},
+      {"iterations", "-", "local (return mapping) or global Newton iterations in the step"},
+      {"substeps", "-", "substeps taken by the explicit integrator in the step"},
+      {"status", "-", "0 ok, 1 step cut requested, 2 failed"},
+      // --- DEM
+      {"breakage", "-", "fraction of bonds broken"},
+      {"bonds_intact", "-", "number of intact bonds"},
+      {"bonds_broken", "-", "number of broken bonds"},
+      {"coordination", "-", "mean contacts per ball"},
+      {"n_contacts", "-", "number of contacts"},
+      {"porosity", "-", "porosity of the sample"},
+      {"e_macro", "-", "macro void ratio with grains as solid spheres of diameter D"},
+      {"e_ball", "-", "ball-level void ratio"},
+      {"unbalanced", "-", "unbalanced force ratio (mean residual force / mean contact force)"},
+      {"kinetic_energy", "J", "translational plus rotational kinetic energy"},
+      {"strain_energy", "J", "elastic energy stored in contacts and bonds"},
+      {"boundary_work", "J", "work done by walls and the periodic cell"},
+      {"friction_dissipation", "J", "energy dissipated by sliding friction"},
+      {"damping_dissipation", "J", "energy dissipated by local and viscous damping"},
+      {"force", "N", "force"},
+      {"displacement", "m", "displacement"},
+      {"position", "m", "position x y z"},
+      {"ball_id", "-", "ball identifier"},
+      {"grain_id", "-", "grain (agglomerate) identifier"},
+      {"mode", "-", "break mode: 0 tensile, 1 shear"},
+      {"peak_force", "N", "peak platen force"},
+      {"strength", "Pa", "characteristic grain stress F / d^2"},
+      {"radius", "m", "ball radius"},
+      {"velocity", "m/s", "velocity x y z"},
+      // --- finite elements
+      {"load", "N", "resultant load on a boundary"},
+      {"settlement", "m", "displacement of a loaded boundary"},
+      {"residual", "-", "global residual norm relative to the first"},
+      {"dofs", "-", "number of degrees of freedom"},
+      // --- calibration
+      {"objective", "-", "objective function value"},
+      {"theta", "-", "fitted parameter vector"},
+      {"covariance", "-", "covariance of the fitted parameters"},
+  };
+  return g;
+}
+
+const GlossaryEntry* glossary_find(const std::string& name) {
+  for (const auto& e : glossary())
+    if (e.name == name) return &e;
+  return nullptr;
+}
+
+std::string glossary_markdown() {
+  std::string out = "| name | unit | meaning |\n|---|---|---|\n";
+  for (const auto& e : glossary())
+    out += fmt::format("| `{}` | {} | {} |\n", e.name, e.unit, e.description);
+  return out;
+}
+
+} // namespace clastic

@@ -1,0 +1,1 @@
+# clastic_dem: the DEM engine (issue 3). Depends on core only, never on deal.II.

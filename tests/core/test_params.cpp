@@ -1,0 +1,107 @@
+// Declared parameters: every kind of bad input is rejected with file:line, key, value and what
+// is allowed; defaults apply only to absent keys.
+#include "clastic/core/input.hpp"
+#include "clastic/core/params.hpp"
+
+#include <gtest/gtest.h>
+
+using namespace clastic;
+
+namespace {
+
+const ParamTable& table() {
+  static const ParamTable t("material", "test table",
+                            {positive("lambda", "-", 0.2, "NCL slope"),
+                             real("nu", "-", 0.25, -1, 0.5, "Poisson ratio", true, true),
+                             integer("n", 10, 1, 100, "count"),
+                             boolean("flag", false, "a switch"),
+                             choice("law", {"a", "b"}, "a", "which law"),
+                             positive("kappa", "-", std::nullopt, "required")});
+  return t;
+}
+
+std::string error_of(const std::string& yaml) {
+  auto f = InputFile::parse(yaml, "case.yaml");
+  try {
+    (void)f->root().child("material").read(table());
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+} // namespace
+
+TEST(Params, ReadsValuesAndDefaults) {
+  auto f = InputFile::parse("material:\n  kappa: 0.02\n  n: 7\n  flag: true\n  law: b\n", "ok.yaml");
+  const auto v = f->root().child("material").read(table());
+  EXPECT_DOUBLE_EQ(v.real("kappa"), 0.02);
+  EXPECT_DOUBLE_EQ(v.real("lambda"), 0.2);
+  EXPECT_FALSE(v.given("lambda"));
+  EXPECT_TRUE(v.given("kappa"));
+  EXPECT_EQ(v.integer("n"), 7);
+  EXPECT_TRUE(v.boolean("flag"));
+  EXPECT_EQ(v.text("law"), "b");
+  EXPECT_EQ(v.where("kappa").line, 2);
+}
+
+TEST(Params, UnknownKeyNamesFileLineKeyAndChoices) {
+  const auto msg = error_of("material:\n  kappa: 0.02\n  lamda: 0.3\n");
+  EXPECT_NE(msg.find("case.yaml:3"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("material.lamda"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("unknown key"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("lambda"), std::string::npos) << msg;
+}
+
+TEST(Params, OutOfRangeNamesValueAndBounds) {
+  const auto msg = error_of("material:\n  kappa: 0.02\n  nu: 0.5\n");
+  EXPECT_NE(msg.find("case.yaml:3"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("'0.5'"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("out of range"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("(-1, 0.5)"), std::string::npos) << msg;
+}
+
+TEST(Params, WrongTypes) {
+  EXPECT_NE(error_of("material:\n  kappa: soft\n").find("not a number"), std::string::npos);
+  EXPECT_NE(error_of("material:\n  kappa: 1\n  n: 2.5\n").find("not an integer"),
+            std::string::npos);
+  EXPECT_NE(error_of("material:\n  kappa: 1\n  flag: maybe\n").find("not a boolean"),
+            std::string::npos);
+  EXPECT_NE(error_of("material:\n  kappa: 1\n  law: c\n").find("one of: a, b"), std::string::npos);
+  EXPECT_NE(error_of("material:\n  kappa: [1, 2]\n").find("expected a scalar"), std::string::npos);
+  EXPECT_NE(error_of("material:\n  kappa: .nan\n").find("out of range"), std::string::npos);
+}
+
+TEST(Params, MissingRequiredAndMissingSection) {
+  EXPECT_NE(error_of("material:\n  lambda: 0.3\n").find("required parameter is missing"),
+            std::string::npos);
+  EXPECT_NE(error_of("other: {}\n").find("required section is missing"), std::string::npos);
+}
+
+TEST(Params, YamlSyntaxErrorHasLine) {
+  try {
+    (void)InputFile::parse("material:\n  kappa: [1, 2\n", "bad.yaml");
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("bad.yaml:"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("YAML syntax"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Params, RelationErrorPointsAtTheKey) {
+  auto f = InputFile::parse("material:\n  kappa: 0.3\n  lambda: 0.2\n", "rel.yaml");
+  const auto v = f->root().child("material").read(table());
+  try {
+    v.require(v.real("lambda") > v.real("kappa"), "lambda", "must exceed kappa", "lambda > 0.3");
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.where().line, 3);
+    EXPECT_EQ(e.key(), "material.lambda");
+    EXPECT_EQ(e.value(), "0.2");
+  }
+}
+
+TEST(Params, MarkdownListsEveryParameter) {
+  const auto md = table().markdown();
+  for (const auto& s : table().specs()) EXPECT_NE(md.find("`" + s.name + "`"), std::string::npos);
+}
