@@ -11,3 +11,9 @@ foreach(lib clastic_dem clastic_fem clastic_calibration)
 endforeach()
 clastic_warnings(clastic)
 install(TARGETS clastic)
+
+# Regenerate the docs made from the declarations (checked by the test app.docs_parameters_current).
+add_custom_target(update-docs
+  COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:clastic> -DSRC=${PROJECT_SOURCE_DIR} -DMODE=write
+          -P ${PROJECT_SOURCE_DIR}/cmake/ClasticDocs.cmake
+  DEPENDS clastic VERBATIM)

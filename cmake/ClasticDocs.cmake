@@ -1,0 +1,28 @@
+# Generate (MODE=write) or check (MODE=check) the docs made from the code's declarations:
+#   docs/parameters.md  = `clastic params`
+#   docs/records.md     = docs/records.md.in + `clastic params --glossary-only`
+execute_process(COMMAND ${EXE} params OUTPUT_VARIABLE params RESULT_VARIABLE rc1)
+execute_process(COMMAND ${EXE} params --glossary-only OUTPUT_VARIABLE gloss RESULT_VARIABLE rc2)
+if(NOT rc1 EQUAL 0 OR NOT rc2 EQUAL 0)
+  message(FATAL_ERROR "clastic params failed (${rc1}, ${rc2})")
+endif()
+file(READ ${SRC}/docs/records.md.in records_head)
+set(records "${records_head}${gloss}")
+foreach(pair "parameters.md;params" "records.md;records")
+  list(GET pair 0 name)
+  list(GET pair 1 var)
+  set(path ${SRC}/docs/${name})
+  if(MODE STREQUAL "write")
+    file(WRITE ${path} "${${var}}")
+    message(STATUS "wrote ${path}")
+  else()
+    set(current "")
+    if(EXISTS ${path})
+      file(READ ${path} current)
+    endif()
+    if(NOT current STREQUAL "${${var}}")
+      message(FATAL_ERROR "docs/${name} is stale: regenerate with "
+                          "`cmake --build build --target update-docs` and commit it")
+    endif()
+  endif()
+endforeach()
