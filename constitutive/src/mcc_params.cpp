@@ -33,9 +33,14 @@ const ParamTable& mcc_param_table() {
           positive("g_ratio", "-", 50.0,
                    "Houlsby (1985) potential: G = g_ratio p_bar, p_bar = p_ref exp(eps_v^e / "
                    "kappa*) (elasticity: hyperelastic)"),
+          positive("kappa_star", "-", 0.01,
+                   "Houlsby (1985) potential: d eps_v^e / d ln p at q = 0, the unload-reload "
+                   "slope in ln v - ln p (Butterfield 1979), about kappa / v (elasticity: "
+                   "hyperelastic)"),
           positive("p_floor", "Pa", 1.0,
                    "smallest mean stress carried (tension/apex policy, docs/constitutive.md)"),
-          positive("pc_floor", "Pa", 1.0, "softening floor on the preconsolidation pressure"),
+          positive("pc_floor", "Pa", 2.0,
+                   "softening floor on the preconsolidation pressure; must exceed p_floor"),
       });
   return t;
 }
@@ -59,11 +64,16 @@ MccParameters mcc_parameters_from(const ParamValues& v) {
   only_for("nu", Elasticity::ConstantPoisson, "constant_poisson");
   only_for("G", Elasticity::ConstantShear, "constant_shear");
   only_for("g_ratio", Elasticity::Hyperelastic, "hyperelastic");
+  only_for("kappa_star", Elasticity::Hyperelastic, "hyperelastic");
   p.nu = v.real("nu");
   p.G = v.real("G");
   p.g_ratio = v.real("g_ratio");
   p.p_floor = v.real("p_floor");
+  p.kappa_star = v.real("kappa_star");
   p.pc_floor = v.real("pc_floor");
+  // The apex state p_floor I must lie inside the smallest ellipse (docs/constitutive.md).
+  v.require(p.pc_floor > p.p_floor, "pc_floor", "must exceed p_floor",
+            "pc_floor > p_floor (= " + std::to_string(p.p_floor) + ")");
   return p;
 }
 

@@ -30,10 +30,13 @@ struct MccParameters {
   double nu = 0.25;      ///< Poisson ratio (ConstantPoisson) [-]
   double G = 1e7;        ///< shear modulus (ConstantShear) [Pa]
   double g_ratio = 50;   ///< Houlsby: G = g_ratio * p_bar, p_bar = p_ref exp(eps_v^e / kappa*)
-  double p_ref = 1e3;    ///< reference pressure of the hyperelastic potential [Pa] (set from the
-                         ///< initial state by mcc_isotropic_state)
+  double kappa_star = 0.02; ///< Houlsby: d eps_v^e / d ln p at q = 0, i.e. the slope of the
+                            ///< unload-reload line in ln v - ln p (Butterfield 1979), ~ kappa / v
+  double p_ref = 1e3;    ///< Houlsby: p_bar at zero elastic volumetric strain [Pa]. A gauge
+                         ///< only: mcc_isotropic_state / mcc_state_from_stress set eps_e from it,
+                         ///< and stresses do not depend on its value
   double p_floor = 1.0;  ///< tension/apex policy: smallest mean stress carried [Pa]
-  double pc_floor = 1.0; ///< softening floor on pc [Pa]
+  double pc_floor = 2.0; ///< softening floor on pc [Pa]; must exceed p_floor
 };
 
 struct StepOptions {
@@ -55,7 +58,17 @@ double mcc_yield(const MccParameters& par, double p, double q, double pc);
 Mat6 mcc_elastic_tangent(const MccParameters& par, const MaterialState& s);
 
 /// An isotropic state on or inside the yield surface: p0 and OCR = pc / p0, void ratio e0.
+/// p0 below p_floor (p0 = 0 included) is raised to p_floor (tension/apex policy); pc is
+/// max(ocr p0, pc_floor). The elastic strain is consistent with the stress (hyperelastic:
+/// eps_v^e = kappa* ln(p0 / p_ref)). Throws clastic::Error for ocr < 1, p0 < 0 or e0 <= 0.
 MaterialState mcc_isotropic_state(const MccParameters& par, double p0, double ocr, double e0);
+
+/// A state with a given stress, pc and specific volume, its elastic strain made consistent
+/// with the stress (hypoelastic: eps_e = 0 bookkeeping start; hyperelastic: the inverse of the
+/// Houlsby law, which exists only for q^2 <= 1.5 g_ratio kappa* p^2). Throws clastic::Error when
+/// the stress cannot be represented or the state lies outside the yield surface.
+MaterialState mcc_state_from_stress(const MccParameters& par, const Vec6& stress, double pc,
+                                    double v);
 
 /// Declared parameters of the `material` section and reading them (with relations checked,
 /// e.g. lambda > kappa).
