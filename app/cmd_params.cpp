@@ -4,6 +4,8 @@
 #include "clastic/constitutive/mcc.hpp"
 #include "clastic/core/files.hpp"
 #include "clastic/core/glossary.hpp"
+#include "clastic/dem/grain.hpp"
+#include "clastic/dem/grain_strength.hpp"
 
 #include <fmt/format.h>
 
@@ -13,6 +15,8 @@ std::vector<const ParamTable*> all_param_tables() {
   return {
       &constitutive::mcc_param_table(),
       &constitutive::integrator_param_table(),
+      &dem::grain_param_table(),
+      &dem::bond_strength_param_table(),
   };
 }
 

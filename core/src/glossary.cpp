@@ -66,6 +66,12 @@ const std::vector<GlossaryEntry>& glossary() {
       {"mode", "-", "break mode: 0 tensile, 1 shear"},
       {"peak_force", "N", "peak platen force"},
       {"strength", "Pa", "characteristic grain stress F / d^2"},
+      {"weibull_modulus", "-", "Weibull modulus m of grain strengths"},
+      {"weibull_scale", "Pa", "Weibull characteristic strength sigma0 (survival 1/e)"},
+      {"weibull_modulus_ci", "-", "confidence interval [low, high] of the Weibull modulus"},
+      {"weibull_scale_ci", "Pa", "confidence interval [low, high] of sigma0"},
+      {"r_squared", "-", "coefficient of determination of a straight-line fit"},
+      {"survival_probability", "-", "survival probability P_s (rank estimate i / (N + 1))"},
       {"radius", "m", "ball radius"},
       {"velocity", "m/s", "velocity x y z"},
       // --- finite elements
