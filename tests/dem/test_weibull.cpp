@@ -101,15 +101,14 @@ TEST(Weibull, InvariantUnderUnits) {
 
 TEST(Weibull, RecoversModulusAndScaleOverRepeatedSamples) {
   // R = 400 samples of N = 100 from Weibull(m = 2.8, sigma0 = 30 MPa), each with its own seed.
-  // Tolerances from the sampling theory of the MLE (Thoman, Bain & Antle 1969): sd(m_hat / m)
-  // about 0.78 / sqrt(N) = 0.078, so the mean over R has a standard error of 0.0039; the known
-  // upward bias is about 1.4 % at N = 100. We accept the mean ratio within 1.014 +- 0.016
-  // (4 standard errors). ln(sigma0_hat / sigma0) has sd 1.05 / (m sqrt N) = 0.0375, standard
-  // error 0.0019 over R and a bias of order 1 / (m N) = 0.004: accept |mean| < 0.0115.
-  // Coverage of the 95 % profile intervals: binomial sd sqrt(0.95 * 0.05 / R) = 0.011, accept
-  // [0.906, 0.994] (4 sd). The rank estimator (least squares with mean ranks) is biased by a
-  // few per cent at N = 100 (docs/grains.md): accept its mean ratio within 1 +- 0.05, and
-  // require its mean R^2 above 0.95 (a straight Weibull plot).
+  // Expected means and spreads from tests/dem/data/weibull_bias.py (NumPy, 20000 samples,
+  // independent of our generator and code): m_hat / m has mean 1.0142 and sd 0.081 for the MLE
+  // (the upward bias of Thoman, Bain & Antle 1969), mean 0.9515 and sd 0.101 for the rank
+  // estimator (least squares of ln(-ln P_s) on ln sigma is biased low); ln(sigma0_hat / sigma0)
+  // has mean -0.0015 and sd about 1.05 / (m sqrt N) = 0.0375 for the MLE. Over R the standard
+  // error of a mean is sd / 20: accept 4 of them. Coverage of the 95 % profile intervals:
+  // binomial sd sqrt(0.95 * 0.05 / R) = 0.011, accept 0.95 +- 0.044. A straight Weibull plot
+  // gives a mean R^2 of 0.98 at N = 100 (our 20000-sample run): require above 0.95.
   const double m = 2.8, s0 = 3e7;
   const int R = 400;
   const std::size_t N = 100;
@@ -126,11 +125,11 @@ TEST(Weibull, RecoversModulusAndScaleOverRepeatedSamples) {
     sum_rank += k.m / m;
     sum_r2 += k.r_squared;
   }
-  EXPECT_NEAR(sum_ratio / R, 1.014, 0.016);
-  EXPECT_LT(std::abs(sum_ln_s / R), 0.0115);
+  EXPECT_NEAR(sum_ratio / R, 1.0142, 4 * 0.081 / 20);
+  EXPECT_NEAR(sum_ln_s / R, -0.0015, 4 * 0.0375 / 20);
   EXPECT_NEAR(double(cover_m) / R, 0.95, 0.044);
   EXPECT_NEAR(double(cover_s) / R, 0.95, 0.044);
-  EXPECT_NEAR(sum_rank / R, 1.0, 0.05);
+  EXPECT_NEAR(sum_rank / R, 0.9515, 4 * 0.101 / 20);
   EXPECT_GT(sum_r2 / R, 0.95);
 }
 
