@@ -23,6 +23,8 @@ const std::vector<GlossaryEntry>& glossary() {
       {"sigma", "Pa", "stress tensor, Voigt order xx yy zz yz xz xy, per step (rows)"},
       {"sigma_v", "Pa", "vertical stress"},
       {"sigma_h", "Pa", "horizontal stress"},
+      {"sigma_a", "Pa", "axial effective stress (element test: x)"},
+      {"sigma_r", "Pa", "radial effective stress (element test: mean of y and z)"},
       {"k0", "-", "coefficient of earth pressure at rest sigma_h / sigma_v"},
       // --- strains (compression positive, engineering shear in Voigt)
       {"eps_v", "-", "volumetric strain e1 + e2 + e3"},
@@ -42,6 +44,11 @@ const std::vector<GlossaryEntry>& glossary() {
       {"yielding", "-", "1 where the step ended on the yield surface, else 0"},
       {"iterations", "-", "local (return mapping) or global Newton iterations in the step"},
       {"substeps", "-", "substeps taken by the explicit integrator in the step"},
+      {"cuts", "-", "step cut-backs (halvings) before the increment was accepted"},
+      {"stage", "-", "element-test stage index per step (-1: initial state)"},
+      {"stage_type", "-", "element-test stage kind per stage (isotropic, drained_triaxial, ...)"},
+      {"stage_status", "-", "element-test stage outcome: 0 completed, 1 stalled, 2 failed"},
+      {"stage_message", "-", "why an element-test stage stopped (empty when completed)"},
       {"status", "-", "0 ok, 1 step cut requested, 2 failed"},
       // --- DEM
       {"breakage", "-", "fraction of bonds broken"},
