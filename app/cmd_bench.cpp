@@ -8,6 +8,7 @@ void add_bench_command(CLI::App& app) {
   auto* bench = app.add_subcommand("bench", "Run a benchmark and print its figures");
   bench->require_subcommand(1);
   add_bench_constitutive(*bench);
+  add_bench_dem(*bench);
 }
 
 } // namespace clastic::app

@@ -23,8 +23,10 @@ std::vector<const ParamTable*> all_param_tables();
 void add_params_command(CLI::App& app);
 void add_element_test_command(CLI::App& app);
 void add_bench_command(CLI::App& app); // `clastic bench <what>`, see cmd_bench.cpp
+void add_fem_command(CLI::App& app);   // cmd_fem.cpp, only with CLASTIC_HAVE_FEM
 
 // `clastic bench` children, each defined in its own bench_*.cpp.
 void add_bench_constitutive(CLI::App& bench);
+void add_bench_dem(CLI::App& bench);
 
 } // namespace clastic::app

@@ -12,3 +12,18 @@ if(CLASTIC_DEM_SOURCES)
   install(TARGETS clastic_dem EXPORT ClasticTargets)
   install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 endif()
+
+# The step loop is arithmetic-bound: let the compiler use the host's vector units. Results do
+# not change with it: -ffp-contract=off forbids fused multiply-adds (GCC contracts by default,
+# even in ISO mode), so every build rounds the same way.
+option(CLASTIC_DEM_NATIVE "Compile the DEM engine for the host CPU (-march=native)" ON)
+if(TARGET clastic_dem AND CLASTIC_DEM_NATIVE)
+  include(CheckCXXCompilerFlag)
+  check_cxx_compiler_flag(-march=native CLASTIC_HAS_MARCH_NATIVE)
+  if(CLASTIC_HAS_MARCH_NATIVE)
+    target_compile_options(clastic_dem PRIVATE -march=native)
+  endif()
+endif()
+if(TARGET clastic_dem)
+  target_compile_options(clastic_dem PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-ffp-contract=off>)
+endif()

@@ -1,0 +1,31 @@
+// Measures of the state of a System, taken every N steps (they read the pair slots of the last
+// force pass, so call them between steps).
+//
+// Love-Weber stress (Love 1927; Weber 1966; Christoffersen et al. 1981), compression positive:
+//   sigma_ab = (1/V) [ sum_contacts d_a F_b + sum_balls m v_a v_b ],
+// d = x_i - x_j (image included) and F the force on i. The kinetic part is reported apart.
+#pragma once
+
+#include "clastic/dem/system.hpp"
+
+#include <array>
+
+namespace clastic::dem {
+
+struct Measures {
+  std::array<double, 6> stress{}; ///< Love-Weber, contacts only, Voigt xx yy zz yz xz xy [Pa]
+  std::array<double, 6> stress_kinetic{}; ///< sum m v v / V [Pa]
+  double pressure = 0;       ///< trace(stress)/3 (contacts) [Pa]
+  long n_contacts = 0;       ///< touching pairs
+  double coordination = 0;   ///< 2 n_contacts / n_balls
+  double kinetic_energy = 0; ///< translational + rotational [J]
+  double strain_energy = 0;  ///< in contact springs: kn delta^2 / 2 + |kt u_s|^2 / (2 kt) [J]
+  double porosity = 0;       ///< 1 - solid volume / box volume (periodic box)
+  double unbalanced = 0;     ///< mean |F_ball| / mean |F_contact|
+  double volume = 0;         ///< volume the stress refers to [m^3]
+};
+
+/// `volume`: the reference volume (0: the periodic box's).
+[[nodiscard]] Measures measure(const System& s, double volume = 0);
+
+} // namespace clastic::dem

@@ -1,0 +1,79 @@
+// Neighbour search: a cell grid with a Verlet skin (Allen & Tildesley 2017, sec. 5.3).
+//
+// Every pair closer than r_i + r_j + skin at build time is listed once (i < j), with the
+// periodic image through which it interacts. The list stays valid until some ball has moved
+// half the skin relative to the affinely deforming frame, corrected for box shrinkage (see
+// needs_rebuild). The build cost is linear in the number of balls: each ball looks only at the
+// 27 cells around its own, cells being at least one cutoff wide.
+//
+// Layout (for race-free force sums): pairs are sorted by (i, j); the pairs of ball b as first
+// member are the range [first[b], first[b+1]); those where b is the second member are listed,
+// in pair order, in jpairs[jfirst[b] .. jfirst[b+1]). Each ball therefore sums its own forces
+// in a fixed order, whatever the number of threads.
+#pragma once
+
+#include "clastic/dem/box.hpp"
+#include "clastic/dem/particles.hpp"
+
+#include <cstdint>
+#include <vector>
+
+namespace clastic::dem {
+
+struct PairList {
+  std::vector<std::uint32_t> i, j;
+  std::vector<std::uint8_t> image; ///< image_code of the pair (kNoImage if none)
+  std::vector<std::uint32_t> first;             ///< size n + 1
+  std::vector<std::uint32_t> jfirst, jpairs;    ///< CSR of pairs by second member
+  [[nodiscard]] std::size_t size() const { return i.size(); }
+};
+
+class NeighborSearch {
+public:
+  explicit NeighborSearch(double skin = 0) : skin_(skin) {}
+  void set_skin(double skin) { skin_ = skin; }
+  [[nodiscard]] double skin() const { return skin_; }
+
+  /// Wrap positions on periodic axes into the box, bin, and list the pairs within reach.
+  /// `exclude(i, j)` (i < j) drops a pair from the list (bonded pairs get no contact).
+  template <class Exclude>
+  void build(Particles& p, const Box& box, PairList& out, Exclude&& exclude);
+  void build(Particles& p, const Box& box, PairList& out) {
+    build(p, box, out, [](std::uint32_t, std::uint32_t) { return false; });
+  }
+
+  /// True when the list may miss a pair now. With displacement delta of the fastest ball
+  /// measured in the frame that deforms with the box (scaled to build-time lengths) and s the
+  /// smallest ratio L_now / L_build, a pair not listed has distance at least
+  /// s (r_c + skin - 2 delta); it must stay above r_c, hence rebuild when
+  /// 2 delta >= skin - r_c (1/s - 1). Without deformation this is the usual delta >= skin/2.
+  [[nodiscard]] bool needs_rebuild(double max_delta_sq, Vec3 length_now) const;
+
+  /// Displacement of ball b since the build, in the frame scaled with the box.
+  [[nodiscard]] Vec3 displacement(const Vec3& x, std::size_t b, Vec3 lo, Vec3 ratio) const {
+    const Vec3 d = hadamard(x - lo, ratio) - (x0_[b] - lo);
+    return d;
+  }
+  /// L_build / L_now per axis (1 on open axes), for displacement().
+  [[nodiscard]] Vec3 ratio(Vec3 length_now) const;
+
+  [[nodiscard]] long n_builds() const { return n_builds_; }
+  [[nodiscard]] Vec3 grid() const { return {double(nc_[0]), double(nc_[1]), double(nc_[2])}; }
+
+private:
+  double skin_;
+  double rc_max_ = 0; ///< largest r_i + r_j
+  long n_builds_ = 0;
+  std::vector<Vec3> x0_;
+  Vec3 l0_{1, 1, 1};
+  std::array<bool, 3> periodic_{};
+  int nc_[3] = {1, 1, 1};
+  std::vector<std::uint32_t> cell_start_, cell_balls_, cell_of_;
+  std::vector<std::uint32_t> count_;
+
+  void bin(Particles& p, const Box& box, Vec3& lo, Vec3& cs);
+};
+
+} // namespace clastic::dem
+
+#include "clastic/dem/neighbor_impl.hpp"

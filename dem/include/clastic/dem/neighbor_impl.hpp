@@ -1,0 +1,115 @@
+// Template part of NeighborSearch::build (the exclusion predicate inlines).
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+
+namespace clastic::dem {
+
+template <class Exclude>
+void NeighborSearch::build(Particles& p, const Box& box, PairList& out, Exclude&& exclude) {
+  const std::size_t n = p.size();
+  Vec3 lo, cs;
+  bin(p, box, lo, cs);
+  const int nx = nc_[0], ny = nc_[1], nz = nc_[2];
+  const Vec3 len = box.length();
+  const double skin = skin_;
+  const auto* cell_start = cell_start_.data();
+  const auto* cell_balls = cell_balls_.data();
+  const auto* cell_of = cell_of_.data();
+  const Vec3* x = p.x.data();
+  const double* r = p.r.data();
+  const bool per[3] = {periodic_[0], periodic_[1], periodic_[2]};
+
+  // Visit every candidate j > i of ball i in the 27 cells around it, with its image code.
+  auto visit = [&](std::uint32_t i, auto&& emit) {
+    const int c = int(cell_of[i]);
+    const int cx = c % nx, cy = (c / nx) % ny, cz = c / (nx * ny);
+    for (int dz = -1; dz <= 1; ++dz) {
+      int kz = cz + dz, sz = 0;
+      if (kz < 0 || kz >= nz) {
+        if (!per[2]) continue;
+        sz = kz < 0 ? 1 : -1; // j's image sits one box below (above): d gains +L (-L)
+        kz = kz < 0 ? nz - 1 : 0;
+      }
+      for (int dy = -1; dy <= 1; ++dy) {
+        int ky = cy + dy, sy = 0;
+        if (ky < 0 || ky >= ny) {
+          if (!per[1]) continue;
+          sy = ky < 0 ? 1 : -1;
+          ky = ky < 0 ? ny - 1 : 0;
+        }
+        for (int dx = -1; dx <= 1; ++dx) {
+          int kx = cx + dx, sx = 0;
+          if (kx < 0 || kx >= nx) {
+            if (!per[0]) continue;
+            sx = kx < 0 ? 1 : -1;
+            kx = kx < 0 ? nx - 1 : 0;
+          }
+          const Vec3 shift{sx * len.x, sy * len.y, sz * len.z};
+          const int code = image_code(sx, sy, sz);
+          const int k = kx + nx * (ky + ny * kz);
+          for (std::uint32_t q = cell_start[k]; q < cell_start[k + 1]; ++q) {
+            const std::uint32_t j = cell_balls[q];
+            if (j <= i) continue;
+            const Vec3 d = x[i] - x[j] + shift;
+            const double reach = r[i] + r[j] + skin;
+            if (dot(d, d) < reach * reach && !exclude(i, j)) emit(j, code);
+          }
+        }
+      }
+    }
+  };
+
+  count_.assign(n + 1, 0);
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    std::uint32_t c = 0;
+    visit(std::uint32_t(i), [&](std::uint32_t, int) { ++c; });
+    count_[i] = c;
+  }
+  out.first.assign(n + 1, 0);
+  for (std::size_t i = 0; i < n; ++i) out.first[i + 1] = out.first[i] + count_[i];
+  const std::size_t np = out.first[n];
+  out.i.resize(np);
+  out.j.resize(np);
+  out.image.resize(np);
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    std::uint32_t q = out.first[i];
+    visit(std::uint32_t(i), [&](std::uint32_t j, int code) {
+      out.i[q] = std::uint32_t(i);
+      out.j[q] = j;
+      out.image[q] = std::uint8_t(code);
+      ++q;
+    });
+    // Sort this ball's pairs by j (insertion sort: a handful of entries): a fixed order that
+    // does not depend on the cell traversal, and the order the history merge relies on.
+    const std::uint32_t b = out.first[i], e = out.first[i + 1];
+    for (std::uint32_t a = b + 1; a < e; ++a) {
+      const std::uint32_t jj = out.j[a];
+      const std::uint8_t im = out.image[a];
+      std::uint32_t c = a;
+      while (c > b && out.j[c - 1] > jj) {
+        out.j[c] = out.j[c - 1];
+        out.image[c] = out.image[c - 1];
+        --c;
+      }
+      out.j[c] = jj;
+      out.image[c] = im;
+    }
+  }
+  // Pairs by second member: a stable counting sort keeps pair order within each ball.
+  out.jfirst.assign(n + 1, 0);
+  for (std::size_t q = 0; q < np; ++q) ++out.jfirst[out.j[q] + 1];
+  for (std::size_t b = 0; b < n; ++b) out.jfirst[b + 1] += out.jfirst[b];
+  out.jpairs.resize(np);
+  count_.assign(n, 0);
+  for (std::size_t q = 0; q < np; ++q) {
+    const std::uint32_t b = out.j[q];
+    out.jpairs[out.jfirst[b] + count_[b]++] = std::uint32_t(q);
+  }
+  ++n_builds_;
+}
+
+} // namespace clastic::dem

@@ -1,0 +1,122 @@
+// The DEM system: balls, box, contacts, and the time step loop.
+//
+// One step (velocity Verlet, as LAMMPS fix nve/sphere; with local damping it is PFC's central
+// difference, since the two half kicks use the same damped force):
+//   1. half kick and drift, per ball: v += dt/2 F/m, w += dt/2 T/I, x += dt v;
+//   2. neighbour-list rebuild when a ball has moved half the skin (history carried over);
+//   3. force pass, per ball i over its pairs (i, j > i): the contact kernel writes the force on i
+//      into i's sum and the reaction on j into the pair's slot;
+//   4. per ball: add the slots where it is the second member (in pair order), body forces and
+//      local damping, then the second half kick;
+//   5. box deformation (affine remap of positions; velocities are not remapped).
+// Every ball sums its own interactions in a fixed order, so the result is bitwise the same for
+// any number of OpenMP threads (no atomics, no reduction over floating point sums).
+//
+// Effects are compile-time switches of the passes: the pass is chosen once per step from the
+// enabled set (effects.hpp), so a disabled effect has no branch in the per-contact loop.
+#pragma once
+
+#include "clastic/dem/box.hpp"
+#include "clastic/dem/contact_linear.hpp"
+#include "clastic/dem/neighbor.hpp"
+#include "clastic/dem/particles.hpp"
+
+#include <cstdint>
+#include <vector>
+
+namespace clastic::dem {
+
+/// Which effects run. A disabled effect costs nothing in the step loop.
+struct Effects {
+  bool contact = true;        ///< linear contact (kn, with kt/mu where tangential)
+  bool viscous = false;       ///< viscous normal/tangential damping (gamma_n, gamma_t)
+  bool tangential = false;    ///< tangential spring with Coulomb friction (kt, mu)
+  bool gravity = false;       ///< body force m g
+  bool local_damping = false; ///< PFC local damping F (1 - alpha sgn(F v)) per component
+  bool energy = false;        ///< accumulate friction and damping dissipation every step
+};
+
+/// Energy dissipated and work done, accumulated every step when Effects::energy is on [J].
+struct EnergyLedger {
+  double friction = 0;      ///< sliding friction
+  double viscous = 0;       ///< viscous contact dashpots
+  double local_damping = 0; ///< local non-viscous damping
+  double body_work = 0;     ///< work of gravity
+  double boundary_work = 0; ///< work of the deforming periodic cell and walls
+};
+
+class System {
+public:
+  Particles balls;
+  Box box;
+
+  void set_contact_law(const LinearContact& law);
+  void set_time_step(double dt) { dt_ = dt; }
+  void set_skin(double skin) { ns_.set_skin(skin); }
+  void set_gravity(Vec3 g);
+  void set_local_damping(double alpha);
+  void set_energy_tracking(bool on) { fx_.energy = on; }
+  /// Edge velocity of the periodic box per axis [m/s] (affine deformation, step 5).
+  void set_box_velocity(Vec3 v) { box_velocity_ = v; }
+  [[nodiscard]] Vec3 box_velocity() const { return box_velocity_; }
+
+  /// First neighbour build and force evaluation; call after the balls and the box are set.
+  void init();
+  void step();
+  void run(long n_steps) {
+    for (long s = 0; s < n_steps; ++s) step();
+  }
+
+  [[nodiscard]] const Effects& effects() const { return fx_; }
+  [[nodiscard]] const LinearContact& contact_law() const { return law_; }
+  [[nodiscard]] double dt() const { return dt_; }
+  [[nodiscard]] long step_count() const { return step_; }
+  [[nodiscard]] double time() const { return time_; }
+  [[nodiscard]] long n_rebuilds() const { return ns_.n_builds(); }
+  [[nodiscard]] const NeighborSearch& neighbor_search() const { return ns_; }
+  [[nodiscard]] const PairList& pairs() const { return pairs_; }
+  /// What each pair adds to its second member: force (minus the force on the first) and
+  /// torque. One 48-byte slot per pair, so that the gather reads one cache line.
+  struct Reaction {
+    Vec3 f, t;
+  };
+  [[nodiscard]] const std::vector<Reaction>& pair_reaction() const { return slot_; }
+  [[nodiscard]] const std::vector<Vec3>& shear_history() const { return shear_; }
+  [[nodiscard]] const EnergyLedger& energy() const { return ledger_; }
+  [[nodiscard]] Vec3 image_shift(std::uint8_t code) const { return shifts_.s[code]; }
+  /// Separation x_i - x_j of pair q, image included.
+  [[nodiscard]] Vec3 pair_separation(std::size_t q) const {
+    return balls.x[pairs_.i[q]] - balls.x[pairs_.j[q]] + shifts_.s[pairs_.image[q]];
+  }
+
+private:
+  LinearContact law_;
+  Effects fx_;
+  double dt_ = 0;
+  long step_ = 0;
+  double time_ = 0;
+  Vec3 gravity_{};
+  double alpha_ = 0.7;
+  Vec3 box_velocity_{};
+  NeighborSearch ns_;
+  PairList pairs_;
+  ImageShifts shifts_;
+  std::vector<Vec3> shear_;
+  std::vector<Reaction> slot_;
+  std::vector<std::uint32_t> touch_; // per-thread scratch of touching pair indices
+  std::vector<double> meff_;
+  // Per-ball dissipation scratch (summed in ball order: deterministic).
+  std::vector<double> diss_fric_, diss_visc_;
+  EnergyLedger ledger_;
+  PairList old_pairs_;
+  std::vector<Vec3> old_shear_;
+
+  void rebuild();
+  void forces();
+  template <bool V, bool T, bool E> void force_pass();
+  template <bool G, bool D, bool E> void finish_pass(double kick);
+  void finish(double kick);
+  void deform();
+};
+
+} // namespace clastic::dem

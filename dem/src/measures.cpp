@@ -1,0 +1,60 @@
+#include "clastic/dem/measures.hpp"
+
+#include <cmath>
+#include <numbers>
+
+namespace clastic::dem {
+
+Measures measure(const System& s, double volume) {
+  Measures m;
+  const auto& p = s.balls;
+  const auto& pairs = s.pairs();
+  const auto& jf = s.pair_reaction();
+  const auto& law = s.contact_law();
+  m.volume = volume > 0 ? volume : s.box.volume();
+  double sum_fc = 0;
+  for (std::size_t q = 0; q < pairs.size(); ++q) {
+    const Vec3 d = s.pair_separation(q);
+    const double rs = p.r[pairs.i[q]] + p.r[pairs.j[q]];
+    if (dot(d, d) >= rs * rs) continue;
+    const Vec3 f = -jf[q].f;
+    ++m.n_contacts;
+    m.stress[0] += d.x * f.x;
+    m.stress[1] += d.y * f.y;
+    m.stress[2] += d.z * f.z;
+    m.stress[3] += 0.5 * (d.y * f.z + d.z * f.y);
+    m.stress[4] += 0.5 * (d.x * f.z + d.z * f.x);
+    m.stress[5] += 0.5 * (d.x * f.y + d.y * f.x);
+    sum_fc += norm(f);
+    const double delta = rs - norm(d);
+    m.strain_energy += 0.5 * law.kn * delta * delta;
+    if (s.effects().tangential) {
+      const Vec3 u = s.shear_history()[q];
+      m.strain_energy += 0.5 * law.kt * dot(u, u);
+    }
+  }
+  for (auto& c : m.stress) c /= m.volume;
+  m.pressure = (m.stress[0] + m.stress[1] + m.stress[2]) / 3.0;
+  double solid = 0, sum_fb = 0;
+  for (std::size_t b = 0; b < p.size(); ++b) {
+    const Vec3 v = p.v[b], w = p.w[b];
+    m.kinetic_energy += 0.5 * p.m[b] * dot(v, v) + 0.5 * (1.0 / p.inv_i[b]) * dot(w, w);
+    m.stress_kinetic[0] += p.m[b] * v.x * v.x;
+    m.stress_kinetic[1] += p.m[b] * v.y * v.y;
+    m.stress_kinetic[2] += p.m[b] * v.z * v.z;
+    m.stress_kinetic[3] += p.m[b] * v.y * v.z;
+    m.stress_kinetic[4] += p.m[b] * v.x * v.z;
+    m.stress_kinetic[5] += p.m[b] * v.x * v.y;
+    solid += 4.0 / 3.0 * std::numbers::pi * p.r[b] * p.r[b] * p.r[b];
+    sum_fb += norm(p.f[b]);
+  }
+  for (auto& c : m.stress_kinetic) c /= m.volume;
+  m.coordination = p.size() ? 2.0 * double(m.n_contacts) / double(p.size()) : 0.0;
+  m.porosity = 1.0 - solid / m.volume;
+  // Unbalanced force ratio (Itasca): mean resultant ball force over mean contact force.
+  if (m.n_contacts > 0 && p.size() > 0)
+    m.unbalanced = (sum_fb / double(p.size())) / (sum_fc / double(m.n_contacts));
+  return m;
+}
+
+} // namespace clastic::dem
