@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <limits>
 #include <numeric>
 
 namespace clastic::dem {
@@ -86,6 +87,24 @@ std::pair<double, double> bracket(const std::function<double(double)>& f, double
   return {lo, hi};
 }
 
+// Root of an increasing function with f(lo) < 0 < f(hi): Newton steps from the geometric
+// midpoint, falling back to bisection in ln x whenever a step leaves the shrinking bracket (or
+// is not finite). `fdf` returns {f, f'}. Converges in a handful of steps on the smooth, monotone
+// likelihood equations here.
+template <class F> double newton_bracketed(F fdf, double lo, double hi) {
+  double x = std::sqrt(lo * hi);
+  for (int it = 0; it < 200; ++it) {
+    const auto [f, df] = fdf(x);
+    if (f == 0) return x;
+    (f < 0 ? lo : hi) = x;
+    double xn = x - f / df;
+    if (!std::isfinite(xn) || !(xn > lo && xn < hi)) xn = std::sqrt(lo * hi);
+    if (std::abs(xn - x) <= 1e-14 * x || hi - lo <= 1e-15 * hi) return xn;
+    x = xn;
+  }
+  return x;
+}
+
 // For fixed sigma0 = exp(c + ln_s) the log-likelihood is concave in m; return its maximum
 // (up to the same constant as profile_m, so that the two can be compared).
 //   l(m, s) = n ln m + m sum u_i - sum e^{m u_i} - sum ln sigma_i,  u_i = ln sigma_i - ln s
@@ -102,8 +121,20 @@ double max_over_m(const Logs& l, double ln_s) {
     }
     return -(n / m + su - s);
   };
+  // -dl/dm and its derivative n/m^2 + sum u^2 e^{mu} (> 0).
+  const auto fdf = [&](double m) -> std::pair<double, double> {
+    double s1 = 0, s2 = 0;
+    for (double t : l.t) {
+      const double u = t - ln_s;
+      if (m * u > 700.0) return {std::numeric_limits<double>::infinity(), 0.0};
+      const double e = std::exp(m * u);
+      s1 += u * e;
+      s2 += u * u * e;
+    }
+    return {-(n / m + su - s1), n / (m * m) + s2};
+  };
   const auto [lo, hi] = bracket(neg_dl, 1.0);
-  const double m = bisect_log(neg_dl, lo, hi);
+  const double m = newton_bracketed(fdf, lo, hi);
   double se = 0;
   for (double t : l.t) se += std::exp(m * (t - ln_s));
   // With sum ln sigma_i = sum t_i + n c, l(m, s) = n ln m + m su - se - n mean - n c; adding
@@ -172,9 +203,21 @@ WeibullMleFit weibull_mle_fit(std::span<const double> strengths, double confiden
   f.confidence = confidence;
 
   const auto score = [&](double m) { return score_m(l, m); };
+  // Score and its derivative: the e^{mt}-weighted variance of t plus 1/m^2.
+  const auto score_fdf = [&](double m) -> std::pair<double, double> {
+    double s0 = 0, s1 = 0, s2 = 0;
+    for (double t : l.t) {
+      const double e = std::exp(m * t);
+      s0 += e;
+      s1 += t * e;
+      s2 += t * t * e;
+    }
+    const double mean_w = s1 / s0;
+    return {mean_w - 1.0 / m - l.mean, s2 / s0 - mean_w * mean_w + 1.0 / (m * m)};
+  };
   {
     const auto [lo, hi] = bracket(score, 1.0);
-    f.m = bisect_log(score, lo, hi);
+    f.m = newton_bracketed(score_fdf, lo, hi);
   }
   // sigma0^m = (1/n) sum sigma_i^m  =>  ln sigma0 = c + ln(S(m) / n) / m.
   double s = 0;
