@@ -125,6 +125,10 @@ template <int N> Dual<N> exp(const Dual<N>& a) {
   const double e = std::exp(a.v);
   return a.chain(e, e);
 }
+template <int N> Dual<N> sqrt(const Dual<N>& a) {
+  const double r = std::sqrt(a.v);
+  return a.chain(r, 0.5 / r);
+}
 
 /// psi(t) = (1 - e^-t) / t and psi'(t): the secant specific volume over a step is v_n psi(d eps_v)
 /// (see Frame). Series below |t| = 1e-3 where the closed form cancels (truncation < 1e-14).
@@ -184,6 +188,8 @@ struct Eval {
   D5 p, pc, G, rho, q2;
   D5 r1; ///< E_v - u1 - dgamma M^2 (2p - pc)            [strain]
   D5 f;  ///< q^2 - M^2 p (pc - p)                        [stress^2]
+  D5 g;  ///< sqrt((p - pc/2)^2 + q^2/M^2) - pc/2: the same surface as f = 0, homogeneous of
+         ///< degree one in stress, so far less curved for Newton     [stress]
   bool finite = true;
   bool pc_floored = false;
 };

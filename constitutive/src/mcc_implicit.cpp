@@ -2,14 +2,27 @@
 //
 // Elastic predictor with the whole increment; if f_trial > 0, solve for x = (u1, dgamma)
 //     r1 = E_v - u1 - dgamma M^2 (2p - pc) = 0     (volumetric flow rule, d eps_v^p = dg f_p)
-//     f  = rho^2 q_trial^2 - M^2 p (pc - p) = 0     (consistency at the end of the step)
-// with the deviatoric flow already solved in closed form (rho, mcc_detail.hpp). Newton with a
-// backtracking line search on the normalised residual; bounded iterations. The consistent
+//     g  = sqrt((p - pc/2)^2 + q^2 / M^2) - pc/2 = 0 (consistency at the end of the step)
+// with the deviatoric flow already solved in closed form (q = rho q_trial, mcc_detail.hpp).
+// g = 0 is the surface f = q^2 - M^2 p (pc - p) = 0 written as a distance from the ellipse
+// centre: of degree one in stress instead of two, it keeps Newton's full steps acceptable from
+// trial states far outside (dry side, huge increments), where f's curvature forced line-search
+// cuts of 1/16 and more.
+//
+// Globalisation. Fast path: 2x2 Newton with backtracking (Armijo on the normalised residual),
+// accepted while the steps stay long (alpha >= 1/4). Where they do not (strongly curved
+// returns: dry side near the origin, huge increments), the nested safeguarded Newton: for a
+// given dgamma, r1 is strictly decreasing in u1 (dr1/du1 = -1 - dg M^2 (2 dp/du1 - dpc/du1) < 0),
+// so u1(dgamma) is a bracketed scalar root; the outer g(u1(dg), dg) = 0 is bracketed by
+// dg = 0 (g > 0, the trial) and a dg where g < 0 (q -> 0, p -> pc/2 as dg grows). Both use
+// Newton steps inside the bracket and bisection otherwise, so they cannot diverge; all counts
+// are bounded (max_iterations outer). The consistent
 // tangent follows from the implicit function theorem, dx/dy = -J^-1 dR/dy (Borja 1991), with
 // all partials carried by dual numbers (mcc_kernel.cpp).
 #include "mcc_detail.hpp"
 
 #include <algorithm>
+#include <limits>
 
 namespace clastic::constitutive::detail {
 
@@ -36,6 +49,42 @@ StepResult cut(const MaterialState& start, const char* why, double factor) {
 
 } // namespace
 
+
+namespace {
+
+/// Bracketed Newton for a scalar root: f(xn) < 0 < f(xp) (either order). Newton steps that stay
+/// strictly inside the bracket are taken, bisection otherwise. fn(x, df) returns f(x) and df.
+template <class F>
+double bracketed_newton(F&& fn, double xn, double xp, double x, int max_it, double x_tol,
+                        bool& ok) {
+  ok = false;
+  for (int k = 0; k < max_it; ++k) {
+    double df = 0;
+    const double f = fn(x, df);
+    if (!std::isfinite(f)) { // only at the far end of a bracket: treat as that end's sign
+      xp = x;
+      x = 0.5 * (xn + xp);
+      continue;
+    }
+    if (f == 0.0) {
+      ok = true;
+      return x;
+    }
+    (f < 0.0 ? xn : xp) = x;
+    double next = x - f / df;
+    const double lo = std::min(xn, xp), hi = std::max(xn, xp);
+    if (!std::isfinite(next) || next <= lo || next >= hi) next = 0.5 * (lo + hi);
+    if (std::abs(next - x) <= x_tol || hi - lo <= x_tol) {
+      ok = true;
+      return next;
+    }
+    x = next;
+  }
+  return x;
+}
+
+} // namespace
+
 StepResult implicit_step(const MccParameters& par, const StepOptions& opt,
                          const MaterialState& start, double p_start, const Vec6& d_eps) {
   const Frame fr = make_frame(par, start, p_start, d_eps);
@@ -49,15 +98,16 @@ StepResult implicit_step(const MccParameters& par, const StepOptions& opt,
   }
 
   // Residual scales: strain for r1 (the increment, plus round-off of the totals it subtracts),
-  // (M pc)^2 for f. Newton itself is invariant to them; the line search and the test are not.
+  // pc for g. Newton itself is invariant to them; the line search and the test are not.
   const double M2 = par.M * par.M;
   const double e_scale = std::max(d_eps.cwiseAbs().maxCoeff(), 1e-300);
   const double e_round = 1e-15 * (std::abs(fr.E_v) + std::abs(fr.E_v0) + e_scale);
-  const double f_norm = 1.0 / (M2 * fr.pc_n * fr.pc_n);
+  const double g_norm = 1.0 / fr.pc_n;
   const auto merit = [&](const Eval& e) {
-    const double a = e.r1.v / e_scale, b = e.f.v * f_norm;
+    const double a = e.r1.v / e_scale, b = e.g.v * g_norm;
     return a * a + b * b;
   };
+  // The test is on f, the stated tolerance: |f| / (M pc)^2 = |g| (g + pc) / pc^2 ~ |g| / pc.
   const auto converged = [&](const Eval& e) {
     return std::abs(e.r1.v) <= opt.tolerance * e_scale + e_round &&
            std::abs(e.f.v) <= opt.tolerance * M2 * e.pc.v * e.pc.v;
@@ -67,17 +117,15 @@ StepResult implicit_step(const MccParameters& par, const StepOptions& opt,
   Mat2 J;
   bool ok = false;
   int it = 0;
+  // Fast path: Newton on (r1, g) with short backtracking.
   for (it = 1; it <= opt.max_iterations; ++it) {
-    J << ev.r1.d[kU1], ev.r1.d[kDG], ev.f.d[kU1], ev.f.d[kDG];
+    J << ev.r1.d[kU1], ev.r1.d[kDG], ev.g.d[kU1], ev.g.d[kDG];
     const double det = J(0, 0) * J(1, 1) - J(0, 1) * J(1, 0);
     if (!(std::abs(det) > 0.0) || !std::isfinite(det)) break;
-    const Eigen::Vector2d delta = -inverse2(J, det) * Eigen::Vector2d(ev.r1.v, ev.f.v);
-    // Backtracking (Armijo on |R|^2, whose Newton slope is -2 |R|^2): halve until the merit
-    // decreases and the trial point is admissible (finite, 1 + 6 G dgamma > 0).
+    const Eigen::Vector2d delta = -inverse2(J, det) * Eigen::Vector2d(ev.r1.v, ev.g.v);
     const double m0 = merit(ev);
-    double alpha = 1.0;
     bool accepted = false;
-    for (int ls = 0; ls < 30; ++ls, alpha *= 0.5) {
+    for (double alpha = 1.0; alpha >= 0.25; alpha *= 0.5) {
       const Eval trial = evaluate(fr, u1 + alpha * delta[0], dg + alpha * delta[1]);
       if (trial.finite && merit(trial) <= (1.0 - 2e-4 * alpha) * m0) {
         u1 += alpha * delta[0];
@@ -93,14 +141,79 @@ StepResult implicit_step(const MccParameters& par, const StepOptions& opt,
       break;
     }
   }
+
+  if (!ok) {
+    // Nested safeguarded Newton (see the header comment).
+    const double v_bar = fr.v_n * (std::abs(fr.t) > 0 ? -std::expm1(-fr.t) / fr.t : 1.0);
+    const double k_el = fr.hyper ? par.kappa_star : par.kappa / v_bar;
+    const double du_max = 50.0 * std::min(k_el, (par.lambda - par.kappa) / v_bar);
+    const double x_tol = 1e-3 * opt.tolerance * e_scale + e_round;
+    double u_warm = fr.E_v;
+    int n_eval = 0;
+    // u1(dgamma): r1 decreasing in u1; bracket from the warm start outwards.
+    const auto solve_u1 = [&](double dgv, bool& good) {
+      const Eval e0 = evaluate(fr, u_warm, dgv);
+      ++n_eval;
+      const double sgn = e0.r1.v > 0 ? 1.0 : -1.0; // the root lies at larger u1 if r1 > 0
+      double step = std::max(1e-3 * e_scale, 1e-12), other = u_warm;
+      bool found = e0.r1.v == 0.0;
+      while (!found && step <= du_max) {
+        other = u_warm + sgn * step;
+        const Eval e1 = evaluate(fr, other, dgv);
+        ++n_eval;
+        if (!e1.finite || (e1.r1.v > 0) != (e0.r1.v > 0)) found = true;
+        else step *= 4.0;
+      }
+      if (!found) {
+        good = false;
+        return u_warm;
+      }
+      const double xn = sgn > 0 ? other : u_warm, xp = sgn > 0 ? u_warm : other;
+      const double x = bracketed_newton(
+          [&](double xu, double& d) {
+            const Eval e = evaluate(fr, xu, dgv);
+            ++n_eval;
+            d = e.r1.d[kU1];
+            return e.finite ? e.r1.v : std::numeric_limits<double>::quiet_NaN();
+          },
+          xn, xp, u_warm, 200, x_tol, good);
+      return x;
+    };
+    // G(dgamma) = g(u1(dgamma), dgamma), dG/ddg = g_dg - g_u1 r1_dg / r1_u1.
+    bool inner_ok = true;
+    const auto G = [&](double dgv, double& dG) {
+      bool good = false;
+      const double u = solve_u1(dgv, good);
+      inner_ok = inner_ok && good;
+      u_warm = u;
+      const Eval e = evaluate(fr, u, dgv);
+      ++n_eval;
+      dG = e.g.d[kDG] - e.g.d[kU1] * e.r1.d[kDG] / e.r1.d[kU1];
+      return e.g.v;
+    };
+    double dG0 = 0;
+    const double G0 = G(0.0, dG0);
+    double hi = dG0 < 0 ? -G0 / dG0 : 1.0 / (M2 * fr.pc_n);
+    double dGh = 0;
+    for (int k = 0; k < 60 && G(hi, dGh) > 0.0; ++k) hi *= 4.0;
+    u_warm = fr.E_v;
+    bool outer_ok = false;
+    dg = bracketed_newton(G, hi, 0.0, 0.5 * hi, opt.max_iterations * 4,
+                          1e-3 * opt.tolerance * hi, outer_ok);
+    bool good = false;
+    u1 = solve_u1(dg, good);
+    ev = evaluate(fr, u1, dg);
+    ok = outer_ok && good && inner_ok && ev.finite && converged(ev);
+    it += n_eval;
+  }
   res.iterations = it;
   if (!ok) return cut(start, "implicit: local Newton did not converge", 0.5);
   if (dg < 0.0) return cut(start, "implicit: negative plastic multiplier", 0.5);
 
   // Consistent tangent at the solution: J and dR/dy from the last evaluation.
-  J << ev.r1.d[kU1], ev.r1.d[kDG], ev.f.d[kU1], ev.f.d[kDG];
+  J << ev.r1.d[kU1], ev.r1.d[kDG], ev.g.d[kU1], ev.g.d[kDG];
   Mat23 Ry;
-  Ry << ev.r1.d[kT], ev.r1.d[kB], ev.r1.d[kC], ev.f.d[kT], ev.f.d[kB], ev.f.d[kC];
+  Ry << ev.r1.d[kT], ev.r1.d[kB], ev.r1.d[kC], ev.g.d[kT], ev.g.d[kB], ev.g.d[kC];
   const double det = J(0, 0) * J(1, 1) - J(0, 1) * J(1, 0);
   if (!(std::abs(det) > 0.0)) return cut(start, "implicit: singular local Jacobian", 0.5);
   const Mat23 dxdy = -inverse2(J, det) * Ry;

@@ -89,11 +89,13 @@ Eval evaluate(const Frame& fr, double u1v, double dgv) {
   const double M2 = P.M * P.M;
   ev.r1 = Ev - u1 - M2 * (dg * (2.0 * ev.p - ev.pc));
   ev.f = ev.q2 - M2 * (ev.p * (ev.pc - ev.p));
+  const D5 dp = ev.p - 0.5 * ev.pc;
+  ev.g = sqrt(dp * dp + (1.0 / M2) * ev.q2) - 0.5 * ev.pc;
   ev.finite = std::isfinite(ev.p.v) && std::isfinite(ev.pc.v) && std::isfinite(ev.G.v) &&
-              std::isfinite(ev.q2.v) && std::isfinite(ev.r1.v) && std::isfinite(ev.f.v) &&
+              std::isfinite(ev.q2.v) && std::isfinite(ev.r1.v) && std::isfinite(ev.f.v) && std::isfinite(ev.g.v) &&
               1.0 + 6.0 * ev.G.v * dgv > 0.0;
   for (int i = 0; i < 5 && ev.finite; ++i)
-    ev.finite = std::isfinite(ev.r1.d[i]) && std::isfinite(ev.f.d[i]);
+    ev.finite = std::isfinite(ev.r1.d[i]) && std::isfinite(ev.g.d[i]);
   return ev;
 }
 

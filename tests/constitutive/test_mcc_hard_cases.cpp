@@ -1,0 +1,282 @@
+// Hard cases of the MCC material point: one huge increment against the same in 1,000 steps,
+// a start from p = 0, biaxial tension into the apex, heavily overconsolidated softening down to
+// the pc floor, a load reversal inside one increment, yield-surface consistency.
+#include "test_mcc_common.hpp"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Eigenvalues>
+
+#include <cstdio>
+
+using namespace clastic::constitutive;
+using namespace clastic::constitutive::testing;
+
+namespace {
+
+/// n equal steps of d / n; the state after the last (ASSERTs every step Ok).
+MaterialState march(const MccParameters& par, const StepOptions& o, MaterialState s,
+                    const Vec6& d, int n) {
+  for (int i = 0; i < n; ++i) {
+    const StepResult r = mcc_step(par, o, s, d / n);
+    EXPECT_EQ(r.status, StepStatus::Ok) << r.reason << " at step " << i;
+    if (r.status != StepStatus::Ok) return s;
+    s = r.state;
+  }
+  return s;
+}
+
+double rel_diff(const Vec6& a, const Vec6& b) { return (a - b).norm() / b.norm(); }
+
+double f_rel(const MccParameters& par, const MaterialState& s) {
+  return mcc_yield(par, mean_stress(s.stress), deviator_q(s.stress), s.pc) /
+         (par.M * par.M * s.pc * s.pc);
+}
+
+const Elasticity kAll[] = {Elasticity::ConstantPoisson, Elasticity::ConstantShear,
+                           Elasticity::Hyperelastic};
+
+// 10 % shear strain (eps_q = 0.1, isochoric) in one increment from a normally consolidated
+// state. Reference: 1,000 implicit steps (backward Euler converges at first order; at 1,000
+// steps of 1e-4 it is within ~1e-4 of the exact path). Measured agreement (printed):
+// explicit one step ~1e-6 of its own 1,000 steps and ~1e-4 of the implicit reference; the
+// implicit single step is first order in a 10 % step: 6.6 % (hypoelastic) to 8 % (Houlsby).
+TEST(HardCases, HugeIncrementMatchesThousandSteps) {
+  for (Elasticity el : kAll) {
+    const MccParameters par = sand(el);
+    const MaterialState s0 = mcc_isotropic_state(par, 1e6, 1.0, 0.8);
+    Vec6 d;
+    d << 0.1, -0.05, -0.05, 0, 0, 0; // eps_q = 2/3 (0.1 + 0.05) = 0.1
+    const MaterialState ref = march(par, tight(), s0, d, 1000);
+    const StepResult imp = mcc_step(par, tight(), s0, d);
+    ASSERT_EQ(imp.status, StepStatus::Ok) << name_of(el) << ": " << imp.reason;
+    StepOptions eo = tight(Integrator::Explicit);
+    const StepResult exp1 = mcc_step(par, eo, s0, d);
+    ASSERT_EQ(exp1.status, StepStatus::Ok) << name_of(el) << ": " << exp1.reason;
+    const MaterialState exp_ref = march(par, eo, s0, d, 1000);
+    const double e_imp = rel_diff(imp.state.stress, ref.stress);
+    const double e_exp = rel_diff(exp1.state.stress, exp_ref.stress);
+    const double e_cross = rel_diff(exp_ref.stress, ref.stress);
+    std::printf("  %-16s 1 step vs 1000: implicit %.2e, explicit %.2e (%d substeps); "
+                "explicit-1000 vs implicit-1000 %.2e\n",
+                name_of(el), e_imp, e_exp, exp1.substeps, e_cross);
+    EXPECT_LT(e_imp, 0.1);    // first-order backward Euler over one 10 % step
+    EXPECT_LT(e_exp, 1e-4);   // error-controlled: the single call substeps itself
+    EXPECT_LT(e_cross, 1e-3); // two integrators, same model, fine steps
+    EXPECT_LT(std::abs(f_rel(par, imp.state)), 1e-10);
+    EXPECT_LT(std::abs(f_rel(par, exp1.state)), 1e-8);
+  }
+}
+
+// A start at p = 0 (the default MaterialState: no stress, pc = 0): the elastic law starts
+// from p_floor and pc from pc_floor (docs/constitutive.md); isotropic compression then runs
+// along the NCL. Its slope -dv / d ln p is lambda exactly for the hypoelastic forms (secant v,
+// mcc_kernel.cpp) and v_bar kappa* + (lambda - kappa) for Houlsby (elastic part straight in
+// ln v - ln p): exact to round-off for the implicit return, to STOL for the explicit one. For
+// Houlsby the explicit ODE has the slope v kappa* + (lambda - kappa) at the current v, whose
+// average over a step differs from the secant v_bar at O(dv^2 kappa*): measured 4.5e-5, so 1e-4.
+TEST(HardCases, StartFromZeroPressure) {
+  for (Elasticity el : kAll) {
+    const MccParameters par = sand(el);
+    for (Integrator integ : {Integrator::Implicit, Integrator::Explicit}) {
+      MaterialState s = el == Elasticity::Hyperelastic ? mcc_isotropic_state(par, 0.0, 1.0, 0.8)
+                                                       : MaterialState{};
+      if (el != Elasticity::Hyperelastic) s.v = 1.8;
+      Vec6 d;
+      d << 0.02, 0.02, 0.02, 0, 0, 0;
+      StepResult r = mcc_step(par, tight(integ), s, d);
+      ASSERT_EQ(r.status, StepStatus::Ok) << name_of(el) << ": " << r.reason;
+      EXPECT_TRUE(r.state.stress.allFinite());
+      EXPECT_TRUE(r.tangent.allFinite());
+      EXPECT_TRUE(r.plastic);
+      bool stiff_cut = false;
+      for (int i = 0; i < 20 && !stiff_cut; ++i) {
+        const StepResult n = mcc_step(par, tight(integ), r.state, d);
+        // Constant G at p ~ 1 Pa means G / K = kappa G / (v p) ~ 1e5: the deviatoric relaxation
+        // rate 6 G dlambda makes forward Euler stiff, and the explicit integrator asks for a cut
+        // (a defined status with its reason) instead of running unbounded substeps.
+        stiff_cut = el == Elasticity::ConstantShear && integ == Integrator::Explicit &&
+                    n.status == StepStatus::Cut &&
+                    std::string(n.reason) == "explicit: too many substeps";
+        if (stiff_cut) break;
+        ASSERT_EQ(n.status, StepStatus::Ok) << name_of(el) << " step " << i << ": " << n.reason;
+        const double v1 = r.state.v, v2 = n.state.v;
+        const double slope = -(v2 - v1) / std::log(mean_stress(n.state.stress) /
+                                                   mean_stress(r.state.stress));
+        const double v_bar = (v1 - v2) / 0.06;
+        const double expected = el == Elasticity::Hyperelastic
+                                    ? v_bar * par.kappa_star + (par.lambda - par.kappa)
+                                    : par.lambda;
+        const double tol = integ == Integrator::Implicit    ? 1e-9
+                           : el == Elasticity::Hyperelastic ? 1e-4
+                                                            : 1e-5;
+        EXPECT_NEAR(slope, expected, tol * expected)
+            << name_of(el) << " step " << i;
+        r = n;
+      }
+      if (stiff_cut) continue;
+      EXPECT_GT(mean_stress(r.state.stress), 500.0) << name_of(el); // from ~1 Pa, v 1.8 -> ~0.5
+    }
+  }
+}
+
+// Biaxial tension: stretching in two directions drives p towards zero. p never goes below
+// p_floor and never NaN: the step ends at the apex (p_floor I, no deviator) with a finite,
+// positive definite (elastic) tangent and the reason saying so.
+TEST(HardCases, BiaxialTensionEndsAtTheApex) {
+  for (Elasticity el : kAll) {
+    const MccParameters par = sand(el);
+    for (Integrator integ : {Integrator::Implicit, Integrator::Explicit}) {
+      MaterialState s = mcc_isotropic_state(par, 1e5, 2.0, 0.8);
+      Vec6 d;
+      d << -0.02, -0.02, 0, 0, 0, 0;
+      bool apex = false;
+      for (int i = 0; i < 40; ++i) {
+        const StepResult r = mcc_step(par, tight(integ), s, d);
+        ASSERT_EQ(r.status, StepStatus::Ok) << name_of(el) << ": " << r.reason;
+        ASSERT_TRUE(r.state.stress.allFinite());
+        ASSERT_TRUE(r.tangent.allFinite());
+        EXPECT_GE(mean_stress(r.state.stress), par.p_floor * (1 - 1e-12));
+        EXPECT_LE(f_rel(par, r.state), 1e-6);
+        if (std::string(r.reason).rfind("apex", 0) == 0) {
+          apex = true;
+          EXPECT_NEAR(mean_stress(r.state.stress), par.p_floor, 1e-12);
+          EXPECT_LT(deviator_q(r.state.stress), 1e-12);
+          const Eigen::SelfAdjointEigenSolver<Mat6> eig(0.5 * (r.tangent + r.tangent.transpose()));
+          EXPECT_GT(eig.eigenvalues().minCoeff(), 0.0);
+        }
+        s = r.state;
+      }
+      EXPECT_TRUE(apex) << name_of(el);
+    }
+  }
+}
+
+// Heavily overconsolidated (OCR 10 and 50) material sheared with imposed dilation: yield on the
+// dry side, softening of pc all the way to pc_floor. Along the path: pc never increases, the
+// dissipation sigma . d eps^p = dgamma M^2 p pc is never negative (no negative multiplier), and q
+// after its peak decreases monotonically (no oscillation). Hypoelastic forms only: the Houlsby
+// law cannot reach this dry side (next test).
+TEST(HardCases, OverconsolidatedSofteningToTheFloor) {
+  for (Elasticity el : {Elasticity::ConstantPoisson, Elasticity::ConstantShear}) {
+    const MccParameters par = sand(el);
+    for (double ocr : {10.0, 50.0}) {
+      for (Integrator integ : {Integrator::Implicit, Integrator::Explicit}) {
+        MaterialState s = mcc_isotropic_state(par, 1e5, ocr, 0.8);
+        Vec6 d;
+        d << -1e-3, -1e-3, -1e-3, 0, 0, 4e-3;
+        double q_peak = 0, q_prev = 0, pc_prev = s.pc;
+        bool plastic = false, past_peak = false, floored = false;
+        int n_up_after_peak = 0;
+        for (int i = 0; i < 3000 && !floored; ++i) {
+          const StepResult r = mcc_step(par, tight(integ), s, d);
+          ASSERT_EQ(r.status, StepStatus::Ok) << name_of(el) << " OCR " << ocr << ": " << r.reason;
+          ASSERT_TRUE(r.state.stress.allFinite());
+          const Vec6 dep = r.state.eps_p - s.eps_p;
+          const Vec6 mid = 0.5 * (r.state.stress + s.stress);
+          if (r.plastic && std::string(r.reason).empty()) {
+            plastic = true;
+            EXPECT_GE(r.state.stress.dot(dep), -1e-12 * mid.norm() * dep.norm());
+          }
+          EXPECT_LE(r.state.pc, pc_prev * (1 + 1e-12));
+          const double q = deviator_q(r.state.stress);
+          if (plastic && q < q_prev) past_peak = true;
+          if (past_peak && q > q_prev * (1 + 1e-9)) ++n_up_after_peak;
+          q_peak = std::max(q_peak, q);
+          q_prev = q;
+          pc_prev = r.state.pc;
+          s = r.state;
+          floored = s.pc <= par.pc_floor * (1 + 1e-12);
+        }
+        EXPECT_TRUE(plastic);
+        EXPECT_TRUE(floored) << name_of(el) << " OCR " << ocr << " pc " << s.pc;
+        EXPECT_EQ(n_up_after_peak, 0) << name_of(el) << " OCR " << ocr;
+      }
+    }
+  }
+}
+
+// The Houlsby (1985) law bounds the elastic stress ratio: with p = p_bar (1 + 1.5 g eps_q^2 /
+// kappa*) and q = 3 g p_bar eps_q, eta = q / p peaks at sqrt(1.5 g kappa*) (0.82 for these
+// parameters), below the eta = M sqrt(pc / p - 1) >= M of the dry side at OCR >= 2. So OCR 10 and
+// 50 states sheared with dilation never yield: they unload elastically to the apex, with eta
+// below the bound all the way, and no NaN.
+TEST(HardCases, HyperelasticStressRatioIsBounded) {
+  const MccParameters par = sand(Elasticity::Hyperelastic);
+  const double eta_max = std::sqrt(1.5 * par.g_ratio * par.kappa_star);
+  for (double ocr : {10.0, 50.0}) {
+    for (Integrator integ : {Integrator::Implicit, Integrator::Explicit}) {
+      MaterialState s = mcc_isotropic_state(par, 1e5, ocr, 0.8);
+      Vec6 d;
+      d << -1e-3, -1e-3, -1e-3, 0, 0, 4e-3;
+      bool apex = false;
+      for (int i = 0; i < 1000 && !apex; ++i) {
+        const StepResult r = mcc_step(par, tight(integ), s, d);
+        ASSERT_EQ(r.status, StepStatus::Ok) << r.reason;
+        ASSERT_TRUE(r.state.stress.allFinite());
+        apex = std::string(r.reason).rfind("apex", 0) == 0;
+        EXPECT_TRUE(!r.plastic || apex) << "step " << i;
+        EXPECT_LE(deviator_q(r.state.stress), eta_max * mean_stress(r.state.stress) * (1 + 1e-12));
+        s = r.state;
+      }
+      EXPECT_TRUE(apex);
+    }
+  }
+}
+
+// Load reversal inside one increment: from a state yielding in triaxial compression, one
+// increment of axial extension unloads through the elastic region and yields again in
+// extension. Compared with the same increment in 1,000 steps.
+TEST(HardCases, LoadReversalInsideOneIncrement) {
+  for (Elasticity el : kAll) {
+    const MccParameters par = sand(el);
+    MaterialState s0 = mcc_isotropic_state(par, 1e6, 1.0, 0.8);
+    Vec6 dc;
+    dc << 0.01, -0.005, -0.005, 0, 0, 0;
+    s0 = march(par, tight(), s0, dc, 100); // yielding in compression, q > 0
+    Vec6 d;
+    d << -0.06, 0.03, 0.03, 0, 0, 0; // reverse: through q = 0 into extension
+    const MaterialState ref = march(par, tight(), s0, d, 1000);
+    // The reference path: elastic then plastic in extension (s_xx < mean).
+    ASSERT_LT(ref.stress[0], mean_stress(ref.stress));
+    const StepResult imp = mcc_step(par, tight(), s0, d);
+    const StepResult exp1 = mcc_step(par, tight(Integrator::Explicit), s0, d);
+    ASSERT_EQ(imp.status, StepStatus::Ok) << imp.reason;
+    ASSERT_EQ(exp1.status, StepStatus::Ok) << exp1.reason;
+    EXPECT_TRUE(imp.plastic);
+    EXPECT_TRUE(exp1.plastic);
+    const double e_imp = rel_diff(imp.state.stress, ref.stress);
+    const double e_exp = rel_diff(exp1.state.stress, ref.stress);
+    std::printf("  %-16s reversal, 1 step vs 1000 implicit: implicit %.2e, explicit %.2e\n",
+                name_of(el), e_imp, e_exp);
+    EXPECT_LT(e_imp, 0.1);  // first order over a 6 % reversal: measured 2 to 7.5 %
+    EXPECT_LT(e_exp, 3e-4); // Pegasus re-entry plus STOL 1e-8 substeps: measured 5e-5 to 1.1e-4
+  }
+}
+
+// Every plastic step ends on the surface: |f| / (M pc)^2 within the integrator's tolerance.
+TEST(HardCases, PlasticStepsEndOnTheSurface) {
+  for (Elasticity el : kAll) {
+    const MccParameters par = sand(el);
+    for (Integrator integ : {Integrator::Implicit, Integrator::Explicit}) {
+      StepOptions o = tight(integ);
+      MaterialState s = yielded_3d_state(par);
+      Vec6 d;
+      d << 1.5e-3, -0.2e-3, 0.4e-3, 0.7e-3, -0.9e-3, 0.3e-3;
+      int n_plastic = 0;
+      for (int i = 0; i < 50; ++i) {
+        const StepResult r = mcc_step(par, o, s, d);
+        ASSERT_EQ(r.status, StepStatus::Ok) << r.reason;
+        if (r.plastic) {
+          ++n_plastic;
+          const double tol = integ == Integrator::Implicit ? o.tolerance : o.drift_tolerance;
+          EXPECT_LE(std::abs(f_rel(par, r.state)), tol * 1.0001);
+        }
+        s = r.state;
+      }
+      EXPECT_EQ(n_plastic, 50);
+    }
+  }
+}
+
+} // namespace
