@@ -42,9 +42,15 @@ DrainedStressPath::DrainedStressPath(const MccParameters& par, double p0, double
     const double den = b - s * par.M * a;
     if (den == 0) continue;
     const double t = (s * par.M * p0 - q0) / den;
-    if (t > 0) t_cs_ = std::min(t_cs_, t);
+    if (t > 0 && t < t_cs_) {
+      t_cs_ = t;
+      cs_sign_ = s;
+    }
   }
-  if (a < 0) t_cs_ = std::min(t_cs_, -p0 / a); // p reaches 0 before: no state there either
+  if (a < 0 && -p0 / a < t_cs_) { // p reaches 0 first: no state there either
+    t_cs_ = -p0 / a;
+    cs_sign_ = 0;
+  }
 }
 
 double DrainedStressPath::t_at_p(double p) const { return (p - p0_) / a_; }
@@ -99,15 +105,34 @@ PathPoint DrainedStressPath::at(double t) const {
     eq_e = integrate(rate, 0.0, tk) + (t > tk ? integrate(rate, tk, t) : 0.0);
   }
   // Plastic shear strain: d eps_q^p = 2 eta / (M^2 - eta^2) (lambda - kappa) / v d ln pc.
+  // Near the critical state M^2 - eta^2 cancels catastrophically in t; integrate instead in the
+  // distance r = t_cs - t, where s M p - q = (b - s M a) r exactly (s = +-1 the sign of eta
+  // there), so M^2 - eta^2 = (s d / p)(2 M - s d / p) with d = (b - s M a) r keeps full precision
+  // up to the log singularity at r = 0.
   double eq_p = 0;
   if (t > t_y_) {
-    eq_p = integrate(
-        [&](double s) {
-          const double p = p0_ + a_ * s, q = q0_ + b_ * s, eta = q / p;
-          const double pc = p + q * q / (M2 * p);
-          return 2 * eta / (M2 - eta * eta) * lk / v_at(s) * dpc_dt(s) / pc;
-        },
-        t_y_, t);
+    const double sg = cs_sign_;
+    const auto rate = [&](double s, double m2_minus_eta2) {
+      const double p = p0_ + a_ * s, q = q0_ + b_ * s, eta = q / p;
+      const double pc = p + q * q / (M2 * p);
+      return 2 * eta / m2_minus_eta2 * lk / v_at(s) * dpc_dt(s) / pc;
+    };
+    if (sg != 0) {
+      eq_p = integrate(
+          [&](double dist) {
+            const double s = t_cs_ - dist, p = p0_ + a_ * s;
+            const double dp = sg * (b_ - sg * par_.M * a_) * dist / p; // M - sg eta
+            return rate(s, dp * (2 * par_.M - dp));
+          },
+          t_cs_ - t, t_cs_ - t_y_, 1e-12);
+    } else {
+      eq_p = integrate(
+          [&](double s) {
+            const double eta = (q0_ + b_ * s) / (p0_ + a_ * s);
+            return rate(s, M2 - eta * eta);
+          },
+          t_y_, t, 1e-12);
+    }
   }
   r.eps_q = eq_e + eq_p;
   r.eps_a = r.eps_v / 3.0 + r.eps_q;

@@ -98,6 +98,7 @@ public:
 private:
   MccParameters par_;
   double p0_, q0_, pc0_, v0_, a_, b_, t_y_, t_cs_;
+  double cs_sign_ = 0; ///< +1 / -1: t_cs_ is where eta = +M / -M; 0: no crossing (p -> 0)
   [[nodiscard]] double pc_at(double t) const;
   [[nodiscard]] double v_at(double t) const;
 };
