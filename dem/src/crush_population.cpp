@@ -18,9 +18,10 @@ std::uint64_t population_seed(std::uint64_t base_seed, std::size_t i) {
   return derive_seed(base_seed, 0x6772616E00000000ULL + i); // "gran" tag: apart from GrainStream
 }
 
-PopulationOutcome run_population(std::size_t n, std::uint64_t base_seed, int threads,
-                                 const std::function<CrushOutcome(std::size_t, std::uint64_t)>& crush,
-                                 double confidence) {
+PopulationOutcome
+run_population(std::size_t n, std::uint64_t base_seed, int threads,
+               const std::function<CrushOutcome(std::size_t, std::uint64_t)>& crush,
+               double confidence) {
   PopulationOutcome out;
   out.grains.resize(n);
   // Errors must not cross the parallel region: keep the first (lowest index) and rethrow.

@@ -55,21 +55,24 @@ Grain build_grain(const GrainSpec& spec, std::uint64_t seed) {
   // from the omission patterns conditioned on connectivity, which is what a grain is.
   const auto n_omit = static_cast<std::size_t>(std::llround(spec.omit_fraction * double(n_sites)));
   if (n_omit + 2 > n_sites)
-    throw NumericalError(fmt::format("omitting {} of {} balls leaves fewer than 2", n_omit,
-                                     n_sites));
+    throw NumericalError(
+        fmt::format("omitting {} of {} balls leaves fewer than 2", n_omit, n_sites));
   std::vector<std::int32_t> keep(n_sites);
-  for (std::size_t i = 0; i < n_sites; ++i) keep[i] = static_cast<std::int32_t>(i);
+  for (std::size_t i = 0; i < n_sites; ++i)
+    keep[i] = static_cast<std::int32_t>(i);
   std::vector<Bond> bonds = all_bonds;
   if (n_omit > 0) {
     Rng rng(seed, GrainStream::Omission);
     bool found = false;
     for (int draw = 0; draw < max_omission_draws && !found; ++draw) {
       std::vector<std::int32_t> order(n_sites);
-      for (std::size_t i = 0; i < n_sites; ++i) order[i] = static_cast<std::int32_t>(i);
+      for (std::size_t i = 0; i < n_sites; ++i)
+        order[i] = static_cast<std::int32_t>(i);
       for (std::size_t i = 0; i < n_omit; ++i)
         std::swap(order[i], order[i + rng.index(n_sites - i)]);
       std::vector<std::uint8_t> omitted(n_sites, 0);
-      for (std::size_t i = 0; i < n_omit; ++i) omitted[static_cast<std::size_t>(order[i])] = 1;
+      for (std::size_t i = 0; i < n_omit; ++i)
+        omitted[static_cast<std::size_t>(order[i])] = 1;
       // Renumber the kept sites in site order, and keep the bonds between kept sites.
       std::vector<std::int32_t> new_index(n_sites, -1);
       keep.clear();
@@ -103,7 +106,8 @@ Grain build_grain(const GrainSpec& spec, std::uint64_t seed) {
   // omission the lattice spheres here are symmetric about the central site (HCP: mirror in the
   // basal plane and threefold about c), so the centre is the central ball.
   Vec3 c{};
-  for (auto i : keep) c += sites[static_cast<std::size_t>(i)];
+  for (auto i : keep)
+    c += sites[static_cast<std::size_t>(i)];
   c = (1.0 / double(keep.size())) * c;
   double r_max = 0;
   g.centres.reserve(keep.size());

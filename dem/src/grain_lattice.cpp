@@ -77,7 +77,8 @@ std::vector<Vec3> lattice_sphere(Lattice lattice, double d, double cutoff_ratio)
   });
   std::vector<Vec3> out;
   out.reserve(sites.size());
-  for (const auto& s : sites) out.push_back({s.x.x() * d, s.x.y() * d, s.x.z() * d});
+  for (const auto& s : sites)
+    out.push_back({s.x.x() * d, s.x.y() * d, s.x.z() * d});
   return out;
 }
 

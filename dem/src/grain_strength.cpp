@@ -33,7 +33,8 @@ BondStrengths draw_bond_strengths(const BondStrengthSpec& spec, std::size_t n_bo
       // Truncated below at 0 by rejection: a bond has no negative strength. For cv <= 0.5 the
       // truncation removes under 2.3 % of the mass.
       double x = 0;
-      do x = 1.0 + spec.cv * rng.normal();
+      do
+        x = 1.0 + spec.cv * rng.normal();
       while (x <= 0.0);
       return x;
     }

@@ -39,8 +39,8 @@ BondStrengthSpec bond_strength_spec_from(const Section& sec) {
   const auto v = sec.read(bond_strength_param_table(), {"factors"});
   BondStrengthSpec s;
   const auto& name = v.text("scheme");
-  s.scheme = name == "constant" ? StrengthScheme::Constant
-             : name == "flaws"  ? StrengthScheme::Flaws
+  s.scheme = name == "constant"  ? StrengthScheme::Constant
+             : name == "flaws"   ? StrengthScheme::Flaws
              : name == "weibull" ? StrengthScheme::Weibull
              : name == "normal"  ? StrengthScheme::Normal
                                  : StrengthScheme::List;
@@ -57,7 +57,8 @@ BondStrengthSpec bond_strength_spec_from(const Section& sec) {
   const auto only_for = [&](const char* key, std::initializer_list<StrengthScheme> schemes,
                             const char* which) {
     bool used = false;
-    for (auto x : schemes) used = used || x == s.scheme;
+    for (auto x : schemes)
+      used = used || x == s.scheme;
     v.require(!v.given(key) || used, key, "not used by scheme: " + name,
               std::string("remove it, or set scheme: ") + which);
   };

@@ -10,7 +10,8 @@ std::uint64_t Rng::index(std::uint64_t n) {
   // so x mod n is exactly uniform; t = (2^64 - n) mod n is computed in unsigned arithmetic.
   const std::uint64_t t = (std::uint64_t{0} - n) % n;
   std::uint64_t x = engine_();
-  while (x < t) x = engine_();
+  while (x < t)
+    x = engine_();
   return x % n;
 }
 
@@ -33,7 +34,9 @@ double Rng::normal() {
   return u * f;
 }
 
-double Rng::weibull(double m) { return std::pow(-std::log(uniform_open()), 1.0 / m); }
+double Rng::weibull(double m) {
+  return std::pow(-std::log(uniform_open()), 1.0 / m);
+}
 
 Eigen::Matrix3d Rng::rotation() {
   // Shoemake (1992): with u1, u2, u3 uniform on [0, 1), the quaternion

@@ -39,7 +39,8 @@ Logs logs_of(std::span<const double> x) {
   Logs l;
   l.t.resize(x.size());
   l.c = std::log(*std::max_element(x.begin(), x.end()));
-  for (std::size_t i = 0; i < x.size(); ++i) l.t[i] = std::log(x[i]) - l.c;
+  for (std::size_t i = 0; i < x.size(); ++i)
+    l.t[i] = std::log(x[i]) - l.c;
   l.mean = std::accumulate(l.t.begin(), l.t.end(), 0.0) / double(x.size());
   return l;
 }
@@ -49,7 +50,8 @@ Logs logs_of(std::span<const double> x) {
 double profile_m(const Logs& l, double m) {
   const double n = double(l.t.size());
   double s = 0;
-  for (double t : l.t) s += std::exp(m * t);
+  for (double t : l.t)
+    s += std::exp(m * t);
   return n * std::log(m) - n * std::log(s / n) + (m - 1.0) * n * l.mean;
 }
 
@@ -80,8 +82,10 @@ double bisect_log(const std::function<double(double)>& f, double lo, double hi) 
 // Bracket [lo, hi] of the root of increasing f by stepping geometrically out from x0.
 std::pair<double, double> bracket(const std::function<double(double)>& f, double x0) {
   double lo = x0, hi = x0;
-  for (int k = 0; k < 200 && f(lo) >= 0; ++k) lo *= 0.5;
-  for (int k = 0; k < 200 && f(hi) <= 0; ++k) hi *= 2.0;
+  for (int k = 0; k < 200 && f(lo) >= 0; ++k)
+    lo *= 0.5;
+  for (int k = 0; k < 200 && f(hi) <= 0; ++k)
+    hi *= 2.0;
   if (f(lo) >= 0 || f(hi) <= 0)
     throw NumericalError("Weibull fit: could not bracket the likelihood equation");
   return {lo, hi};
@@ -136,7 +140,8 @@ double max_over_m(const Logs& l, double ln_s) {
   const auto [lo, hi] = bracket(neg_dl, 1.0);
   const double m = newton_bracketed(fdf, lo, hi);
   double se = 0;
-  for (double t : l.t) se += std::exp(m * (t - ln_s));
+  for (double t : l.t)
+    se += std::exp(m * (t - ln_s));
   // With sum ln sigma_i = sum t_i + n c, l(m, s) = n ln m + m su - se - n mean - n c; adding
   // n c + n puts it on the scale of profile_m (whose omitted constant is -n c - n).
   return n * std::log(m) + m * su - se - n * l.mean + n;
@@ -145,8 +150,7 @@ double max_over_m(const Logs& l, double ln_s) {
 } // namespace
 
 double chi2_1_quantile(double c) {
-  if (!(c > 0.0 && c < 1.0))
-    throw NumericalError(fmt::format("confidence {} is not in (0, 1)", c));
+  if (!(c > 0.0 && c < 1.0)) throw NumericalError(fmt::format("confidence {} is not in (0, 1)", c));
   // z with Phi(z) = (1 + c) / 2, Phi(z) = erfc(-z / sqrt 2) / 2, by bisection (monotone).
   const double target = 0.5 * (1.0 + c);
   double a = 0.0, b = 40.0;
@@ -221,7 +225,8 @@ WeibullMleFit weibull_mle_fit(std::span<const double> strengths, double confiden
   }
   // sigma0^m = (1/n) sum sigma_i^m  =>  ln sigma0 = c + ln(S(m) / n) / m.
   double s = 0;
-  for (double t : l.t) s += std::exp(f.m * t);
+  for (double t : l.t)
+    s += std::exp(f.m * t);
   const double ln_s_hat = std::log(s / n) / f.m; // relative to c
   f.sigma0 = std::exp(l.c + ln_s_hat);
   const double lmax = profile_m(l, f.m);
@@ -235,9 +240,11 @@ WeibullMleFit weibull_mle_fit(std::span<const double> strengths, double confiden
     const auto lower = [&](double m) { return below_m(m); };  // increasing on (0, m_hat]
     const auto upper = [&](double m) { return -below_m(m); }; // increasing on [m_hat, inf)
     double lo = f.m;
-    for (int k = 0; k < 200 && below_m(lo) > 0; ++k) lo *= 0.9;
+    for (int k = 0; k < 200 && below_m(lo) > 0; ++k)
+      lo *= 0.9;
     double hi = f.m;
-    for (int k = 0; k < 200 && below_m(hi) > 0; ++k) hi *= 1.1;
+    for (int k = 0; k < 200 && below_m(hi) > 0; ++k)
+      hi *= 1.1;
     f.m_lo = bisect_log(lower, lo, f.m);
     f.m_hi = bisect_log(upper, f.m, hi);
   }
@@ -247,8 +254,10 @@ WeibullMleFit weibull_mle_fit(std::span<const double> strengths, double confiden
     const double step = 1.05 / (f.m * std::sqrt(n));
     const auto inside = [&](double ln_s) { return max_over_m(l, ln_s) - cut; };
     double a = ln_s_hat, b = ln_s_hat;
-    for (int k = 0; k < 200 && inside(a) > 0; ++k) a -= step;
-    for (int k = 0; k < 200 && inside(b) > 0; ++k) b += step;
+    for (int k = 0; k < 200 && inside(a) > 0; ++k)
+      a -= step;
+    for (int k = 0; k < 200 && inside(b) > 0; ++k)
+      b += step;
     const auto solve = [&](double out, double in) {
       for (int it = 0; it < 200 && std::abs(in - out) > 1e-14; ++it) {
         const double mid = 0.5 * (in + out);

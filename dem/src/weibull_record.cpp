@@ -13,8 +13,9 @@ void write_weibull(RecordWriter& w, const std::string& group, const WeibullRankF
   w.write(r + "/r_squared", one(rank.r_squared));
   w.write(r + "/strength", rank.sigma);
   w.write(r + "/survival_probability", rank.survival);
-  w.attribute("/" + r, "estimator", "rank: P_s,i = i / (N + 1), i = 1 strongest; least squares "
-                                    "of ln(-ln P_s) on ln sigma");
+  w.attribute("/" + r, "estimator",
+              "rank: P_s,i = i / (N + 1), i = 1 strongest; least squares "
+              "of ln(-ln P_s) on ln sigma");
   w.attribute("/" + r, "n", double(rank.n));
   w.write(m + "/weibull_modulus", one(mle.m));
   w.write(m + "/weibull_scale", one(mle.sigma0));

@@ -131,8 +131,8 @@ TEST(GrainOrientation, RotationIsProperAndPreservesEveryDistance) {
     EXPECT_NEAR(norm(rot.centres[b[0]] - rot.centres[b[1]]), d, 1e-13 * d);
   for (std::size_t i = 0; i < rot.n_balls(); ++i)
     for (std::size_t j = 0; j < i; ++j)
-      EXPECT_NEAR(norm(rot.centres[i] - rot.centres[j]),
-                  norm(fixed.centres[i] - fixed.centres[j]), 1e-13 * d);
+      EXPECT_NEAR(norm(rot.centres[i] - rot.centres[j]), norm(fixed.centres[i] - fixed.centres[j]),
+                  1e-13 * d);
   EXPECT_NEAR(rot.bounding_diameter, 5.0 * d, 1e-12 * d);
 }
 
@@ -216,7 +216,8 @@ TEST(GrainDeterminism, SameSeedSameGrainOtherSeedOtherGrain) {
   const auto s = spec(Lattice::Hcp, 2.0, Orientation::Random, 0.1);
   const auto a = build_grain(s, 77), b = build_grain(s, 77), c = build_grain(s, 78);
   ASSERT_EQ(a.n_balls(), b.n_balls());
-  for (std::size_t i = 0; i < a.n_balls(); ++i) EXPECT_EQ(a.centres[i], b.centres[i]);
+  for (std::size_t i = 0; i < a.n_balls(); ++i)
+    EXPECT_EQ(a.centres[i], b.centres[i]);
   EXPECT_EQ(a.bonds, b.bonds);
   EXPECT_EQ(a.site, b.site);
   EXPECT_NE(a.site, c.site);
@@ -230,11 +231,14 @@ TEST(GrainRandom, StreamsArePinnedAcrossPlatforms) {
   e.discard(9999);
   EXPECT_EQ(e(), 9981545732273789042ULL);
   Rng r(5489);
-  for (int i = 0; i < 9999; ++i) (void)r.bits();
+  for (int i = 0; i < 9999; ++i)
+    (void)r.bits();
   EXPECT_EQ(r.uniform(), double(9981545732273789042ULL >> 11) * 0x1.0p-53);
   // index() is exactly uniform: counts of 0..2 over many draws within 4.5 binomial sd.
   Rng q(1);
   int n[3] = {0, 0, 0};
-  for (int i = 0; i < 30000; ++i) ++n[q.index(3)];
-  for (int k : n) EXPECT_NEAR(k, 10000, 4.5 * std::sqrt(30000 * (1.0 / 3) * (2.0 / 3)));
+  for (int i = 0; i < 30000; ++i)
+    ++n[q.index(3)];
+  for (int k : n)
+    EXPECT_NEAR(k, 10000, 4.5 * std::sqrt(30000 * (1.0 / 3) * (2.0 / 3)));
 }

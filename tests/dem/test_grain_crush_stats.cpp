@@ -18,7 +18,8 @@ TEST(CrushFailure, PeakBeforeTheFirstMajorDropIsTheStrength) {
   const double u[] = {0, 1, 2, 3, 4, 5, 6, 7};
   const double F[] = {0, 10, 7, 12, 5.9, 2, 20, 25};
   bool failed_at[8];
-  for (int i = 0; i < 8; ++i) failed_at[i] = f.feed(u[i], F[i]);
+  for (int i = 0; i < 8; ++i)
+    failed_at[i] = f.feed(u[i], F[i]);
   EXPECT_FALSE(failed_at[2]);
   EXPECT_FALSE(failed_at[3]);
   EXPECT_TRUE(failed_at[4]); // 5.9 < 0.5 * 12

@@ -91,7 +91,8 @@ TEST(BondStrength, WeibullNormalAndListFactorsHaveTheirMoments) {
     const auto s = draw_bond_strengths(b, n, 3);
     const double mu = std::tgamma(1.25), var = std::tgamma(1.5) - mu * mu;
     double m = 0;
-    for (double x : s.normal) m += x / double(n);
+    for (double x : s.normal)
+      m += x / double(n);
     EXPECT_NEAR(m, mu, 4.5 * std::sqrt(var / double(n)));
     EXPECT_EQ(s.normal, s.shear) << "one factor for both by default";
   }
@@ -103,12 +104,15 @@ TEST(BondStrength, WeibullNormalAndListFactorsHaveTheirMoments) {
     b.independent_shear = true;
     const auto s = draw_bond_strengths(b, n, 4);
     double m = 0, v = 0;
-    for (double x : s.normal) m += x / double(n);
-    for (double x : s.normal) v += (x - m) * (x - m) / double(n - 1);
+    for (double x : s.normal)
+      m += x / double(n);
+    for (double x : s.normal)
+      v += (x - m) * (x - m) / double(n - 1);
     EXPECT_NEAR(m, 1.0, 4.5 * 0.2 / std::sqrt(double(n)));
     EXPECT_NEAR(std::sqrt(v), 0.2, 4.5 * 0.2 / std::sqrt(2.0 * double(n)));
     EXPECT_NE(s.normal, s.shear);
-    for (double x : s.normal) EXPECT_GT(x, 0.0);
+    for (double x : s.normal)
+      EXPECT_GT(x, 0.0);
   }
   {
     auto b = scheme(StrengthScheme::List);
@@ -116,7 +120,8 @@ TEST(BondStrength, WeibullNormalAndListFactorsHaveTheirMoments) {
     b.normal_strength = 1.0;
     const auto s = draw_bond_strengths(b, n, 5);
     std::map<double, int> count;
-    for (double x : s.normal) ++count[x];
+    for (double x : s.normal)
+      ++count[x];
     EXPECT_EQ(count.size(), 4u);
     for (const auto& [x, k] : count)
       EXPECT_NEAR(k, n / 4.0, 4.5 * std::sqrt(n * 0.25 * 0.75)) << x;

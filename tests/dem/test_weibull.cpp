@@ -18,14 +18,15 @@ namespace {
 
 // Lieblein & Zelen (1956) ball-bearing lives [10^6 revolutions]; references from
 // tests/dem/data/weibull_reference.py (SciPy), which also agree with Lawless (2003): 2.102, 81.88.
-const std::vector<double> bearings = {17.88, 28.92, 33.00, 41.52,  42.12,  45.60,  48.48, 51.84,
-                                      51.96, 54.12, 55.56, 67.80,  68.64,  68.64,  68.88, 84.12,
+const std::vector<double> bearings = {17.88, 28.92, 33.00,  41.52,  42.12,  45.60,  48.48, 51.84,
+                                      51.96, 54.12, 55.56,  67.80,  68.64,  68.64,  68.88, 84.12,
                                       93.12, 98.64, 105.12, 105.84, 127.92, 128.04, 173.40};
 
 std::vector<double> weibull_sample(std::size_t n, double m, double s0, std::uint64_t seed) {
   Rng rng(seed);
   std::vector<double> x(n);
-  for (auto& v : x) v = s0 * rng.weibull(m);
+  for (auto& v : x)
+    v = s0 * rng.weibull(m);
   return x;
 }
 
@@ -91,7 +92,8 @@ TEST(Weibull, InvariantUnderUnits) {
   // Strengths in Pa or MPa: m unchanged, sigma0 and its interval scale.
   const auto x = weibull_sample(30, 2.5, 40.0, 3);
   std::vector<double> y;
-  for (double v : x) y.push_back(v * 1e6);
+  for (double v : x)
+    y.push_back(v * 1e6);
   const auto a = weibull_mle_fit(x), b = weibull_mle_fit(y);
   EXPECT_NEAR(a.m, b.m, 1e-10 * a.m);
   EXPECT_NEAR(a.sigma0 * 1e6, b.sigma0, 1e-10 * b.sigma0);

@@ -47,13 +47,13 @@ private:
 /// What one grain's crushing test gives.
 struct CrushOutcome {
   std::uint64_t seed = 0;
-  bool failed = false;        ///< false: the test ended (max strain) before the criterion
-  double peak_force = 0;      ///< [N]
-  double peak_displacement = 0; ///< platen displacement at the peak [m]
-  double strength = 0;        ///< peak_force / D^2 [Pa]
-  double initial_gap = 0;     ///< platen gap at first contact = grain height along z [m]
-  std::int32_t bonds_broken = 0; ///< at the end of the test
-  std::int32_t n_fragments = 0;  ///< connected pieces over the intact bonds at the end
+  bool failed = false;               ///< false: the test ended (max strain) before the criterion
+  double peak_force = 0;             ///< [N]
+  double peak_displacement = 0;      ///< platen displacement at the peak [m]
+  double strength = 0;               ///< peak_force / D^2 [Pa]
+  double initial_gap = 0;            ///< platen gap at first contact = grain height along z [m]
+  std::int32_t bonds_broken = 0;     ///< at the end of the test
+  std::int32_t n_fragments = 0;      ///< connected pieces over the intact bonds at the end
   std::int32_t largest_fragment = 0; ///< balls in the largest piece at the end
 };
 
@@ -64,7 +64,7 @@ struct CrushOutcome {
 struct PopulationOutcome {
   std::vector<CrushOutcome> grains; ///< in grain order, whatever the threads
   std::size_t n_failed = 0;
-  WeibullRankFit rank;              ///< over the failed grains' strengths
+  WeibullRankFit rank; ///< over the failed grains' strengths
   WeibullMleFit mle;
 };
 

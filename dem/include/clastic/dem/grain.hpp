@@ -47,9 +47,9 @@ struct GrainSpec {
 using Bond = std::array<std::int32_t, 2>; ///< ball indices, first < second
 
 struct Grain {
-  std::vector<Vec3> centres; ///< ball centres relative to the grain centre [m]
-  double radius = 0;                    ///< ball radius d / 2 [m]
-  std::vector<Bond> bonds;              ///< touching pairs, sorted, first < second
+  std::vector<Vec3> centres;    ///< ball centres relative to the grain centre [m]
+  double radius = 0;            ///< ball radius d / 2 [m]
+  std::vector<Bond> bonds;      ///< touching pairs, sorted, first < second
   double bounding_diameter = 0; ///< D = 2 (max |centre| + radius), about the grain centre [m]
   Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity(); ///< lattice frame -> grain frame
   std::vector<std::int32_t> site; ///< each ball's index among the lattice sphere's sites

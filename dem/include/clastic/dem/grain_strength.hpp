@@ -31,14 +31,14 @@ enum class StrengthScheme { Constant, Flaws, Weibull, Normal, List };
 
 struct BondStrengthSpec {
   StrengthScheme scheme = StrengthScheme::Flaws;
-  double normal_strength = 5.0; ///< tensile strength of an unflawed bond [N]
-  double shear_strength = 5.0;  ///< shear strength of an unflawed bond [N]
-  double unflawed_min = 0.4;    ///< a: lower end of U(a, b) [-]
-  double unflawed_max = 1.0;    ///< b: upper end of U(a, b) [-]
-  double flaw_factor = 0.05;    ///< f: flawed strength / unflawed strength [-]
-  double weibull_modulus = 3.0; ///< weibull: modulus of the bond factor [-]
-  double cv = 0.2;              ///< normal: coefficient of variation before truncation [-]
-  std::vector<double> factors;  ///< list: factors to draw from, each with equal probability
+  double normal_strength = 5.0;   ///< tensile strength of an unflawed bond [N]
+  double shear_strength = 5.0;    ///< shear strength of an unflawed bond [N]
+  double unflawed_min = 0.4;      ///< a: lower end of U(a, b) [-]
+  double unflawed_max = 1.0;      ///< b: upper end of U(a, b) [-]
+  double flaw_factor = 0.05;      ///< f: flawed strength / unflawed strength [-]
+  double weibull_modulus = 3.0;   ///< weibull: modulus of the bond factor [-]
+  double cv = 0.2;                ///< normal: coefficient of variation before truncation [-]
+  std::vector<double> factors;    ///< list: factors to draw from, each with equal probability
   bool independent_shear = false; ///< weibull/normal/list: separate factor for shear
 };
 
@@ -50,8 +50,8 @@ struct BondStrengths {
 };
 
 /// Strengths of the `n_bonds` bonds of the grain with seed `seed`.
-[[nodiscard]] BondStrengths draw_bond_strengths(const BondStrengthSpec& spec,
-                                                std::size_t n_bonds, std::uint64_t seed);
+[[nodiscard]] BondStrengths draw_bond_strengths(const BondStrengthSpec& spec, std::size_t n_bonds,
+                                                std::uint64_t seed);
 
 /// The `bond_strength` section; `factors` (a list) is read beside the declared scalars.
 const ParamTable& bond_strength_param_table();

@@ -32,9 +32,9 @@ namespace clastic::dem {
 
 struct WeibullRankFit {
   std::size_t n = 0;
-  double m = 0;         ///< slope of ln(-ln P_s) on ln sigma [-]
-  double sigma0 = 0;    ///< characteristic strength (P_s = 1/e) [unit of the data]
-  double r_squared = 0; ///< coefficient of determination of the straight-line fit [-]
+  double m = 0;                 ///< slope of ln(-ln P_s) on ln sigma [-]
+  double sigma0 = 0;            ///< characteristic strength (P_s = 1/e) [unit of the data]
+  double r_squared = 0;         ///< coefficient of determination of the straight-line fit [-]
   std::vector<double> sigma;    ///< the strengths, strongest first
   std::vector<double> survival; ///< P_s,i = i / (N + 1), matching `sigma`
 };
@@ -42,7 +42,7 @@ struct WeibullRankFit {
 struct WeibullMleFit {
   std::size_t n = 0;
   double m = 0, sigma0 = 0;
-  double confidence = 0.95; ///< of the intervals below
+  double confidence = 0.95;            ///< of the intervals below
   double m_lo = 0, m_hi = 0;           ///< profile-likelihood interval of m
   double sigma0_lo = 0, sigma0_hi = 0; ///< profile-likelihood interval of sigma0
   double log_likelihood = 0;           ///< l at the maximum
