@@ -86,6 +86,8 @@ const std::vector<GlossaryEntry>& glossary() {
       {"settlement", "m", "displacement of a loaded boundary"},
       {"residual", "-", "global residual norm relative to the first"},
       {"dofs", "-", "number of degrees of freedom"},
+      {"yielded_fraction", "-", "volume fraction of quadrature points on the yield surface"},
+      {"cutbacks", "-", "load-step cut-backs before the step converged"},
       // --- calibration
       {"objective", "-", "objective function value"},
       {"theta", "-", "fitted parameter vector"},

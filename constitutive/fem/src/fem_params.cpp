@@ -1,0 +1,406 @@
+// Declared parameters of `clastic fem` files and their relations (docs/fem.md).
+#include "clastic/fem/fem_params.hpp"
+
+#include "clastic/core/error.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace clastic::fem {
+
+namespace {
+constexpr double inf = std::numeric_limits<double>::infinity();
+
+std::string join(const std::vector<std::string>& v) {
+  std::string s;
+  for (const auto& x : v) s += (s.empty() ? "" : ", ") + x;
+  return s;
+}
+} // namespace
+
+const ParamTable& mesh_param_table() {
+  static const ParamTable t(
+      "fem.mesh",
+      "The `mesh:` section of a `clastic fem` file: geometry, element and refinement. 2-D is "
+      "plane strain in x-y.",
+      {
+          integer("dim", 3, 2, 3, "space dimension (2: plane strain)"),
+          integer("degree", 1, 1, 2, "Lagrange element degree: 1 (Q1) or 2 (Q2)"),
+          choice("shape", {"box", "quarter_ring", "footing"}, "box",
+                 "box (faces x0 x1 y0 y1 z0 z1); quarter_ring (inner outer x0 y0 z0: Lame "
+                 "problems); footing (box whose top is split into footing and surface)"),
+          positive("lx", "m", 1.0, "box/footing extent along x"),
+          positive("ly", "m", 1.0, "box/footing extent along y"),
+          positive("lz", "m", 1.0, "box/footing extent along z (3-D)"),
+          integer("nx", 1, 1, 4096, "box/footing initial cells along x"),
+          integer("ny", 1, 1, 4096, "box/footing initial cells along y"),
+          integer("nz", 1, 1, 4096, "box/footing initial cells along z (3-D)"),
+          positive("inner_radius", "m", 0.1, "quarter_ring inner radius a"),
+          positive("outer_radius", "m", 0.2, "quarter_ring outer radius b"),
+          integer("ring_cells", 0, 0, 4096,
+                  "quarter_ring initial cells around (0: least aspect ratio, 2-D only)"),
+          integer("refinements", 0, 0, 12, "global refinements of the initial mesh"),
+          real("distortion", "-", 0.0, 0.0, 0.4,
+               "random move of interior vertices, fraction of the local cell size (patch tests)"),
+          integer("seed", 1, 0, 1000000000, "random seed of the distortion"),
+          positive("footing_half_width", "m", 0.5,
+                   "footing: half width B/2 of the loaded strip (square in 3-D) at x0 (and y0)"),
+      });
+  return t;
+}
+
+const ParamTable& boundary_param_table() {
+  static const ParamTable t(
+      "fem.boundary[]",
+      "One item of the `boundary:` list: one prescribed quantity on one face, value + rate t "
+      "(t the pseudo-time of `loading`), or a piecewise-linear `table: [t0, v0, t1, v1, ...]`. "
+      "Faces without an item are traction free.",
+      {
+          text("face", std::nullopt, "face name (see mesh.shape)"),
+          choice("kind", {"displacement", "pressure", "traction"}, std::nullopt,
+                 "displacement component [m]; normal pressure, compression positive [Pa]; "
+                 "traction component [Pa]"),
+          choice("component", {"x", "y", "z"}, "x", "axis of a displacement or traction"),
+          real("value", "m or Pa", 0.0, -inf, inf, "value at t = 0", true, true),
+          real("rate", "m or Pa", 0.0, -inf, inf, "change per unit pseudo-time", true, true),
+      });
+  return t;
+}
+
+const ParamTable& initial_stress_param_table() {
+  static const ParamTable t(
+      "fem.initial_stress",
+      "The `initial_stress:` section: the state the material starts from. The boundary "
+      "conditions at t = 0 must balance it (e.g. pressure p0 on traction faces).",
+      {
+          choice("kind", {"none", "isotropic", "geostatic"}, "none",
+                 "none (zero stress: linear_elastic only), isotropic p0, or geostatic "
+                 "sigma_v = surcharge + unit_weight (top - depth), sigma_h = k0 sigma_v"),
+          positive("p0", "Pa", 1e5, "isotropic: mean effective stress"),
+          real("ocr", "-", 1.0, 1.0, 1e6,
+               "pc over the size of the yield ellipse through the initial stress"),
+          positive("e0", "-", 0.6, "initial void ratio (mcc)"),
+          positive("k0", "-", 1.0, "geostatic: sigma_h / sigma_v"),
+          real("unit_weight", "N/m^3", 0.0, 0.0, 1e6,
+               "geostatic: effective unit weight, also the body force in the balance"),
+          real("surcharge", "Pa", 0.0, 0.0, inf, "geostatic: vertical stress at the top"),
+      });
+  return t;
+}
+
+const ParamTable& linear_elastic_param_table() {
+  static const ParamTable t("fem.material (linear_elastic)",
+                            "`material: {model: linear_elastic}`: isotropic linear elasticity "
+                            "(verification problems: patch test, Lame).",
+                            {
+                                choice("model", {"linear_elastic"}, std::nullopt, "model"),
+                                positive("E", "Pa", 1e8, "Young's modulus"),
+                                real("nu", "-", 0.25, -1.0, 0.5, "Poisson ratio", true, true),
+                            });
+  return t;
+}
+
+const ParamTable& loading_param_table() {
+  static const ParamTable t(
+      "fem.loading",
+      "The `loading:` section: pseudo-time from 0 to t_end in automatically sized steps, cut "
+      "back when a point asks for it or Newton fails, grown after easy steps.",
+      {
+          positive("t_end", "-", 1.0, "final pseudo-time"),
+          positive("dt", "-", 0.1, "first step"),
+          positive("dt_min", "-", 1e-6, "smallest step before the run stops as failed"),
+          positive("dt_max", "-", 0.1, "largest step"),
+          real("growth", "-", 1.5, 1.0, 10.0, "step factor after an easy step"),
+          integer("easy_iterations", 4, 0, 100, "Newton iterations of an easy step"),
+          real("cut", "-", 0.5, 0.01, 0.99, "step factor after a failed step", false, false),
+      });
+  return t;
+}
+
+const ParamTable& solver_param_table() {
+  static const ParamTable t(
+      "fem.solver",
+      "The `solver:` section: global Newton with the consistent tangent and a residual-decrease "
+      "line search; Trilinos linear algebra.",
+      {
+          real("tolerance", "-", 1e-10, 1e-15, 1e-2,
+               "converged when ||R|| <= tolerance max(||f_int||, ||f_ext||)"),
+          real("abs_tolerance", "N", 1e-14, 0.0, inf, "absolute floor on ||R||"),
+          integer("max_iterations", 15, 1, 200, "Newton iterations before the step is cut"),
+          boolean("line_search", true, "halve the Newton step until the residual decreases"),
+          integer("max_line_search", 6, 1, 30, "line-search halvings"),
+          choice("linear_solver", {"gmres_amg", "direct"}, "gmres_amg",
+                 "GMRES with Trilinos ML algebraic multigrid, or a direct solve (Amesos KLU)"),
+          real("linear_tolerance", "-", 1e-12, 1e-16, 1e-2, "Krylov tolerance relative to ||b||"),
+          integer("linear_max_iterations", 2000, 1, 1000000, "Krylov iterations"),
+      });
+  return t;
+}
+
+const ParamTable& output_param_table() {
+  static const ParamTable t(
+      "fem.output",
+      "The `output:` section: VTU/PVTU fields and the HDF5 record of the curve.",
+      {
+          text("directory", ".", "where outputs go (created if missing)"),
+          text("basename", "fem", "file stem of VTU/PVTU/PVD and the record <basename>.h5"),
+          boolean("vtu", true, "write VTU/PVTU (last converged state always, when true)"),
+          integer("vtu_every", 0, 0, 1000000, "also every n converged steps (0: off)"),
+          boolean("record", true, "write the HDF5 record (rank 0)"),
+          text("monitor_face", "", "face whose resultant force and mean displacement are "
+                                   "recorded as load and settlement (empty: none)"),
+          choice("monitor_component", {"normal", "x", "y", "z"}, "normal",
+                 "component of load and settlement; normal: into the body"),
+      });
+  return t;
+}
+
+std::vector<const ParamTable*> fem_param_tables() {
+  return {&mesh_param_table(),    &linear_elastic_param_table(), &initial_stress_param_table(),
+          &boundary_param_table(), &loading_param_table(),       &solver_param_table(),
+          &output_param_table()};
+}
+
+namespace {
+
+std::vector<std::string> faces_of(const MeshConfig& m) {
+  switch (m.shape) {
+  case Shape::Box:
+    return m.dim == 2 ? std::vector<std::string>{"x0", "x1", "y0", "y1"}
+                      : std::vector<std::string>{"x0", "x1", "y0", "y1", "z0", "z1"};
+  case Shape::QuarterRing:
+    return m.dim == 2 ? std::vector<std::string>{"inner", "outer", "x0", "y0"}
+                      : std::vector<std::string>{"inner", "outer", "x0", "y0", "z0"};
+  case Shape::Footing:
+    return m.dim == 2 ? std::vector<std::string>{"x0", "x1", "y0", "footing", "surface"}
+                      : std::vector<std::string>{"x0", "x1", "y0", "y1", "z0", "footing",
+                                                 "surface"};
+  }
+  return {};
+}
+
+MeshConfig read_mesh(const ParamValues& v) {
+  MeshConfig m;
+  m.dim = static_cast<int>(v.integer("dim"));
+  m.degree = static_cast<int>(v.integer("degree"));
+  const auto& s = v.text("shape");
+  m.shape = s == "box" ? Shape::Box : s == "quarter_ring" ? Shape::QuarterRing : Shape::Footing;
+  m.size = {v.real("lx"), v.real("ly"), v.real("lz")};
+  m.cells = {static_cast<int>(v.integer("nx")), static_cast<int>(v.integer("ny")),
+             static_cast<int>(v.integer("nz"))};
+  m.inner_radius = v.real("inner_radius");
+  m.outer_radius = v.real("outer_radius");
+  m.ring_cells = static_cast<int>(v.integer("ring_cells"));
+  m.refinements = static_cast<int>(v.integer("refinements"));
+  m.distortion = v.real("distortion");
+  m.seed = static_cast<unsigned>(v.integer("seed"));
+  m.footing_half_width = v.real("footing_half_width");
+  if (m.shape == Shape::QuarterRing)
+    v.require(m.outer_radius > m.inner_radius, "outer_radius", "must exceed inner_radius",
+              fmt::format("> {}", m.inner_radius));
+  if (m.shape == Shape::Footing) {
+    v.require(m.footing_half_width < m.size[0], "footing_half_width", "must be inside the box",
+              fmt::format("< lx = {}", m.size[0]));
+    if (m.dim == 3)
+      v.require(m.footing_half_width < m.size[1], "footing_half_width",
+                "must be inside the box", fmt::format("< ly = {}", m.size[1]));
+  }
+  // A parameter the chosen shape does not use is an error, never silently ignored.
+  const bool ring = m.shape == Shape::QuarterRing;
+  for (const char* k : {"lx", "ly", "lz", "nx", "ny", "nz"})
+    v.require(!(ring && v.given(k)), k, "not used by shape: quarter_ring",
+              "inner_radius, outer_radius, ring_cells");
+  for (const char* k : {"inner_radius", "outer_radius", "ring_cells"})
+    v.require(ring || !v.given(k), k, "not used by shape: " + s, "shape: quarter_ring");
+  if (m.dim == 2)
+    for (const char* k : {"lz", "nz"})
+      v.require(!v.given(k), k, "not used in 2-D", "remove it, or set dim: 3");
+  v.require(m.shape == Shape::Footing || !v.given("footing_half_width"), "footing_half_width",
+            "not used by shape: " + s, "shape: footing");
+  v.require(!(ring && m.dim == 3 && v.given("ring_cells")), "ring_cells",
+            "not used in 3-D (deal.II's eighth shell has a fixed coarse mesh)", "dim: 2");
+  return m;
+}
+
+BoundaryCondition read_bc(const Section& item, const MeshConfig& mesh, ParamValues* keep) {
+  const auto v = item.read(boundary_param_table(), {"table"});
+  BoundaryCondition bc;
+  bc.face = v.text("face");
+  const auto faces = faces_of(mesh);
+  v.require(std::find(faces.begin(), faces.end(), bc.face) != faces.end(), "face",
+            "no such face on this mesh", "one of: " + join(faces));
+  const auto& k = v.text("kind");
+  bc.kind = k == "displacement" ? BcKind::Displacement
+            : k == "pressure"   ? BcKind::Pressure
+                                : BcKind::Traction;
+  bc.component = v.text("component")[0] - 'x';
+  v.require(bc.kind != BcKind::Pressure || !v.given("component"), "component",
+            "a pressure acts along the normal", "remove component, or use kind: traction");
+  v.require(bc.kind == BcKind::Pressure || v.given("component"), "kind",
+            "a " + k + " needs its component", "component: x, y or z");
+  v.require(bc.component < mesh.dim, "component", "no such axis in 2-D", "x or y");
+  bc.value = v.real("value");
+  bc.rate = v.real("rate");
+  bc.where = item.where();
+  if (item.has("table")) {
+    v.require(!v.given("value") && !v.given("rate"), "value", "given together with table",
+              "either value + rate or table");
+    const auto r = item.reals("table");
+    if (r.size() < 4 || r.size() % 2)
+      item.fail("table", fmt::format("<{} numbers>", r.size()), "not a list of (t, value) pairs",
+                "t0, v0, t1, v1, ... with at least two pairs");
+    for (std::size_t i = 0; i < r.size(); i += 2) {
+      if (i && !(r[i] > r[i - 2]))
+        item.fail("table", fmt::format("{}", r[i]), "times must increase", "increasing t");
+      if (!std::isfinite(r[i]) || !std::isfinite(r[i + 1]))
+        item.fail("table", fmt::format("{}", r[i]), "not finite", "finite numbers");
+      bc.table.push_back({r[i], r[i + 1]});
+    }
+  }
+  if (keep) *keep = v;
+  return bc;
+}
+
+} // namespace
+
+double BoundaryCondition::at(double t) const {
+  if (table.empty()) return value + rate * t;
+  // Piecewise linear, held constant outside the table.
+  if (t <= table.front()[0]) return table.front()[1];
+  for (std::size_t i = 1; i < table.size(); ++i)
+    if (t <= table[i][0]) {
+      const double w = (t - table[i - 1][0]) / (table[i][0] - table[i - 1][0]);
+      return (1 - w) * table[i - 1][1] + w * table[i][1];
+    }
+  return table.back()[1];
+}
+
+FemConfig read_fem_config(const Section& root, std::vector<ParamValues>* values) {
+  root.only_keys({"mesh", "material", "integrator", "initial_stress", "boundary", "loading",
+                  "solver", "output"});
+  FemConfig c;
+  const auto keep = [&](const ParamValues& v) {
+    if (values) values->push_back(v);
+  };
+
+  const auto mv = root.child("mesh").read(mesh_param_table());
+  keep(mv);
+  c.mesh = read_mesh(mv);
+
+  // material: dispatch on `model` before reading against the model's own table.
+  const auto msec = root.child("material");
+  const bool elastic = msec.has("model") && msec.node()["model"].IsScalar() &&
+                       msec.node()["model"].Scalar() == "linear_elastic";
+  if (elastic) {
+    const auto v = msec.read(linear_elastic_param_table());
+    keep(v);
+    c.material.kind = MaterialKind::LinearElastic;
+    c.material.E = v.real("E");
+    c.material.nu = v.real("nu");
+    if (root.has("integrator"))
+      root.child("integrator").fail("", "", "not used by material.model: linear_elastic",
+                                    "remove the integrator section");
+  } else {
+    const auto v = msec.read(constitutive::mcc_param_table());
+    keep(v);
+    c.material.kind = MaterialKind::Mcc;
+    c.material.mcc = constitutive::mcc_parameters_from(v);
+    const auto iv = root.has("integrator")
+                        ? root.child("integrator").read(constitutive::integrator_param_table())
+                        : constitutive::integrator_param_table().defaults();
+    keep(iv);
+    c.material.integrator = constitutive::step_options_from(iv);
+  }
+
+  const auto isec = root.optional_child("initial_stress");
+  const auto iv = isec ? isec->read(initial_stress_param_table())
+                       : initial_stress_param_table().defaults();
+  keep(iv);
+  const auto& ik = iv.text("kind");
+  c.initial.kind = ik == "none"        ? InitialStress::None
+                   : ik == "isotropic" ? InitialStress::Isotropic
+                                       : InitialStress::Geostatic;
+  c.initial.p0 = iv.real("p0");
+  c.initial.ocr = iv.real("ocr");
+  c.initial.e0 = iv.real("e0");
+  c.initial.k0 = iv.real("k0");
+  c.initial.unit_weight = iv.real("unit_weight");
+  c.initial.surcharge = iv.real("surcharge");
+  // MCC is undefined at p = 0 (Lessons: the flow direction vanishes at the origin).
+  if (isec)
+    iv.require(c.material.kind == MaterialKind::LinearElastic || ik != "none", "kind",
+               "material.model: mcc needs a non-zero initial stress", "isotropic or geostatic");
+  else if (c.material.kind == MaterialKind::Mcc)
+    root.fail("", "", "material.model: mcc needs an initial_stress section",
+              "initial_stress: {kind: isotropic, p0: ...}");
+  if (ik == "geostatic" && c.material.kind == MaterialKind::Mcc)
+    iv.require(c.initial.surcharge > 0, "surcharge",
+               "mcc needs a positive stress at the top surface (p = 0 is outside its domain)",
+               "> 0 Pa");
+  if (ik == "geostatic")
+    iv.require(c.mesh.shape != Shape::QuarterRing, "kind", "geostatic needs a level top face",
+               "mesh.shape: box or footing");
+  if (root.has("boundary")) {
+    for (const auto& item : root.child("boundary").items()) {
+      ParamValues v;
+      c.boundary.push_back(read_bc(item, c.mesh, &v));
+      keep(v);
+    }
+  }
+
+  const auto lsec = root.optional_child("loading");
+  const auto lv = lsec ? lsec->read(loading_param_table()) : loading_param_table().defaults();
+  keep(lv);
+  c.loading.t_end = lv.real("t_end");
+  c.loading.dt = lv.real("dt");
+  c.loading.dt_min = lv.real("dt_min");
+  c.loading.dt_max = lv.real("dt_max");
+  c.loading.growth = lv.real("growth");
+  c.loading.easy_iterations = static_cast<int>(lv.integer("easy_iterations"));
+  c.loading.cut = lv.real("cut");
+  lv.require(c.loading.dt_min <= c.loading.dt, "dt_min", "larger than dt",
+             fmt::format("<= dt = {}", c.loading.dt));
+  lv.require(c.loading.dt <= c.loading.dt_max, "dt", "larger than dt_max",
+             fmt::format("<= dt_max = {}", c.loading.dt_max));
+
+  const auto ssec = root.optional_child("solver");
+  const auto sv = ssec ? ssec->read(solver_param_table()) : solver_param_table().defaults();
+  keep(sv);
+  c.solver.tolerance = sv.real("tolerance");
+  c.solver.abs_tolerance = sv.real("abs_tolerance");
+  c.solver.max_iterations = static_cast<int>(sv.integer("max_iterations"));
+  c.solver.line_search = sv.boolean("line_search");
+  c.solver.max_line_search = static_cast<int>(sv.integer("max_line_search"));
+  c.solver.linear =
+      sv.text("linear_solver") == "direct" ? LinearSolver::Direct : LinearSolver::GmresAmg;
+  c.solver.linear_tolerance = sv.real("linear_tolerance");
+  c.solver.linear_max_iterations = static_cast<int>(sv.integer("linear_max_iterations"));
+
+  const auto osec = root.optional_child("output");
+  const auto ov = osec ? osec->read(output_param_table()) : output_param_table().defaults();
+  keep(ov);
+  c.output.directory = ov.text("directory");
+  c.output.stem = ov.text("basename");
+  c.output.vtu = ov.boolean("vtu");
+  c.output.vtu_every = static_cast<int>(ov.integer("vtu_every"));
+  c.output.record = ov.boolean("record");
+  c.output.monitor_face = ov.text("monitor_face");
+  const auto& mc = ov.text("monitor_component");
+  c.output.monitor_component = mc == "normal" ? -1 : mc[0] - 'x';
+  if (!c.output.monitor_face.empty()) {
+    const auto faces = faces_of(c.mesh);
+    ov.require(std::find(faces.begin(), faces.end(), c.output.monitor_face) != faces.end(),
+               "monitor_face", "no such face on this mesh", "one of: " + join(faces));
+  }
+  ov.require(c.output.monitor_component < c.mesh.dim, "monitor_component",
+             "no such axis in 2-D", "normal, x or y");
+  ov.require(!c.output.stem.empty() &&
+                 c.output.stem.find('/') == std::string::npos,
+             "basename", "must be a plain file stem", "letters, digits, _ and -");
+  return c;
+}
+
+} // namespace clastic::fem

@@ -1,0 +1,249 @@
+// Load stepping and the global Newton iteration.
+//
+// A load step t -> t + dt:
+//   1. predictor: solve K_n du = f_ext(t + dt) - f_int(sigma_n) with du = g(t + dt) - g(t) on
+//      the prescribed degrees of freedom, K_n the consistent tangent of the last converged step;
+//   2. corrections: K(u_k) du = R(u_k) with du = 0 on prescribed degrees of freedom, each
+//      followed by a residual-decrease line search (step-42): u_k+1 = u_k + alpha du with
+//      alpha = 1, 1/2, 1/4, ... until ||R(u_k+1)|| < (1 - 1e-4 alpha) ||R(u_k)||;
+//   3. converged when ||R|| <= tolerance max(||f_int||, ||f_ext||) (f_int includes reactions).
+// The step is rejected (and cut) when a quadrature point returns Cut or Failed, the residual is
+// not finite, the linear solver fails, or Newton needs more than max_iterations. A rejected
+// step leaves the committed states untouched; after an easy step dt grows.
+#include "solver.hpp"
+
+#include "clastic/core/error.hpp"
+
+#include <deal.II/dofs/dof_tools.h>
+#include <deal.II/lac/solver_control.h>
+#include <deal.II/lac/solver_gmres.h>
+#include <deal.II/lac/trilinos_precondition.h>
+#include <deal.II/lac/trilinos_solver.h>
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cmath>
+
+namespace clastic::fem {
+
+using namespace dealii;
+
+template <int dim>
+bool Solver<dim>::solve_linear(Vector& x, const Vector& b) {
+  const auto start = std::chrono::steady_clock::now();
+  x = 0;
+  const double bnorm = b.l2_norm();
+  bool ok = true;
+  if (bnorm > 0) {
+    try {
+      if (cfg_.solver.linear == LinearSolver::Direct) {
+        SolverControl control(1, 0);
+        TrilinosWrappers::SolverDirect::AdditionalData data(false, "Amesos_Klu");
+        TrilinosWrappers::SolverDirect direct(control, data);
+        direct.solve(matrix_, x, b);
+      } else {
+        // Smoothed-aggregation AMG for elasticity: the rigid translations as near-null space.
+        TrilinosWrappers::PreconditionAMG amg;
+        TrilinosWrappers::PreconditionAMG::AdditionalData data;
+        std::vector<std::vector<bool>> modes;
+        DoFTools::extract_constant_modes(dof_handler_, ComponentMask(dim, true), modes);
+        data.constant_modes = modes;
+        data.elliptic = true;
+        data.higher_order_elements = cfg_.mesh.degree > 1;
+        data.smoother_sweeps = 2;
+        data.aggregation_threshold = 0.02;
+        amg.initialize(matrix_, data);
+        // Right preconditioning: the tolerance applies to the true residual ||b - A x||.
+        SolverControl control(static_cast<unsigned>(cfg_.solver.linear_max_iterations),
+                              cfg_.solver.linear_tolerance * bnorm);
+        SolverGMRES<Vector> gmres(control, typename SolverGMRES<Vector>::AdditionalData(200, true));
+        gmres.solve(matrix_, x, b, amg);
+      }
+    } catch (const SolverControl::NoConvergence&) {
+      ok = false;
+    }
+  }
+  solve_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return ok;
+}
+
+template <int dim>
+bool Solver<dim>::newton_step(double t, double dt, StepRecord& rec, double& cut_factor,
+                              std::string& why) {
+  AffineConstraints<double> inhom, hom;
+  make_constraints(t, t + dt, inhom, hom);
+  const double t1 = t + dt;
+  Vector ghosted(owned_, relevant_, comm_);
+  Vector du(owned_, comm_), work(owned_, comm_);
+  cut_factor = cfg_.loading.cut;
+
+  // Evaluate the law at iterate `u` (increment from the committed u_n).
+  const auto evaluate_at = [&](const Vector& u) {
+    work = u;
+    work -= u_n_;
+    ghosted = work;
+    return evaluate(ghosted, false, t1, hom);
+  };
+
+  // 1. predictor
+  ghosted = 0;
+  (void)evaluate(ghosted, true, t1, inhom);
+  if (!solve_linear(du, rhs_)) {
+    why = "linear solver did not converge (predictor)";
+    return false;
+  }
+  inhom.distribute(du);
+  u_ = u_n_;
+  u_ += du;
+  int solves = 1;
+  Evaluation ev = evaluate_at(u_);
+  rec.residuals.clear();
+
+  // 2. corrections
+  while (true) {
+    if (!ev.ok) {
+      cut_factor = std::min(cut_factor, ev.cut_factor);
+      why = fmt::format("material point: {}", ev.reason);
+      return false;
+    }
+    const double scale = std::max(ev.scale, 1e-300);
+    rec.residuals.push_back(ev.residual / scale);
+    if (ev.residual <= std::max(cfg_.solver.tolerance * scale, cfg_.solver.abs_tolerance)) {
+      rec.newton_iterations = solves;
+      return true;
+    }
+    if (solves >= cfg_.solver.max_iterations) {
+      why = fmt::format("Newton did not converge in {} iterations (relative residual {:.3e})",
+                        solves, ev.residual / scale);
+      return false;
+    }
+    if (!solve_linear(du, rhs_)) {
+      why = fmt::format("linear solver did not converge (Newton iteration {})", solves);
+      return false;
+    }
+    hom.distribute(du);
+    ++solves;
+
+    const int n_tries = cfg_.solver.line_search ? cfg_.solver.max_line_search : 1;
+    double alpha = 1;
+    Vector u_try(owned_, comm_);
+    Evaluation ev_try;
+    for (int k = 0; k < n_tries; ++k, alpha *= 0.5) {
+      u_try = u_;
+      u_try.add(alpha, du);
+      ev_try = evaluate_at(u_try);
+      if (ev_try.ok && (!cfg_.solver.line_search ||
+                        ev_try.residual < (1 - 1e-4 * alpha) * ev.residual))
+        break;
+    }
+    // Without sufficient decrease the shortest step is kept if usable (max_iterations bounds
+    // the loop); an unusable one ends the step at the top of the loop.
+    u_ = u_try;
+    ev = ev_try;
+  }
+}
+
+template <int dim>
+FemReport Solver<dim>::run(const InputFile* input,
+                           const std::vector<const ParamValues*>& parameters,
+                           const std::string& command_line) {
+  const auto start = std::chrono::steady_clock::now();
+  FemReport rep;
+  setup();
+  rep.n_dofs = static_cast<long>(dof_handler_.n_dofs());
+  rep.n_cells = static_cast<long>(tria_.n_global_active_cells());
+  rep.n_ranks = static_cast<int>(Utilities::MPI::n_mpi_processes(comm_));
+  if (rank0_)
+    log_.info(fmt::format("fem: {}-D, Q{}, {} cells, {} unknowns, {} rank(s)", dim,
+                          cfg_.mesh.degree, rep.n_cells, rep.n_dofs, rep.n_ranks));
+
+  // The initial state must balance the loads at t = 0 (e.g. p0 on the traction faces).
+  {
+    AffineConstraints<double> inhom, hom;
+    make_constraints(0, 0, inhom, hom);
+    Vector zero(owned_, relevant_, comm_);
+    const auto ev = evaluate(zero, false, 0.0, hom);
+    if (!ev.ok) throw NumericalError("fem: the initial state is outside the material's domain: " +
+                                     ev.reason);
+    const double r0 = ev.residual / std::max(ev.scale, 1e-300);
+    if (r0 > 1e-6 && rank0_)
+      log_.warn(fmt::format("fem: the initial stress is not in equilibrium with the loads at "
+                            "t = 0 (relative residual {:.2e}); the first step absorbs it",
+                            r0));
+    commit();
+  }
+  rep.steps.push_back(measure(0));
+
+  const auto& L = cfg_.loading;
+  double t = 0, dt = L.dt;
+  int cutbacks = 0, n_steps = 0;
+  while (t < L.t_end * (1 - 1e-12)) {
+    const double h = std::min(dt, L.t_end - t);
+    StepRecord rec;
+    double cut = 1;
+    std::string why;
+    if (newton_step(t, h, rec, cut, why)) {
+      commit();
+      t += h;
+      ++n_steps;
+      StepRecord m = measure(t);
+      m.dt = h;
+      m.newton_iterations = rec.newton_iterations;
+      m.residuals = rec.residuals;
+      m.cutbacks = cutbacks;
+      rep.steps.push_back(m);
+      if (rank0_) {
+        std::string rs;
+        for (double r : rec.residuals) rs += fmt::format(" {:.1e}", r);
+        log_.detail(fmt::format("step {:4d} t {:.5g} dt {:.3g} newton {:2d} residuals{}", n_steps,
+                                t, h, rec.newton_iterations, rs));
+      }
+      if (cfg_.output.vtu && cfg_.output.vtu_every > 0 && n_steps % cfg_.output.vtu_every == 0)
+        write_vtu(n_steps, t);
+      if (rec.newton_iterations <= L.easy_iterations) dt = std::min(h * L.growth, L.dt_max);
+      else dt = h;
+      cutbacks = 0;
+    } else {
+      u_ = u_n_; // roll back: trial states are recomputed from the committed ones
+      ++cutbacks;
+      dt = h * std::min(L.cut, cut);
+      if (rank0_)
+        log_.detail(fmt::format("step at t {:.5g} dt {:.3g} rejected ({}); dt -> {:.3g}", t, h,
+                                why, dt));
+      if (dt < L.dt_min) {
+        rep.status = RunStatus::Failed;
+        rep.message = fmt::format("cannot go on at t = {:.6g} of {:.6g}: the load step was cut "
+                                  "below dt_min = {:.3g} after {} cut-backs; last reason: {}",
+                                  t, L.t_end, L.dt_min, cutbacks, why);
+        break;
+      }
+    }
+  }
+
+  // The last converged state is always written (also, and especially, on failure).
+  if (cfg_.output.vtu) write_vtu(n_steps, t);
+  rep.assembly_seconds = Utilities::MPI::max(assembly_seconds_, comm_);
+  rep.solve_seconds = Utilities::MPI::max(solve_seconds_, comm_);
+  rep.n_assemblies = n_assemblies_;
+  rep.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (cfg_.output.record) write_record(rep, input, parameters, command_line);
+  if (rank0_) {
+    if (cfg_.output.vtu)
+      rep.files.push_back(cfg_.output.directory + "/" + cfg_.output.stem + ".pvd");
+    if (cfg_.output.record)
+      rep.files.push_back(cfg_.output.directory + "/" + cfg_.output.stem + ".h5");
+  }
+  return rep;
+}
+
+template bool Solver<2>::solve_linear(Vector&, const Vector&);
+template bool Solver<3>::solve_linear(Vector&, const Vector&);
+template bool Solver<2>::newton_step(double, double, StepRecord&, double&, std::string&);
+template bool Solver<3>::newton_step(double, double, StepRecord&, double&, std::string&);
+template FemReport Solver<2>::run(const InputFile*, const std::vector<const ParamValues*>&,
+                                  const std::string&);
+template FemReport Solver<3>::run(const InputFile*, const std::vector<const ParamValues*>&,
+                                  const std::string&);
+
+} // namespace clastic::fem

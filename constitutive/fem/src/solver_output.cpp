@@ -1,0 +1,247 @@
+// What a converged step leaves behind: the curve (load, settlement), volume averages of the
+// state, VTU/PVTU fields for ParaView and the HDF5 record (rank 0).
+#include "solver.hpp"
+
+#include "clastic/core/error.hpp"
+#include "clastic/core/input.hpp"
+#include "clastic/core/record.hpp"
+
+#include <deal.II/base/data_out_base.h>
+#include <deal.II/dofs/dof_tools.h>
+#include <deal.II/fe/fe_values.h>
+#include <deal.II/numerics/data_out.h>
+
+#include <fmt/format.h>
+
+#include <array>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+
+namespace clastic::fem {
+
+using namespace dealii;
+using constitutive::Vec6;
+
+template <int dim>
+StepRecord Solver<dim>::measure(double t) const {
+  StepRecord r;
+  r.time = t;
+  Vector u(owned_, relevant_, comm_);
+  u = u_n_;
+
+  // Volume averages over the body; total strain from the displacement (compression positive).
+  FEValues<dim> fv(mapping_, fe_, quadrature_, update_gradients | update_JxW_values);
+  const FEValuesExtractors::Vector disp(0);
+  std::vector<SymmetricTensor<2, dim>> eps(quadrature_.size());
+  // [volume, stress(6), strain(6), pc, v, yielded volume, |u|^2]
+  std::array<double, 17> sums{};
+  std::array<double, 6> s_max, s_min;
+  s_max.fill(-std::numeric_limits<double>::infinity());
+  s_min.fill(std::numeric_limits<double>::infinity());
+  for (const auto& cell : dof_handler_.active_cell_iterators()) {
+    if (!cell->is_locally_owned()) continue;
+    fv.reinit(cell);
+    fv[disp].get_function_symmetric_gradients(u, eps);
+    const auto data = history_.get_data(CellIt(cell));
+    for (unsigned q = 0; q < quadrature_.size(); ++q) {
+      const double w = fv.JxW(q);
+      const auto& s = data[q]->committed;
+      Vec6 e = Vec6::Zero();
+      if constexpr (dim == 3)
+        e << eps[q][0][0], eps[q][1][1], eps[q][2][2], 2 * eps[q][1][2], 2 * eps[q][0][2],
+            2 * eps[q][0][1];
+      else
+        e << eps[q][0][0], eps[q][1][1], 0, 0, 0, 2 * eps[q][0][1];
+      e = -e;
+      sums[0] += w;
+      for (int k = 0; k < 6; ++k) sums[1 + k] += w * s.stress[k], sums[7 + k] += w * e[k];
+      sums[13] += w * s.pc;
+      sums[14] += w * s.v;
+      sums[15] += data[q]->plastic_committed ? w : 0.0;
+      for (int k = 0; k < 6; ++k)
+        s_max[k] = std::max(s_max[k], s.stress[k]), s_min[k] = std::min(s_min[k], s.stress[k]);
+    }
+  }
+  // ||u||_L2 with two more Gauss points: exact for the patch-test field on distorted cells
+  // (|u|^2 times the Jacobian of a trilinear map is of degree 2 k + 2 per direction).
+  const QGauss<dim> fine(static_cast<unsigned>(cfg_.mesh.degree) + 2);
+  FEValues<dim> fvu(mapping_, fe_, fine, update_values | update_JxW_values);
+  std::vector<Tensor<1, dim>> uf_q(fine.size());
+  for (const auto& cell : dof_handler_.active_cell_iterators()) {
+    if (!cell->is_locally_owned()) continue;
+    fvu.reinit(cell);
+    fvu[disp].get_function_values(u, uf_q);
+    for (unsigned q = 0; q < fine.size(); ++q) sums[16] += fvu.JxW(q) * uf_q[q].norm_square();
+  }
+  Utilities::MPI::sum(ArrayView<const double>(sums.data(), sums.size()), comm_,
+                      ArrayView<double>(sums.data(), sums.size()));
+  const double V = sums[0];
+  for (int k = 0; k < 6; ++k) r.stress[k] = sums[1 + k] / V, r.strain[k] = sums[7 + k] / V;
+  r.pc = sums[13] / V;
+  r.v = sums[14] / V;
+  r.yielded_fraction = sums[15] / V;
+  r.u_l2 = std::sqrt(sums[16]);
+  for (int k = 0; k < 6; ++k)
+    r.stress_spread = std::max(r.stress_spread, Utilities::MPI::max(s_max[k], comm_) -
+                                                    Utilities::MPI::min(s_min[k], comm_));
+
+  // Curve: resultant force of the body's internal forces (the reactions, or the applied load on
+  // a traction face) on the monitor face, and its mean displacement, both along d; positive
+  // when they point into the body (-d): d is the face's outward normal or the chosen axis.
+  if (!cfg_.output.monitor_face.empty()) {
+    const auto& info = faces_.at(cfg_.output.monitor_face);
+    int axis = cfg_.output.monitor_component;
+    double sign = 1;
+    if (axis < 0) {
+      if (info.normal_axis < 0)
+        throw InputError({"<input>", 0, 0}, "output.monitor_face", cfg_.output.monitor_face,
+                         "a curved face has no single normal",
+                         "a planar face, or monitor_component: x, y or z");
+      axis = info.normal_axis;
+      sign = info.normal_sign;
+    }
+    ComponentMask mask(dim, false);
+    mask.set(static_cast<unsigned>(axis), true);
+    const IndexSet on_face = DoFTools::extract_boundary_dofs(dof_handler_, mask, {info.id});
+    double force = 0;
+    for (const auto i : on_face)
+      if (owned_.is_element(i)) force += f_int_[i];
+    FEFaceValues<dim> ffv(mapping_, fe_, face_quadrature_, update_values | update_JxW_values);
+    std::vector<Tensor<1, dim>> uf(face_quadrature_.size());
+    double area = 0, u_int = 0;
+    for (const auto& cell : dof_handler_.active_cell_iterators()) {
+      if (!cell->is_locally_owned()) continue;
+      for (const auto f : cell->face_indices()) {
+        if (!cell->face(f)->at_boundary() || cell->face(f)->boundary_id() != info.id) continue;
+        ffv.reinit(cell, f);
+        ffv[disp].get_function_values(u, uf);
+        for (unsigned q = 0; q < face_quadrature_.size(); ++q)
+          area += ffv.JxW(q), u_int += uf[q][axis] * ffv.JxW(q);
+      }
+    }
+    std::array<double, 3> s{force, area, u_int};
+    Utilities::MPI::sum(ArrayView<const double>(s.data(), 3), comm_, ArrayView<double>(s.data(), 3));
+    r.load = -sign * s[0];
+    r.settlement = -sign * s[2] / s[1];
+  }
+  return r;
+}
+
+template <int dim>
+void Solver<dim>::write_vtu(int step, double t) {
+  namespace fs = std::filesystem;
+  if (rank0_) fs::create_directories(cfg_.output.directory);
+  MPI_Barrier(comm_);
+  Vector u(owned_, relevant_, comm_);
+  u = u_n_;
+
+  // Cell data: averages over the cell's quadrature points.
+  const auto n = tria_.n_active_cells();
+  dealii::Vector<float> p(n), q(n), pc(n), eps_p(n), eps_v_p(n), yielded(n), iters(n), rank(n);
+  for (const auto& cell : tria_.active_cell_iterators()) {
+    if (!cell->is_locally_owned()) continue;
+    const auto data = history_.get_data(cell);
+    const auto k = cell->active_cell_index();
+    const double w = 1.0 / static_cast<double>(data.size());
+    double sp = 0, sq = 0, spc = 0, se = 0, sv = 0, sy = 0;
+    int it = 0;
+    for (const auto& d : data) {
+      sp += w * constitutive::mean_stress(d->committed.stress);
+      sq += w * constitutive::deviator_q(d->committed.stress);
+      spc += w * d->committed.pc;
+      se += w * constitutive::shear_strain(d->committed.eps_p);
+      sv += w * constitutive::volumetric_strain(d->committed.eps_p);
+      sy += w * (d->plastic_committed ? 1.0 : 0.0);
+      it = std::max(it, d->iterations_committed);
+    }
+    p[k] = static_cast<float>(sp), q[k] = static_cast<float>(sq), pc[k] = static_cast<float>(spc);
+    eps_p[k] = static_cast<float>(se), eps_v_p[k] = static_cast<float>(sv);
+    yielded[k] = static_cast<float>(sy), iters[k] = static_cast<float>(it);
+    rank[k] = static_cast<float>(tria_.locally_owned_subdomain());
+  }
+
+  DataOut<dim> out;
+  out.attach_dof_handler(dof_handler_);
+  const std::vector<std::string> names(dim, "displacement");
+  const std::vector<DataComponentInterpretation::DataComponentInterpretation> interp(
+      dim, DataComponentInterpretation::component_is_part_of_vector);
+  out.add_data_vector(u, names, DataOut<dim>::type_dof_data, interp);
+  out.add_data_vector(p, "p");
+  out.add_data_vector(q, "q");
+  out.add_data_vector(pc, "pc");
+  out.add_data_vector(eps_p, "eps_q_p");
+  out.add_data_vector(eps_v_p, "eps_v_p");
+  out.add_data_vector(yielded, "yielding");
+  out.add_data_vector(iters, "iterations");
+  out.add_data_vector(rank, "rank");
+  out.build_patches(mapping_, static_cast<unsigned>(cfg_.mesh.degree),
+                    DataOut<dim>::curved_inner_cells);
+  const auto pvtu = out.write_vtu_with_pvtu_record(cfg_.output.directory + "/",
+                                                   cfg_.output.stem, static_cast<unsigned>(step),
+                                                   comm_, 5, 0);
+  if (rank0_) {
+    pvd_.emplace_back(t, pvtu);
+    std::ofstream pvd(cfg_.output.directory + "/" + cfg_.output.stem + ".pvd");
+    DataOutBase::write_pvd_record(pvd, pvd_);
+  }
+}
+
+template <int dim>
+void Solver<dim>::write_record(const FemReport& rep, const InputFile* input,
+                               const std::vector<const ParamValues*>& parameters,
+                               const std::string& command_line) {
+  if (!rank0_) return;
+  namespace fs = std::filesystem;
+  fs::create_directories(cfg_.output.directory);
+  RecordWriter w(cfg_.output.directory + "/" + cfg_.output.stem + ".h5", "fem");
+  w.provenance(input, command_line);
+  for (const auto* v : parameters) w.parameters(*v);
+  const auto n = rep.steps.size();
+  std::vector<double> time(n), load(n), settlement(n), p(n), q(n), ev(n), eq(n), pc(n), v(n),
+      yf(n), res(n), sigma(6 * n), eps(6 * n);
+  std::vector<std::int64_t> iters(n), cuts(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto& s = rep.steps[i];
+    time[i] = s.time, load[i] = s.load, settlement[i] = s.settlement;
+    p[i] = constitutive::mean_stress(s.stress), q[i] = constitutive::deviator_q(s.stress);
+    ev[i] = constitutive::volumetric_strain(s.strain), eq[i] = constitutive::shear_strain(s.strain);
+    pc[i] = s.pc, v[i] = s.v, yf[i] = s.yielded_fraction;
+    res[i] = s.residuals.empty() ? 0.0 : s.residuals.back();
+    iters[i] = s.newton_iterations, cuts[i] = s.cutbacks;
+    for (int k = 0; k < 6; ++k) sigma[6 * i + k] = s.stress[k], eps[6 * i + k] = s.strain[k];
+  }
+  w.write("series/time", time);
+  w.write("series/load", load);
+  w.write("series/settlement", settlement);
+  w.write("series/p", p);
+  w.write("series/q", q);
+  w.write("series/eps_v", ev);
+  w.write("series/eps_q", eq);
+  w.write("series/pc", pc);
+  w.write("series/v", v);
+  w.write("series/yielded_fraction", yf);
+  w.write("series/residual", res);
+  w.write("series/iterations", iters);
+  w.write("series/cutbacks", cuts);
+  w.write("series/sigma", sigma, n, 6);
+  w.write("series/eps", eps, n, 6);
+  w.attribute("/", "status", rep.status == RunStatus::Completed ? "completed" : "failed");
+  w.attribute("/", "message", rep.message);
+  w.attribute("/", "dofs", static_cast<double>(rep.n_dofs));
+  w.attribute("/", "cells", static_cast<double>(rep.n_cells));
+  w.attribute("/", "ranks", static_cast<double>(rep.n_ranks));
+  w.attribute("/", "monitor_face", cfg_.output.monitor_face);
+  w.commit();
+}
+
+template StepRecord Solver<2>::measure(double) const;
+template StepRecord Solver<3>::measure(double) const;
+template void Solver<2>::write_vtu(int, double);
+template void Solver<3>::write_vtu(int, double);
+template void Solver<2>::write_record(const FemReport&, const InputFile*,
+                                      const std::vector<const ParamValues*>&, const std::string&);
+template void Solver<3>::write_record(const FemReport&, const InputFile*,
+                                      const std::vector<const ParamValues*>&, const std::string&);
+
+} // namespace clastic::fem

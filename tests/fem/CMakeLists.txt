@@ -1,0 +1,16 @@
+# FE solver tests (constitutive/fem, deal.II). Serial tests join one GoogleTest program; the
+# one-rank-against-two-ranks comparison is its own program, run under mpirun -np 2.
+if(TARGET clastic_fem)
+  file(GLOB CLASTIC_FEM_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+  clastic_test(test_fem ${CLASTIC_FEM_TESTS} main.cpp fem_test_util.cpp)
+  target_link_libraries(test_fem PRIVATE clastic::fem clastic::hdf5)
+
+  add_executable(test_fem_mpi mpi_two_ranks.cpp main.cpp fem_test_util.cpp)
+  target_link_libraries(test_fem_mpi PRIVATE clastic::fem GTest::gtest)
+  clastic_warnings(test_fem_mpi)
+  # As root OpenMPI needs --allow-run-as-root; --oversubscribe lets 2 ranks share fewer cores.
+  add_test(NAME fem.mpi_one_vs_two_ranks
+           COMMAND ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe ${MPIEXEC_NUMPROC_FLAG} 2
+                   $<TARGET_FILE:test_fem_mpi>)
+  set_tests_properties(fem.mpi_one_vs_two_ranks PROPERTIES TIMEOUT 300 PROCESSORS 2)
+endif()

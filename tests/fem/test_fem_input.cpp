@@ -1,0 +1,101 @@
+// Bad `clastic fem` files get messages naming file:line, key, value and what is allowed.
+#include "fem_test_util.hpp"
+
+#include "clastic/core/error.hpp"
+
+#include <gtest/gtest.h>
+
+using namespace clastic::fem::test;
+
+namespace {
+
+const std::string elastic = "material: {model: linear_elastic}\n";
+
+void expect_has(const std::string& msg, const std::vector<std::string>& parts) {
+  ASSERT_FALSE(msg.empty()) << "no InputError";
+  for (const auto& p : parts) EXPECT_NE(msg.find(p), std::string::npos) << msg << "\n  lacks: " << p;
+}
+
+} // namespace
+
+TEST(FemInput, FaceNotOnTheMesh) {
+  expect_has(input_error("mesh: {dim: 2}\n" + elastic +
+                         "boundary:\n  - {face: z1, kind: pressure, value: 1}\n"),
+             {"test.yaml:4", "boundary[0].face", "'z1'", "no such face", "x0, x1, y0, y1"});
+}
+
+TEST(FemInput, PressureTakesNoComponent) {
+  expect_has(input_error("mesh: {dim: 3}\n" + elastic +
+                         "boundary:\n  - {face: x1, kind: pressure, component: y}\n"),
+             {"boundary[0].component", "normal", "kind: traction"});
+}
+
+TEST(FemInput, DisplacementNeedsComponent) {
+  expect_has(input_error("mesh: {dim: 3}\n" + elastic +
+                         "boundary:\n  - {face: x1, kind: displacement, rate: 1}\n"),
+             {"boundary[0].kind", "needs its component"});
+}
+
+TEST(FemInput, ZAxisIn2D) {
+  expect_has(input_error("mesh: {dim: 2}\n" + elastic +
+                         "boundary:\n  - {face: x1, kind: displacement, component: z}\n"),
+             {"component", "no such axis in 2-D"});
+}
+
+TEST(FemInput, UnknownKeyAndOutOfRange) {
+  expect_has(input_error("mesh: {dim: 3, degre: 2}\n" + elastic),
+             {"test.yaml:1", "mesh.degre", "unknown key", "degree"});
+  expect_has(input_error("mesh: {dim: 3, degree: 3}\n" + elastic),
+             {"mesh.degree", "'3'", "out of range", "[1, 2]"});
+  expect_has(input_error("mesh: {dim: 3}\n" + elastic + "loading: {dt: 0.5, dt_max: 0.1}\n"),
+             {"loading.dt", "larger than dt_max"});
+}
+
+TEST(FemInput, MccNeedsAnInitialStress) {
+  expect_has(input_error("mesh: {dim: 3}\nmaterial: {model: mcc}\n"),
+             {"initial_stress", "mcc needs"});
+  expect_has(input_error("mesh: {dim: 3}\nmaterial: {model: mcc, lambda: 0.01, kappa: 0.02}\n"
+                         "initial_stress: {kind: isotropic}\n"),
+             {"material.lambda", "must exceed kappa"});
+  expect_has(input_error("mesh: {dim: 2, shape: footing}\nmaterial: {model: mcc}\n"
+                         "initial_stress: {kind: geostatic, unit_weight: 1.0e4}\n"),
+             {"initial_stress.surcharge", "p = 0"});
+}
+
+TEST(FemInput, ShapeParametersMustBeUsed) {
+  expect_has(input_error("mesh: {dim: 2, shape: quarter_ring, lx: 2}\n" + elastic),
+             {"mesh.lx", "not used by shape: quarter_ring"});
+  expect_has(input_error("mesh: {dim: 2, inner_radius: 0.3}\n" + elastic),
+             {"mesh.inner_radius", "not used by shape: box"});
+  expect_has(input_error("mesh: {dim: 2, shape: quarter_ring, inner_radius: 0.3, "
+                         "outer_radius: 0.2}\n" + elastic),
+             {"mesh.outer_radius", "must exceed inner_radius"});
+}
+
+TEST(FemInput, HistoryTable) {
+  expect_has(input_error("mesh: {dim: 2}\n" + elastic +
+                         "boundary:\n  - {face: x1, kind: pressure, table: [0, 0, 1]}\n"),
+             {"boundary[0].table", "(t, value) pairs"});
+  expect_has(input_error("mesh: {dim: 2}\n" + elastic +
+                         "boundary:\n  - {face: x1, kind: pressure, table: [0, 0, 0, 1]}\n"),
+             {"boundary[0].table", "times must increase"});
+  const auto cfg = config_from("mesh: {dim: 2}\n" + elastic +
+                               "boundary:\n  - {face: x1, kind: pressure, table: [0, 0, 1, 10, 3, 0]}\n");
+  ASSERT_EQ(cfg.boundary.size(), 1u);
+  EXPECT_DOUBLE_EQ(cfg.boundary[0].at(0.5), 5.0);
+  EXPECT_DOUBLE_EQ(cfg.boundary[0].at(2.0), 5.0);
+  EXPECT_DOUBLE_EQ(cfg.boundary[0].at(4.0), 0.0);
+}
+
+TEST(FemInput, TwoConditionsOnOneComponentAreRejectedAtSetUp) {
+  try {
+    (void)run_yaml("mesh: {dim: 2}\n" + elastic +
+                   "boundary:\n  - {face: x1, kind: displacement, component: x}\n"
+                   "  - {face: x1, kind: traction, component: x, value: 1}\n");
+    FAIL() << "no error";
+  } catch (const clastic::InputError& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("test.yaml:5"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("second condition"), std::string::npos) << msg;
+  }
+}
