@@ -40,6 +40,7 @@ void System::init() {
 }
 
 void System::rebuild() {
+  const bool par = balls.size() >= min_parallel_;
   // Carry contact history over: old and new lists are both sorted by (i, j).
   std::swap(old_pairs_, pairs_);
   std::swap(old_shear_, shear_);
@@ -49,7 +50,7 @@ void System::rebuild() {
   slot_.assign(np, Reaction{});
   meff_.resize(np);
   const bool carry = fx_.tangential && old_pairs_.first.size() == n + 1;
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (par)
   for (std::size_t b = 0; b < n; ++b) {
     for (std::uint32_t q = pairs_.first[b]; q < pairs_.first[b + 1]; ++q) {
       const std::uint32_t j = pairs_.j[q];
@@ -67,6 +68,7 @@ void System::rebuild() {
 }
 
 template <bool V, bool T, bool E> void System::force_pass() {
+  const bool par = balls.size() >= min_parallel_;
   const std::size_t n = balls.size();
   const Vec3* x = balls.x.data();
   const Vec3* v = balls.v.data();
@@ -85,7 +87,7 @@ template <bool V, bool T, bool E> void System::force_pass() {
   const double dt = dt_;
   double* dfric = E ? diss_fric_.data() : nullptr;
   double* dvisc = E ? diss_visc_.data() : nullptr;
-#pragma omp parallel
+#pragma omp parallel if (par)
   {
     // Indices of this ball's touching pairs: the overlap test runs branch-free over all listed
     // pairs first, so that the contact law loops over contacts only (no mispredicted branch
@@ -123,18 +125,7 @@ template <bool V, bool T, bool E> void System::force_pass() {
         }
         if constexpr (E) {
           e_fric += c.slip_work;
-          if constexpr (V) {
-            // Dashpot power: m_eff gamma v^2 for each dashpot, over one step.
-            const Vec3 vr = vi - v[j];
-            const Vec3 nn = d * (1.0 / norm(d));
-            const double vn = dot(vr, nn);
-            double p = meff[q] * law.gamma_n * vn * vn;
-            if constexpr (T) {
-              const Vec3 vt = vr - vn * nn + cross(nn, ri * wi + r[j] * w[j]);
-              p += meff[q] * law.gamma_t * dot(vt, vt);
-            }
-            e_visc += p * dt;
-          }
+          e_visc += c.visc_work;
         }
       }
       f[i] = fi;
@@ -151,6 +142,8 @@ void System::forces() {
   if (fx_.energy) {
     diss_fric_.resize(balls.size());
     diss_visc_.resize(balls.size());
+    diss_damp_.resize(balls.size());
+    work_body_.resize(balls.size());
   }
   const int key = (fx_.viscous ? 1 : 0) | (fx_.tangential ? 2 : 0) | (fx_.energy ? 4 : 0);
   switch (key) {
@@ -168,6 +161,7 @@ void System::forces() {
 // Sum the reactions of the pairs where the ball is second member, add body forces and local
 // damping, and kick the velocities by `kick` (dt/2; 0 at initialisation).
 template <bool G, bool D, bool E> void System::finish_pass(double kick) {
+  const bool par = balls.size() >= min_parallel_;
   const std::size_t n = balls.size();
   Vec3* v = balls.v.data();
   Vec3* w = balls.w.data();
@@ -182,8 +176,9 @@ template <bool G, bool D, bool E> void System::finish_pass(double kick) {
   const Vec3 g = gravity_;
   const double alpha = alpha_;
   const double dt = dt_;
-  double e_damp = 0, e_body = 0;
-#pragma omp parallel for schedule(static) reduction(+ : e_damp, e_body)
+  double* ddamp = E ? diss_damp_.data() : nullptr;
+  double* wbody = E ? work_body_.data() : nullptr;
+#pragma omp parallel for schedule(static) if (par)
   for (std::size_t b = 0; b < n; ++b) {
     Vec3 fb = f[b], tb = t[b];
     for (std::uint32_t k = jfirst[b]; k < jfirst[b + 1]; ++k) {
@@ -193,15 +188,16 @@ template <bool G, bool D, bool E> void System::finish_pass(double kick) {
     }
     if constexpr (G) {
       fb += m[b] * g;
-      if constexpr (E) e_body += m[b] * dot(g, v[b]) * dt;
+      if constexpr (E) wbody[b] = m[b] * dot(g, v[b]) * dt;
     }
     if constexpr (D) {
       // PFC local damping (Cundall 1987): each component of force and torque loses
       // alpha |F_k| against the sign of the matching velocity component.
+      if constexpr (E) ddamp[b] = 0;
       for (int k = 0; k < 3; ++k) {
         const double fd = -alpha * std::abs(fb[k]) * (v[b][k] > 0 ? 1.0 : (v[b][k] < 0 ? -1.0 : 0.0));
         const double td = -alpha * std::abs(tb[k]) * (w[b][k] > 0 ? 1.0 : (w[b][k] < 0 ? -1.0 : 0.0));
-        if constexpr (E) e_damp -= (fd * v[b][k] + td * w[b][k]) * dt;
+        if constexpr (E) ddamp[b] -= (fd * v[b][k] + td * w[b][k]) * dt;
         fb[k] += fd;
         tb[k] += td;
       }
@@ -213,15 +209,17 @@ template <bool G, bool D, bool E> void System::finish_pass(double kick) {
   }
   if constexpr (E) {
     // Per-ball dissipation summed in ball order: the same for any number of threads.
-    double fr = 0, vi = 0;
+    double fr = 0, vi = 0, da = 0, bo = 0;
     for (std::size_t b = 0; b < n; ++b) {
       fr += diss_fric_[b];
       vi += diss_visc_[b];
+      if constexpr (D) da += ddamp[b];
+      if constexpr (G) bo += wbody[b];
     }
     ledger_.friction += fr;
     ledger_.viscous += vi;
-    ledger_.local_damping += e_damp;
-    ledger_.body_work += e_body;
+    ledger_.local_damping += da;
+    ledger_.body_work += bo;
   }
 }
 
@@ -240,6 +238,7 @@ void System::finish(double kick) {
 }
 
 void System::step() {
+  const bool par = balls.size() >= min_parallel_;
   const std::size_t n = balls.size();
   const double dt = dt_, h = 0.5 * dt_;
   Vec3* x = balls.x.data();
@@ -252,7 +251,7 @@ void System::step() {
   const Vec3 lo = box.lo;
   const Vec3 ratio = ns_.ratio(box.length());
   double dmax2 = 0;
-#pragma omp parallel for schedule(static) reduction(max : dmax2)
+#pragma omp parallel for schedule(static) reduction(max : dmax2) if (par)
   for (std::size_t b = 0; b < n; ++b) {
     v[b] += (h * inv_m[b]) * f[b];
     w[b] += (h * inv_i[b]) * t[b];
@@ -296,7 +295,8 @@ void System::deform() {
   const std::size_t n = balls.size();
   Vec3* x = balls.x.data();
   const Vec3 lo = box.lo;
-#pragma omp parallel for schedule(static)
+  const bool par = n >= min_parallel_;
+#pragma omp parallel for schedule(static) if (par)
   for (std::size_t b = 0; b < n; ++b) x[b] = lo + hadamard(x[b] - lo, s);
   box.hi = box.lo + l1;
   shifts_.update(l1);

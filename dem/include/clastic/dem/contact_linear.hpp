@@ -33,7 +33,8 @@ struct ContactForce {
   Vec3 f;       ///< force on i [N]
   Vec3 nxft;    ///< n x F_t (torque on i is -r_i nxft, on j -r_j nxft) [N]
   double fn = 0;       ///< signed normal force, positive in compression [N]
-  double slip_work = 0; ///< energy dissipated by sliding this step [J] (when slipping)
+  double slip_work = 0;  ///< energy dissipated by sliding this step [J] (Energy only)
+  double visc_work = 0;  ///< energy dissipated by the dashpots this step [J] (Energy only)
 };
 
 /// Evaluate the contact of a pair with separation d = x_i - x_j (image included).
@@ -56,8 +57,10 @@ inline bool linear_contact(const LinearContact& law, const Vec3& d, double ri, d
   if constexpr (Viscous) fn -= meff * law.gamma_n * vn;
   out.fn = fn;
   out.f = fn * n;
+  if constexpr (Energy && Viscous) out.visc_work = meff * law.gamma_n * vn * vn * dt;
   if constexpr (Tangential) {
     const Vec3 vt = vr - vn * n + cross(n, ri * wi + rj * wj);
+    [[maybe_unused]] const double e_before = Energy ? 0.5 * law.kt * dot(shear, shear) : 0.0;
     shear += dt * vt;
     shear -= dot(shear, n) * n;
     Vec3 ft = -law.kt * shear;
@@ -66,23 +69,19 @@ inline bool linear_contact(const LinearContact& law, const Vec3& d, double ri, d
     const double fmax = law.mu * std::abs(fn);
     if (ft2 > fmax * fmax) {
       const double s = fmax / std::sqrt(ft2);
-      if constexpr (Energy) {
-        // Energy dissipated by slip: the spring force times the spring length removed.
-        const Vec3 before = shear;
-        if constexpr (Viscous) {
-          const Vec3 c = (meff * law.gamma_t / law.kt) * vt;
-          shear = s * (shear + c) - c;
-        } else {
-          shear = s * shear;
-        }
-        out.slip_work = law.kt * dot(0.5 * (before + shear), before - shear);
-      } else if constexpr (Viscous) {
+      if constexpr (Viscous) {
         const Vec3 c = (meff * law.gamma_t / law.kt) * vt;
         shear = s * (shear + c) - c;
       } else {
         shear = s * shear;
       }
       ft = s * ft;
+      // While sliding, the work of the tangential force on the contact, less what the spring
+      // stores, is dissipated by friction (the dashpot's share is not separable then).
+      if constexpr (Energy)
+        out.slip_work = -dot(ft, vt) * dt - (0.5 * law.kt * dot(shear, shear) - e_before);
+    } else if constexpr (Energy && Viscous) {
+      out.visc_work += meff * law.gamma_t * dot(vt, vt) * dt;
     }
     out.f += ft;
     out.nxft = cross(n, ft);

@@ -33,6 +33,7 @@ public:
   explicit NeighborSearch(double skin = 0) : skin_(skin) {}
   void set_skin(double skin) { skin_ = skin; }
   [[nodiscard]] double skin() const { return skin_; }
+  void set_min_parallel(std::size_t n) { min_parallel_ = n; }
 
   /// Wrap positions on periodic axes into the box, bin, and list the pairs within reach.
   /// `exclude(i, j)` (i < j) drops a pair from the list (bonded pairs get no contact).
@@ -63,6 +64,7 @@ public:
 private:
   double skin_;
   double rc_max_ = 0; ///< largest r_i + r_j
+  std::size_t min_parallel_ = 2048;
   long n_builds_ = 0;
   std::vector<Vec3> x0_;
   Vec3 l0_{1, 1, 1};

@@ -9,6 +9,7 @@ namespace clastic::dem {
 template <class Exclude>
 void NeighborSearch::build(Particles& p, const Box& box, PairList& out, Exclude&& exclude) {
   const std::size_t n = p.size();
+  const bool par = n >= min_parallel_;
   Vec3 lo, cs;
   bin(p, box, lo, cs);
   const int nx = nc_[0], ny = nc_[1], nz = nc_[2];
@@ -62,7 +63,7 @@ void NeighborSearch::build(Particles& p, const Box& box, PairList& out, Exclude&
   };
 
   count_.assign(n + 1, 0);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (par)
   for (std::size_t i = 0; i < n; ++i) {
     std::uint32_t c = 0;
     visit(std::uint32_t(i), [&](std::uint32_t, int) { ++c; });
@@ -74,7 +75,7 @@ void NeighborSearch::build(Particles& p, const Box& box, PairList& out, Exclude&
   out.i.resize(np);
   out.j.resize(np);
   out.image.resize(np);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (par)
   for (std::size_t i = 0; i < n; ++i) {
     std::uint32_t q = out.first[i];
     visit(std::uint32_t(i), [&](std::uint32_t j, int code) {

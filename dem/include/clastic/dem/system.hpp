@@ -56,6 +56,12 @@ public:
   void set_gravity(Vec3 g);
   void set_local_damping(double alpha);
   void set_energy_tracking(bool on) { fx_.energy = on; }
+  /// Below this many balls the loops run on one thread (thread start-up would dominate).
+  /// Results do not depend on it.
+  void set_min_parallel(std::size_t n) {
+    min_parallel_ = n;
+    ns_.set_min_parallel(n);
+  }
   /// Edge velocity of the periodic box per axis [m/s] (affine deformation, step 5).
   void set_box_velocity(Vec3 v) { box_velocity_ = v; }
   [[nodiscard]] Vec3 box_velocity() const { return box_velocity_; }
@@ -106,7 +112,8 @@ private:
   std::vector<std::uint32_t> touch_; // per-thread scratch of touching pair indices
   std::vector<double> meff_;
   // Per-ball dissipation scratch (summed in ball order: deterministic).
-  std::vector<double> diss_fric_, diss_visc_;
+  std::vector<double> diss_fric_, diss_visc_, diss_damp_, work_body_;
+  std::size_t min_parallel_ = 2048;
   EnergyLedger ledger_;
   PairList old_pairs_;
   std::vector<Vec3> old_shear_;

@@ -1,0 +1,51 @@
+// Results identical for any thread count (each ball sums its own interactions in a fixed
+// order): compare the whole state bitwise after a run with 1 and with 2 OpenMP threads.
+#include "clastic/dem/system.hpp"
+
+#include "dem_fixtures.hpp"
+
+#include <gtest/gtest.h>
+#include <omp.h>
+
+using namespace clastic::dem;
+
+namespace {
+System granular_box() {
+  System s;
+  s.box = clastic::dem::testing::periodic_cube(10 * 1.02e-3);
+  s.balls = clastic::dem::testing::lattice_balls(10, 1.02e-3, 0.5e-3, 0.05e-3, 17, 0.2);
+  s.set_contact_law({2000, 2000.0 * 2 / 7, 2e4, 1e4, 0.5});
+  s.set_time_step(1e-6);
+  s.set_skin(0.05e-3);
+  s.set_box_velocity(-0.1 * 10.2e-3 / (2000 * 1e-6) * Vec3{1, 1, 1});
+  s.set_energy_tracking(true);
+  s.set_local_damping(0.3);
+  s.set_gravity({0, 0, -9.81});
+  s.set_min_parallel(0); // threads even for this small system
+  return s;
+}
+} // namespace
+
+TEST(Determinism, BitwiseIdenticalForOneAndTwoThreads) {
+  const int saved = omp_get_max_threads();
+  System a = granular_box(), b = granular_box();
+  omp_set_num_threads(1);
+  a.init();
+  a.run(2000);
+  omp_set_num_threads(2);
+  b.init();
+  b.run(2000);
+  omp_set_num_threads(saved);
+  ASSERT_GT(a.n_rebuilds(), 1);
+  ASSERT_EQ(a.balls.size(), b.balls.size());
+  for (std::size_t k = 0; k < a.balls.size(); ++k) {
+    ASSERT_EQ(a.balls.x[k], b.balls.x[k]) << k;
+    ASSERT_EQ(a.balls.v[k], b.balls.v[k]) << k;
+    ASSERT_EQ(a.balls.w[k], b.balls.w[k]) << k;
+  }
+  ASSERT_EQ(a.shear_history().size(), b.shear_history().size());
+  for (std::size_t q = 0; q < a.shear_history().size(); ++q)
+    ASSERT_EQ(a.shear_history()[q], b.shear_history()[q]) << q;
+  EXPECT_EQ(a.energy().friction, b.energy().friction);
+  EXPECT_EQ(a.energy().local_damping, b.energy().local_damping);
+}
