@@ -15,3 +15,7 @@ install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 if(CLASTIC_WITH_FEM AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/fem/CMakeLists.txt)
   add_subdirectory(fem)
 endif()
+
+if(CLASTIC_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

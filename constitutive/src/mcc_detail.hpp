@@ -183,18 +183,27 @@ struct Frame {
 Frame make_frame(const MccParameters& par, const MaterialState& start, double p_start,
                  const Vec6& d_eps);
 
-/// Scalars of the return at x, as duals over (u1, dgamma, t, B, C).
-struct Eval {
-  D5 p, pc, G, rho, q2;
-  D5 r1; ///< E_v - u1 - dgamma M^2 (2p - pc)            [strain]
-  D5 f;  ///< q^2 - M^2 p (pc - p)                        [stress^2]
-  D5 g;  ///< sqrt((p - pc/2)^2 + q^2/M^2) - pc/2: the same surface as f = 0, homogeneous of
-         ///< degree one in stress, so far less curved for Newton     [stress]
+/// Scalars of the return at x, as duals over (u1, dgamma) (N = 2: Newton iterations) or over
+/// (u1, dgamma, t, B, C) (N = 5: the consistent tangent, evaluated once per step).
+template <int N> struct EvalT {
+  Dual<N> p, pc, G, rho, q2;
+  Dual<N> r1; ///< E_v - u1 - dgamma M^2 (2p - pc)            [strain]
+  Dual<N> f;  ///< q^2 - M^2 p (pc - p)                        [stress^2]
+  Dual<N> g;  ///< sqrt((p - pc/2)^2 + q^2/M^2) - pc/2: the same surface as f = 0, homogeneous
+              ///< of degree one in stress, so far less curved for Newton     [stress]
   bool finite = true;
   bool pc_floored = false;
 };
+using Eval = EvalT<5>;
+using Eval2 = EvalT<2>;
 
-Eval evaluate(const Frame& fr, double u1, double dgamma);
+template <int N> EvalT<N> evaluate_t(const Frame& fr, double u1, double dgamma);
+inline Eval evaluate(const Frame& fr, double u1, double dgamma) {
+  return evaluate_t<5>(fr, u1, dgamma);
+}
+inline Eval2 evaluate2(const Frame& fr, double u1, double dgamma) {
+  return evaluate_t<2>(fr, u1, dgamma);
+}
 
 /// Stress and consistent tangent at a solution; dxdy = d(u1, dgamma) / d(t, B, C).
 void assemble(const Frame& fr, const Eval& ev, const Eigen::Matrix<double, 2, 3>& dxdy,
@@ -204,8 +213,33 @@ void assemble(const Frame& fr, const Eval& ev, const Eigen::Matrix<double, 2, 3>
 MaterialState end_state(const Frame& fr, const MaterialState& start, const Eval& ev, double u1,
                         double dgamma, const Vec6& stress);
 
-/// Elastic response to the whole increment (dgamma = 0): stress, state and elastic tangent.
-void elastic_step(const Frame& fr, const MaterialState& start, MaterialState& out, Mat6* tangent);
+/// Elastic response to the whole increment (dgamma = 0): stress, state and elastic tangent;
+/// trial is evaluate(fr, fr.E_v, 0) when the caller already has it.
+void elastic_step(const Frame& fr, const MaterialState& start, MaterialState& out, Mat6* tangent,
+                  const Eval* trial = nullptr);
+
+/// The value and (u1, dgamma) partials of a 5-partial evaluation.
+inline Eval2 reduce(const Eval& e) {
+  Eval2 r;
+  const auto cut = [](const Dual<5>& a) {
+    Dual<2> b;
+    b.v = a.v;
+    b.d[0] = a.d[0];
+    b.d[1] = a.d[1];
+    return b;
+  };
+  r.p = cut(e.p);
+  r.pc = cut(e.pc);
+  r.G = cut(e.G);
+  r.rho = cut(e.rho);
+  r.q2 = cut(e.q2);
+  r.r1 = cut(e.r1);
+  r.f = cut(e.f);
+  r.g = cut(e.g);
+  r.finite = e.finite;
+  r.pc_floored = e.pc_floored;
+  return r;
+}
 
 /// Stress of a hyperelastic elastic strain (Houlsby 1985), p_bar = p_ref exp(eps_v^e / kappa*).
 Vec6 houlsby_stress(const MccParameters& par, const Vec6& eps_e);

@@ -88,14 +88,17 @@ double bracketed_newton(F&& fn, double xn, double xp, double x, int max_it, doub
 StepResult implicit_step(const MccParameters& par, const StepOptions& opt,
                          const MaterialState& start, double p_start, const Vec6& d_eps) {
   const Frame fr = make_frame(par, start, p_start, d_eps);
-  Eval ev = evaluate(fr, fr.E_v, 0.0);
-  if (!ev.finite) return cut(start, "implicit: elastic predictor overflows", 0.5);
+  // The trial with all partials: it is the elastic tangent when the step is elastic (the
+  // common case in an FE solve), and seeds Newton otherwise.
+  const Eval trial5 = evaluate(fr, fr.E_v, 0.0);
+  if (!trial5.finite) return cut(start, "implicit: elastic predictor overflows", 0.5);
 
   StepResult res;
-  if (ev.f.v <= 0.0) {
-    elastic_step(fr, start, res.state, &res.tangent);
+  if (trial5.f.v <= 0.0) {
+    elastic_step(fr, start, res.state, &res.tangent, &trial5);
     return res;
   }
+  Eval2 ev = reduce(trial5);
 
   // Residual scales: strain for r1 (the increment, plus round-off of the totals it subtracts),
   // pc for g. Newton itself is invariant to them; the line search and the test are not.
@@ -103,12 +106,12 @@ StepResult implicit_step(const MccParameters& par, const StepOptions& opt,
   const double e_scale = std::max(d_eps.cwiseAbs().maxCoeff(), 1e-300);
   const double e_round = 1e-15 * (std::abs(fr.E_v) + std::abs(fr.E_v0) + e_scale);
   const double g_norm = 1.0 / fr.pc_n;
-  const auto merit = [&](const Eval& e) {
+  const auto merit = [&](const Eval2& e) {
     const double a = e.r1.v / e_scale, b = e.g.v * g_norm;
     return a * a + b * b;
   };
   // The test is on f, the stated tolerance: |f| / (M pc)^2 = |g| (g + pc) / pc^2 ~ |g| / pc.
-  const auto converged = [&](const Eval& e) {
+  const auto converged = [&](const auto& e) {
     return std::abs(e.r1.v) <= opt.tolerance * e_scale + e_round &&
            std::abs(e.f.v) <= opt.tolerance * M2 * e.pc.v * e.pc.v;
   };
@@ -126,7 +129,7 @@ StepResult implicit_step(const MccParameters& par, const StepOptions& opt,
     const double m0 = merit(ev);
     bool accepted = false;
     for (double alpha = 1.0; alpha >= 0.25; alpha *= 0.5) {
-      const Eval trial = evaluate(fr, u1 + alpha * delta[0], dg + alpha * delta[1]);
+      const Eval2 trial = evaluate2(fr, u1 + alpha * delta[0], dg + alpha * delta[1]);
       if (trial.finite && merit(trial) <= (1.0 - 2e-4 * alpha) * m0) {
         u1 += alpha * delta[0];
         dg += alpha * delta[1];
@@ -152,14 +155,14 @@ StepResult implicit_step(const MccParameters& par, const StepOptions& opt,
     int n_eval = 0;
     // u1(dgamma): r1 decreasing in u1; bracket from the warm start outwards.
     const auto solve_u1 = [&](double dgv, bool& good) {
-      const Eval e0 = evaluate(fr, u_warm, dgv);
+      const Eval2 e0 = evaluate2(fr, u_warm, dgv);
       ++n_eval;
       const double sgn = e0.r1.v > 0 ? 1.0 : -1.0; // the root lies at larger u1 if r1 > 0
       double step = std::max(1e-3 * e_scale, 1e-12), other = u_warm;
       bool found = e0.r1.v == 0.0;
       while (!found && step <= du_max) {
         other = u_warm + sgn * step;
-        const Eval e1 = evaluate(fr, other, dgv);
+        const Eval2 e1 = evaluate2(fr, other, dgv);
         ++n_eval;
         if (!e1.finite || (e1.r1.v > 0) != (e0.r1.v > 0)) found = true;
         else step *= 4.0;
@@ -171,7 +174,7 @@ StepResult implicit_step(const MccParameters& par, const StepOptions& opt,
       const double xn = sgn > 0 ? other : u_warm, xp = sgn > 0 ? u_warm : other;
       const double x = bracketed_newton(
           [&](double xu, double& d) {
-            const Eval e = evaluate(fr, xu, dgv);
+            const Eval2 e = evaluate2(fr, xu, dgv);
             ++n_eval;
             d = e.r1.d[kU1];
             return e.finite ? e.r1.v : std::numeric_limits<double>::quiet_NaN();
@@ -186,7 +189,7 @@ StepResult implicit_step(const MccParameters& par, const StepOptions& opt,
       const double u = solve_u1(dgv, good);
       inner_ok = inner_ok && good;
       u_warm = u;
-      const Eval e = evaluate(fr, u, dgv);
+      const Eval2 e = evaluate2(fr, u, dgv);
       ++n_eval;
       dG = e.g.d[kDG] - e.g.d[kU1] * e.r1.d[kDG] / e.r1.d[kU1];
       return e.g.v;
@@ -202,7 +205,7 @@ StepResult implicit_step(const MccParameters& par, const StepOptions& opt,
                           1e-3 * opt.tolerance * hi, outer_ok);
     bool good = false;
     u1 = solve_u1(dg, good);
-    ev = evaluate(fr, u1, dg);
+    ev = evaluate2(fr, u1, dg);
     ok = outer_ok && good && inner_ok && ev.finite && converged(ev);
     it += n_eval;
   }
@@ -210,16 +213,17 @@ StepResult implicit_step(const MccParameters& par, const StepOptions& opt,
   if (!ok) return cut(start, "implicit: local Newton did not converge", 0.5);
   if (dg < 0.0) return cut(start, "implicit: negative plastic multiplier", 0.5);
 
-  // Consistent tangent at the solution: J and dR/dy from the last evaluation.
-  J << ev.r1.d[kU1], ev.r1.d[kDG], ev.g.d[kU1], ev.g.d[kDG];
+  // Consistent tangent at the solution: J and dR/dy from one evaluation with all 5 partials.
+  const Eval e5 = evaluate(fr, u1, dg);
+  J << e5.r1.d[kU1], e5.r1.d[kDG], e5.g.d[kU1], e5.g.d[kDG];
   Mat23 Ry;
-  Ry << ev.r1.d[kT], ev.r1.d[kB], ev.r1.d[kC], ev.g.d[kT], ev.g.d[kB], ev.g.d[kC];
+  Ry << e5.r1.d[kT], e5.r1.d[kB], e5.r1.d[kC], e5.g.d[kT], e5.g.d[kB], e5.g.d[kC];
   const double det = J(0, 0) * J(1, 1) - J(0, 1) * J(1, 0);
   if (!(std::abs(det) > 0.0)) return cut(start, "implicit: singular local Jacobian", 0.5);
   const Mat23 dxdy = -inverse2(J, det) * Ry;
   Vec6 stress;
-  assemble(fr, ev, dxdy, stress, &res.tangent);
-  res.state = end_state(fr, start, ev, u1, dg, stress);
+  assemble(fr, e5, dxdy, stress, &res.tangent);
+  res.state = end_state(fr, start, e5, u1, dg, stress);
   res.plastic = true;
   return res;
 }

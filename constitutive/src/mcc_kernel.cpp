@@ -40,20 +40,26 @@ Frame make_frame(const MccParameters& par, const MaterialState& start, double p_
   return fr;
 }
 
-Eval evaluate(const Frame& fr, double u1v, double dgv) {
+template <int N> EvalT<N> evaluate_t(const Frame& fr, double u1v, double dgv) {
+  using D = Dual<N>;
   const MccParameters& P = *fr.par;
-  const D5 u1 = D5::variable(u1v, kU1);
-  const D5 dg = D5::variable(dgv, kDG);
-  const D5 t = D5::variable(fr.t, kT);
-  const D5 B = D5::variable(fr.B, kB);
-  const D5 C = D5::variable(fr.C, kC);
+  const D u1 = D::variable(u1v, kU1);
+  const D dg = D::variable(dgv, kDG);
+  // The drivers are variables only when the tangent is wanted (N = 5).
+  const auto driver = [](double x, [[maybe_unused]] int i) {
+    if constexpr (N == 5) return D::variable(x, i);
+    else return D::constant(x);
+  };
+  const D t = driver(fr.t, kT);
+  const D B = driver(fr.B, kB);
+  const D C = driver(fr.C, kC);
   double psi = 1, dpsi = 0;
   secant_volume_factor(fr.t, psi, dpsi);
-  const D5 vbar = t.chain(fr.v_n * psi, fr.v_n * dpsi);
-  const D5 Ev = fr.E_v0 + t;
+  const D vbar = t.chain(fr.v_n * psi, fr.v_n * dpsi);
+  const D Ev = fr.E_v0 + t;
 
-  Eval ev;
-  D5 pbar; // hyperelastic only
+  EvalT<N> ev;
+  D pbar; // hyperelastic only
   if (fr.hyper) {
     // Houlsby (1985) potential psi = p_bar (kappa* + 1.5 g eps_q^e^2), p_bar = p_ref e^(u1/k*):
     // p = p_bar (1 + 1.5 g eps_q^e^2 / kappa*), q = 3 g p_bar eps_q^e, so G* = g p_bar.
@@ -61,7 +67,7 @@ Eval evaluate(const Frame& fr, double u1v, double dgv) {
     ev.G = P.g_ratio * pbar;
   } else {
     // p = p_n exp(v_bar u1 / kappa) (closed form of K = v p / kappa).
-    const D5 X = (1.0 / P.kappa) * (vbar * u1);
+    const D X = (1.0 / P.kappa) * (vbar * u1);
     ev.p = fr.p_n * exp(X);
     if (P.elasticity == Elasticity::ConstantPoisson) {
       // Secant moduli: K_bar = (p - p_n) / u1 and G_bar = c K_bar with the constant-Poisson
@@ -71,33 +77,36 @@ Eval evaluate(const Frame& fr, double u1v, double dgv) {
       const double c = 3.0 * (1.0 - 2.0 * P.nu) / (2.0 * (1.0 + P.nu));
       ev.G = (c * fr.p_n / P.kappa) * (vbar * X.chain(phi, dphi));
     } else {
-      ev.G = D5::constant(P.G);
+      ev.G = D::constant(P.G);
     }
   }
   // Radial return (Borja & Lee 1990): s = rho s_trial, rho = 1 / (1 + 6 G* dgamma), from
   // d e^p = 3 dgamma s (associated flow, df/ds = 3 s) and s = s_trial - 2 G* d e^p.
-  ev.rho = D5::constant(1.0) / (1.0 + 6.0 * (ev.G * dg));
-  const D5 Q = 1.5 * (D5::constant(fr.A) + 4.0 * (ev.G * B) + 4.0 * (ev.G * (ev.G * C)));
+  ev.rho = D::constant(1.0) / (1.0 + 6.0 * (ev.G * dg));
+  const D Q = 1.5 * (D::constant(fr.A) + 4.0 * (ev.G * B) + 4.0 * (ev.G * (ev.G * C)));
   if (fr.hyper) ev.p = pbar * (1.0 + (P.g_ratio / P.kappa_star) * (ev.rho * (ev.rho * C)));
   // Hardening d ln pc = v d eps_v^p / (lambda - kappa), d eps_v^p = E_v - u1; floored.
   ev.pc = fr.pc_n * exp((1.0 / (P.lambda - P.kappa)) * (vbar * (Ev - u1)));
   if (ev.pc.v < P.pc_floor) {
-    ev.pc = D5::constant(P.pc_floor);
+    ev.pc = D::constant(P.pc_floor);
     ev.pc_floored = true;
   }
   ev.q2 = ev.rho * (ev.rho * Q);
   const double M2 = P.M * P.M;
   ev.r1 = Ev - u1 - M2 * (dg * (2.0 * ev.p - ev.pc));
   ev.f = ev.q2 - M2 * (ev.p * (ev.pc - ev.p));
-  const D5 dp = ev.p - 0.5 * ev.pc;
+  const D dp = ev.p - 0.5 * ev.pc;
   ev.g = sqrt(dp * dp + (1.0 / M2) * ev.q2) - 0.5 * ev.pc;
   ev.finite = std::isfinite(ev.p.v) && std::isfinite(ev.pc.v) && std::isfinite(ev.G.v) &&
               std::isfinite(ev.q2.v) && std::isfinite(ev.r1.v) && std::isfinite(ev.f.v) && std::isfinite(ev.g.v) &&
               1.0 + 6.0 * ev.G.v * dgv > 0.0;
-  for (int i = 0; i < 5 && ev.finite; ++i)
+  for (int i = 0; i < N && ev.finite; ++i)
     ev.finite = std::isfinite(ev.r1.d[i]) && std::isfinite(ev.g.d[i]);
   return ev;
 }
+
+template EvalT<2> evaluate_t<2>(const Frame&, double, double);
+template EvalT<5> evaluate_t<5>(const Frame&, double, double);
 
 void assemble(const Frame& fr, const Eval& ev, const Eigen::Matrix<double, 2, 3>& dxdy,
               Vec6& stress, Mat6* tangent) {
@@ -141,8 +150,9 @@ MaterialState end_state(const Frame& fr, const MaterialState& start, const Eval&
   return s;
 }
 
-void elastic_step(const Frame& fr, const MaterialState& start, MaterialState& out, Mat6* tangent) {
-  const Eval ev = evaluate(fr, fr.E_v, 0.0);
+void elastic_step(const Frame& fr, const MaterialState& start, MaterialState& out, Mat6* tangent,
+                  const Eval* trial) {
+  const Eval ev = trial != nullptr ? *trial : evaluate(fr, fr.E_v, 0.0);
   Eigen::Matrix<double, 2, 3> dxdy = Eigen::Matrix<double, 2, 3>::Zero();
   dxdy(0, 0) = 1.0; // u1 = E_v0 + t
   Vec6 stress;
