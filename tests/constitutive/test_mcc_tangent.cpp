@@ -37,11 +37,11 @@ class Tangent : public ::testing::TestWithParam<Case> {};
 // The FD error is h^2/6 sigma''' ~ 1e-12 / 6 * |D| / (1e-3)^2 ~ 2e-7 |D| for the
 // curvature scale 1e-3 of these laws, round-off ~ 1e-16 |sigma| / h ~ 1e-10 |D|, and the local
 // Newton at tolerance 1e-12 adds ~1e-8 |D|: 1e-5 of the largest entry is a safe, still sharp
-// bound (a missing term such as d v_bar / d eps_v is ~1e-3 and fails it).
+// bound (a missing term such as d v_bar / d eps_v would be ~1e-3 here).
 TEST_P(Tangent, MatchesCentralDifferences) {
   const auto [el, plastic] = GetParam();
   const MccParameters par = sand(el);
-  const MaterialState s = yielded_3d_state(par, plastic ? 1.0 : 1.0);
+  const MaterialState s = yielded_3d_state(par);
   Vec6 d;
   if (plastic) // continue loading: volumetric compression plus general shear
     d << 2.0e-3, -0.4e-3, 0.7e-3, 0.9e-3, -0.6e-3, 0.5e-3;
