@@ -20,3 +20,11 @@ add_test(NAME app.params_unknown_section
 add_test(NAME app.docs_parameters_current
          COMMAND ${CMAKE_COMMAND} -DEXE=${CLASTIC_EXE} -DSRC=${PROJECT_SOURCE_DIR}
                  -DMODE=check -P ${PROJECT_SOURCE_DIR}/cmake/ClasticDocs.cmake)
+
+# cmake --install gives a prefix with the executable, libraries, headers and a working
+# find_package(Clastic) config.
+add_test(NAME app.install_and_find_package
+         COMMAND ${CMAKE_COMMAND} -DBUILD=${PROJECT_BINARY_DIR} -DSRC=${PROJECT_SOURCE_DIR}
+                 -DWORK=${CMAKE_CURRENT_BINARY_DIR}/install_test
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/install_consumer.cmake)
+set_tests_properties(app.install_and_find_package PROPERTIES TIMEOUT 600)
