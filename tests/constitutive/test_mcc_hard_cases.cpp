@@ -280,3 +280,46 @@ TEST(HardCases, PlasticStepsEndOnTheSurface) {
 }
 
 } // namespace
+
+namespace {
+
+// The Cut contract: with too few local iterations allowed the implicit step does not pretend,
+// it returns Cut with a factor in (0, 1), the reason, and the start state untouched; a caller
+// that sub-steps by that factor (what the driver and the FE solver do) completes the increment.
+TEST(HardCases, NewtonFailureReturnsCutAndSubsteppingRecovers) {
+  const MccParameters par = sand(Elasticity::ConstantPoisson);
+  const MaterialState s0 = mcc_isotropic_state(par, 1e6, 1.0, 0.8);
+  Vec6 d;
+  d << 0.1, -0.05, -0.05, 0, 0, 0;
+  StepOptions o = tight();
+  o.max_iterations = 1;
+  const StepResult r = mcc_step(par, o, s0, d);
+  ASSERT_EQ(r.status, StepStatus::Cut);
+  EXPECT_GT(r.cut_factor, 0.0);
+  EXPECT_LT(r.cut_factor, 1.0);
+  EXPECT_STREQ(r.reason, "implicit: local Newton did not converge");
+  EXPECT_EQ(r.state.stress, s0.stress);
+  // Sub-step by the suggested factor, growing again after a success (3 iterations allowed).
+  o.max_iterations = 3;
+  MaterialState s = s0;
+  double done = 0, frac = 1;
+  int n_pieces = 0;
+  while (done < 1 - 1e-12 && n_pieces < 10000) {
+    frac = std::min(frac, 1 - done);
+    const StepResult p = mcc_step(par, o, s, frac * d);
+    if (p.status == StepStatus::Cut) {
+      frac *= p.cut_factor;
+      continue;
+    }
+    ASSERT_EQ(p.status, StepStatus::Ok) << p.reason;
+    s = p.state;
+    done += frac;
+    frac *= 2;
+    ++n_pieces;
+  }
+  EXPECT_NEAR(done, 1.0, 1e-12);
+  const MaterialState ref = march(par, tight(), s0, d, n_pieces);
+  EXPECT_LT(rel_diff(s.stress, ref.stress), 0.1); // same model, comparable step sizes
+}
+
+} // namespace
