@@ -1,6 +1,7 @@
 #include "clastic/dem/system.hpp"
 
 #include "clastic/core/error.hpp"
+#include "clastic/dem/dispatch.hpp"
 
 #include <fmt/format.h>
 
@@ -34,6 +35,7 @@ void System::init() {
   if (!(dt_ > 0)) throw NumericalError("time step not set (dt must be > 0)");
   shifts_.update(box.length());
   pairs_ = {};
+  setup_bonds();
   rebuild();
   forces();
   finish(0.0);
@@ -44,7 +46,10 @@ void System::rebuild() {
   // Carry contact history over: old and new lists are both sorted by (i, j).
   std::swap(old_pairs_, pairs_);
   std::swap(old_shear_, shear_);
-  ns_.build(balls, box, pairs_);
+  if (fx_.bonds)
+    ns_.build(balls, box, pairs_, [this](std::uint32_t i, std::uint32_t j) { return bonded(i, j); });
+  else
+    ns_.build(balls, box, pairs_);
   const std::size_t n = balls.size(), np = pairs_.size();
   shear_.assign(np, Vec3{});
   slot_.assign(np, Reaction{});
@@ -64,7 +69,148 @@ void System::rebuild() {
       if (o < oe && old_pairs_.j[o] == pairs_.j[q]) shear_[q] = old_shear_[o];
     }
   }
+  // Bonds broken in shear while compressed go on as contacts with their shear history.
+  for (const auto& pd : pending_)
+    for (std::uint32_t q = pairs_.first[pd.i]; q < pairs_.first[pd.i + 1]; ++q)
+      if (pairs_.j[q] == pd.j) shear_[q] = pd.shear;
+  pending_.clear();
+  force_rebuild_ = false;
   shifts_.update(box.length());
+}
+
+void System::setup_bonds() {
+  const std::size_t nb = bonds.size(), n = balls.size();
+  fx_.bonds = nb > 0;
+  if (!fx_.bonds) return;
+  for (std::size_t k = 0; k < nb; ++k)
+    if (bonds.j[k] >= n || bonds.i[k] == bonds.j[k])
+      throw NumericalError(fmt::format("bond {} joins balls {} and {}: not two distinct balls of "
+                                       "the {} in the system", k, bonds.i[k], bonds.j[k], n));
+  // Sort by (i, j): the order of the per-ball sums and of the break events.
+  std::vector<std::size_t> order(nb);
+  for (std::size_t k = 0; k < nb; ++k) order[k] = k;
+  std::stable_sort(order.begin(), order.end(), [this](std::size_t a, std::size_t b) {
+    return bonds.i[a] != bonds.i[b] ? bonds.i[a] < bonds.i[b] : bonds.j[a] < bonds.j[b];
+  });
+  BondList sorted;
+  for (std::size_t k : order) {
+    sorted.add(bonds.i[k], bonds.j[k], bonds.d0[k], bonds.kn[k], bonds.ks[k], bonds.tensile[k],
+               bonds.shear[k], bonds.grain[k]);
+    sorted.us.back() = bonds.us[k];
+    sorted.alive.back() = bonds.alive[k];
+  }
+  bonds = std::move(sorted);
+  bond_first_.assign(n + 1, 0);
+  for (std::size_t k = 0; k < nb; ++k) {
+    ++bond_first_[bonds.i[k] + 1];
+    ++bond_first_[bonds.j[k] + 1];
+  }
+  for (std::size_t b = 0; b < n; ++b) bond_first_[b + 1] += bond_first_[b];
+  bond_of_ball_.assign(2 * nb, 0);
+  std::vector<std::uint32_t> fill(n, 0);
+  for (std::size_t k = 0; k < nb; ++k) {
+    const auto a = bonds.i[k], b = bonds.j[k];
+    bond_of_ball_[bond_first_[a] + fill[a]++] = std::uint32_t(k << 1);
+    bond_of_ball_[bond_first_[b] + fill[b]++] = std::uint32_t((k << 1) | 1u);
+  }
+  bond_slot_.assign(nb, BondSlot{});
+  bond_broke_.assign(nb, -1);
+}
+
+bool System::bonded(std::uint32_t i, std::uint32_t j) const {
+  for (std::uint32_t k = bond_first_[i]; k < bond_first_[i + 1]; ++k) {
+    const std::uint32_t e = bond_of_ball_[k];
+    if ((e & 1u) == 0 && bonds.j[e >> 1] == j) return bonds.alive[e >> 1] != 0;
+  }
+  return false;
+}
+
+template <bool V> void System::bond_pass() {
+  const std::size_t nb = bonds.size();
+  const bool par = nb >= min_parallel_;
+  const Vec3* x = balls.x.data();
+  const Vec3* v = balls.v.data();
+  const Vec3* w = balls.w.data();
+  const double* r = balls.r.data();
+  const double* inv_m = balls.inv_m.data();
+  const LinearContact law = law_;
+  const double dt = dt_;
+  const Vec3 len = box.length();
+#pragma omp parallel for schedule(static) if (par)
+  for (std::size_t k = 0; k < nb; ++k) {
+    bond_broke_[k] = -1;
+    if (!bonds.alive[k]) {
+      bond_slot_[k] = {};
+      continue;
+    }
+    const std::uint32_t i = bonds.i[k], j = bonds.j[k];
+    Vec3 d = x[i] - x[j];
+    // A bond never spans half a periodic box: take the nearest image.
+    for (int a = 0; a < 3; ++a)
+      if (box.periodic[a]) d[a] -= len[a] * std::nearbyint(d[a] / len[a]);
+    BondForce bf = contact_bond(bonds.kn[k], bonds.ks[k], bonds.d0[k], bonds.tensile[k],
+                                bonds.shear[k], d, r[i], r[j], v[i], v[j], w[i], w[j], dt,
+                                bonds.us[k]);
+    if constexpr (V) {
+      // The contact's dashpots act on bonded pairs too (PFC applies viscous damping at every
+      // contact, bonded or not).
+      const double meff = 1.0 / (inv_m[i] + inv_m[j]);
+      const Vec3 n = d * (1.0 / norm(d));
+      const Vec3 vr = v[i] - v[j];
+      const double vn = dot(vr, n);
+      const Vec3 vt = vr - vn * n + cross(n, r[i] * w[i] + r[j] * w[j]);
+      const Vec3 fd = -(meff * law.gamma_n * vn) * n - (meff * law.gamma_t) * vt;
+      bf.f += fd;
+      bf.nxft += cross(n, fd);
+    }
+    if (bf.broken >= 0) {
+      bond_broke_[k] = std::int8_t(bf.broken);
+      bonds.alive[k] = 0;
+      bond_slot_[k] = {};
+      if (bf.broken == int(BreakMode::Shear) && bf.fn > 0 && fx_.contact) {
+        // Goes on as a frictional contact: this step already at the Coulomb limit.
+        const double lim = law.mu * bf.fn;
+        const Vec3 n = d * (1.0 / norm(d));
+        Vec3 ft = -bonds.ks[k] * bonds.us[k];
+        if (bf.fs > lim) ft = (lim / bf.fs) * ft;
+        bond_slot_[k].f = bf.fn * n + ft;
+        bond_slot_[k].nxft = cross(n, ft);
+      }
+      continue;
+    }
+    bond_slot_[k].f = bf.f;
+    bond_slot_[k].nxft = bf.nxft;
+  }
+  // Events in bond order (deterministic), and the hand-over to contacts.
+  for (std::size_t k = 0; k < nb; ++k) {
+    if (bond_broke_[k] < 0) continue;
+    const std::uint32_t i = bonds.i[k], j = bonds.j[k];
+    Vec3 d = x[i] - x[j];
+    for (int a = 0; a < 3; ++a)
+      if (box.periodic[a]) d[a] -= len[a] * std::nearbyint(d[a] / len[a]);
+    const Vec3 n = d * (1.0 / norm(d));
+    const double fn = bonds.kn[k] * (bonds.d0[k] - norm(d));
+    BreakEvent ev;
+    ev.step = step_ + 1;
+    ev.time = time_ + dt_;
+    ev.ball_i = balls.id[i];
+    ev.ball_j = balls.id[j];
+    ev.grain = bonds.grain[k];
+    ev.mode = BreakMode(bond_broke_[k]);
+    ev.position = x[j] + (r[j] + 0.5 * (norm(d) - r[i] - r[j])) * n;
+    ev.fn = fn;
+    ev.fs = bonds.ks[k] * norm(bonds.us[k]);
+    events_.push_back(ev);
+    if (ev.mode == BreakMode::Shear && fn > 0 && fx_.contact) {
+      // Contact history: the same shear force under the contact's stiffness, at most mu F_n.
+      Vec3 us = bonds.us[k];
+      const double lim = law_.mu * fn;
+      if (ev.fs > lim && ev.fs > 0) us = (lim / ev.fs) * us;
+      if (law_.kt > 0) us = (bonds.ks[k] / law_.kt) * us;
+      pending_.push_back({i, j, us});
+    }
+    force_rebuild_ = true;
+  }
 }
 
 template <bool V, bool T, bool E> void System::force_pass() {
@@ -145,22 +291,15 @@ void System::forces() {
     diss_damp_.resize(balls.size());
     work_body_.resize(balls.size());
   }
-  const int key = (fx_.viscous ? 1 : 0) | (fx_.tangential ? 2 : 0) | (fx_.energy ? 4 : 0);
-  switch (key) {
-  case 0: force_pass<false, false, false>(); break;
-  case 1: force_pass<true, false, false>(); break;
-  case 2: force_pass<false, true, false>(); break;
-  case 3: force_pass<true, true, false>(); break;
-  case 4: force_pass<false, false, true>(); break;
-  case 5: force_pass<true, false, true>(); break;
-  case 6: force_pass<false, true, true>(); break;
-  default: force_pass<true, true, true>(); break;
-  }
+  dispatch([this](auto V, auto T, auto E) { force_pass<decltype(V)::value, decltype(T)::value, decltype(E)::value>(); }, fx_.viscous,
+           fx_.tangential, fx_.energy);
+  if (fx_.bonds)
+    dispatch([this](auto V) { bond_pass<decltype(V)::value>(); }, fx_.viscous);
 }
 
 // Sum the reactions of the pairs where the ball is second member, add body forces and local
 // damping, and kick the velocities by `kick` (dt/2; 0 at initialisation).
-template <bool G, bool D, bool E> void System::finish_pass(double kick) {
+template <bool G, bool D, bool E, bool B> void System::finish_pass(double kick) {
   const bool par = balls.size() >= min_parallel_;
   const std::size_t n = balls.size();
   Vec3* v = balls.v.data();
@@ -173,6 +312,10 @@ template <bool G, bool D, bool E> void System::finish_pass(double kick) {
   const std::uint32_t* jfirst = pairs_.jfirst.data();
   const std::uint32_t* jpairs = pairs_.jpairs.data();
   const Reaction* slot = slot_.data();
+  const std::uint32_t* bfirst = bond_first_.data();
+  const std::uint32_t* blist = bond_of_ball_.data();
+  const BondSlot* bslot = bond_slot_.data();
+  const double* rb = balls.r.data();
   const Vec3 g = gravity_;
   const double alpha = alpha_;
   const double dt = dt_;
@@ -185,6 +328,15 @@ template <bool G, bool D, bool E> void System::finish_pass(double kick) {
       const Reaction& rq = slot[jpairs[k]];
       fb += rq.f;
       tb += rq.t; // zero without tangential forces
+    }
+    if constexpr (B) {
+      // This ball's bonds in bond order (first member: +F; second: -F; torque -r nxft both).
+      for (std::uint32_t k = bfirst[b]; k < bfirst[b + 1]; ++k) {
+        const std::uint32_t e = blist[k];
+        const BondSlot& sl = bslot[e >> 1];
+        fb += (e & 1u) ? -sl.f : sl.f;
+        tb -= rb[b] * sl.nxft;
+      }
     }
     if constexpr (G) {
       fb += m[b] * g;
@@ -224,17 +376,9 @@ template <bool G, bool D, bool E> void System::finish_pass(double kick) {
 }
 
 void System::finish(double kick) {
-  const int key = (fx_.gravity ? 1 : 0) | (fx_.local_damping ? 2 : 0) | (fx_.energy ? 4 : 0);
-  switch (key) {
-  case 0: finish_pass<false, false, false>(kick); break;
-  case 1: finish_pass<true, false, false>(kick); break;
-  case 2: finish_pass<false, true, false>(kick); break;
-  case 3: finish_pass<true, true, false>(kick); break;
-  case 4: finish_pass<false, false, true>(kick); break;
-  case 5: finish_pass<true, false, true>(kick); break;
-  case 6: finish_pass<false, true, true>(kick); break;
-  default: finish_pass<true, true, true>(kick); break;
-  }
+  dispatch([this, kick](auto G, auto D, auto E, auto B) { finish_pass<decltype(G)::value, decltype(D)::value, decltype(E)::value,
+                                 decltype(B)::value>(kick); },
+           fx_.gravity, fx_.local_damping, fx_.energy, fx_.bonds);
 }
 
 void System::step() {
@@ -259,7 +403,7 @@ void System::step() {
     const Vec3 d = ns_.displacement(x[b], b, lo, ratio);
     dmax2 = std::max(dmax2, dot(d, d));
   }
-  if (ns_.needs_rebuild(dmax2, box.length())) rebuild();
+  if (force_rebuild_ || ns_.needs_rebuild(dmax2, box.length())) rebuild();
   forces();
   finish(h);
   deform();

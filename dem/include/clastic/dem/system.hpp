@@ -16,6 +16,7 @@
 // enabled set (effects.hpp), so a disabled effect has no branch in the per-contact loop.
 #pragma once
 
+#include "clastic/dem/bonds.hpp"
 #include "clastic/dem/box.hpp"
 #include "clastic/dem/contact_linear.hpp"
 #include "clastic/dem/neighbor.hpp"
@@ -34,6 +35,7 @@ struct Effects {
   bool gravity = false;       ///< body force m g
   bool local_damping = false; ///< PFC local damping F (1 - alpha sgn(F v)) per component
   bool energy = false;        ///< accumulate friction and damping dissipation every step
+  bool bonds = false;         ///< PFC contact bonds (set when the bond list is not empty)
 };
 
 /// Energy dissipated and work done, accumulated every step when Effects::energy is on [J].
@@ -49,6 +51,7 @@ class System {
 public:
   Particles balls;
   Box box;
+  BondList bonds; ///< set before init(); sorted by (i, j) there
 
   void set_contact_law(const LinearContact& law);
   void set_time_step(double dt) { dt_ = dt; }
@@ -89,6 +92,13 @@ public:
   [[nodiscard]] const std::vector<Reaction>& pair_reaction() const { return slot_; }
   [[nodiscard]] const std::vector<Vec3>& shear_history() const { return shear_; }
   [[nodiscard]] const EnergyLedger& energy() const { return ledger_; }
+  /// Every bond break so far, in the order they happened (bond order within a step).
+  [[nodiscard]] const std::vector<BreakEvent>& break_events() const { return events_; }
+  /// Force on the first ball of each bond and n x F_s, from the last step.
+  struct BondSlot {
+    Vec3 f, nxft;
+  };
+  [[nodiscard]] const std::vector<BondSlot>& bond_forces() const { return bond_slot_; }
   [[nodiscard]] Vec3 image_shift(std::uint8_t code) const { return shifts_.s[code]; }
   /// Separation x_i - x_j of pair q, image included.
   [[nodiscard]] Vec3 pair_separation(std::size_t q) const {
@@ -118,10 +128,25 @@ private:
   PairList old_pairs_;
   std::vector<Vec3> old_shear_;
 
+  // Bonds: per-ball list of (bond << 1 | second-member flag), in bond order.
+  std::vector<std::uint32_t> bond_first_, bond_of_ball_;
+  std::vector<BondSlot> bond_slot_;
+  std::vector<std::int8_t> bond_broke_;
+  struct Pending {
+    std::uint32_t i, j;
+    Vec3 shear;
+  };
+  std::vector<Pending> pending_; // shear-broken bonds in compression: become contacts
+  std::vector<BreakEvent> events_;
+  bool force_rebuild_ = false;
+
+  void setup_bonds();
+  [[nodiscard]] bool bonded(std::uint32_t i, std::uint32_t j) const;
+  template <bool V> void bond_pass();
   void rebuild();
   void forces();
   template <bool V, bool T, bool E> void force_pass();
-  template <bool G, bool D, bool E> void finish_pass(double kick);
+  template <bool G, bool D, bool E, bool B> void finish_pass(double kick);
   void finish(double kick);
   void deform();
 };
