@@ -9,6 +9,9 @@ void add_bench_command(CLI::App& app) {
   bench->require_subcommand(1);
   add_bench_constitutive(*bench);
   add_bench_dem(*bench);
+#ifdef CLASTIC_HAVE_FEM
+  add_bench_fem(*bench);
+#endif
 }
 
 } // namespace clastic::app

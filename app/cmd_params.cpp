@@ -1,23 +1,33 @@
 // `clastic params`: print every declared parameter (docs/parameters.md is this output).
 #include "commands.hpp"
 
+#include "clastic/constitutive/element_test_io.hpp"
 #include "clastic/constitutive/mcc.hpp"
 #include "clastic/core/files.hpp"
 #include "clastic/core/glossary.hpp"
 #include "clastic/dem/grain.hpp"
 #include "clastic/dem/grain_strength.hpp"
+#ifdef CLASTIC_HAVE_FEM
+#include "clastic/fem/fem_params.hpp"
+#endif
 
 #include <fmt/format.h>
 
 namespace clastic::app {
 
 std::vector<const ParamTable*> all_param_tables() {
-  return {
+  std::vector<const ParamTable*> tables{
       &constitutive::mcc_param_table(),
       &constitutive::integrator_param_table(),
+      &constitutive::element_initial_param_table(), &constitutive::driver_param_table(),
       &dem::grain_param_table(),
       &dem::bond_strength_param_table(),
   };
+  for (const auto* t : constitutive::stage_param_tables()) tables.push_back(t); // element-test
+#ifdef CLASTIC_HAVE_FEM
+  for (const auto* t : fem::fem_param_tables()) tables.push_back(t); // clastic fem
+#endif
+  return tables;
 }
 
 void add_params_command(CLI::App& app) {

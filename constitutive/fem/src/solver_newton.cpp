@@ -158,20 +158,18 @@ FemReport Solver<dim>::run(const InputFile* input,
     log_.info(fmt::format("fem: {}-D, Q{}, {} cells, {} unknowns, {} rank(s)", dim,
                           cfg_.mesh.degree, rep.n_cells, rep.n_dofs, rep.n_ranks));
 
-  // The initial state must balance the loads at t = 0 (e.g. p0 on the traction faces).
+  // The initial state must balance the loads at t = 0 (e.g. p0 on the traction faces). Its
+  // stresses are given, so they are assembled as they are (no zero-increment law call).
   {
     AffineConstraints<double> inhom, hom;
     make_constraints(0, 0, inhom, hom);
     Vector zero(owned_, relevant_, comm_);
-    const auto ev = evaluate(zero, false, 0.0, hom);
-    if (!ev.ok) throw NumericalError("fem: the initial state is outside the material's domain: " +
-                                     ev.reason);
+    const auto ev = evaluate(zero, true, 0.0, hom);
     const double r0 = ev.residual / std::max(ev.scale, 1e-300);
     if (r0 > 1e-6 && rank0_)
       log_.warn(fmt::format("fem: the initial stress is not in equilibrium with the loads at "
                             "t = 0 (relative residual {:.2e}); the first step absorbs it",
                             r0));
-    commit();
   }
   rep.steps.push_back(measure(0));
 

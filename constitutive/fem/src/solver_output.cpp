@@ -191,7 +191,27 @@ template <int dim>
 void Solver<dim>::write_record(const FemReport& rep, const InputFile* input,
                                const std::vector<const ParamValues*>& parameters,
                                const std::string& command_line) {
+  // Gather the per-cell final state on rank 0 (every rank takes part).
+  std::vector<double> mine;
+  for (const auto& cell : tria_.active_cell_iterators()) {
+    if (!cell->is_locally_owned()) continue;
+    const auto data = history_.get_data(cell);
+    const auto c = cell->center();
+    for (int d = 0; d < dim; ++d) mine.push_back(c[d]);
+    double y = 0, p = 0, q = 0, e = 0;
+    const double w = 1.0 / static_cast<double>(data.size());
+    for (const auto& pd : data) {
+      y += w * (pd->plastic_committed ? 1.0 : 0.0);
+      p += w * constitutive::mean_stress(pd->committed.stress);
+      q += w * constitutive::deviator_q(pd->committed.stress);
+      e += w * constitutive::shear_strain(pd->committed.eps_p);
+    }
+    mine.insert(mine.end(), {y, p, q, e});
+  }
+  const auto all = Utilities::MPI::gather(comm_, mine, 0);
   if (!rank0_) return;
+  std::vector<double> final_cells;
+  for (const auto& part : all) final_cells.insert(final_cells.end(), part.begin(), part.end());
   namespace fs = std::filesystem;
   fs::create_directories(cfg_.output.directory);
   RecordWriter w(cfg_.output.directory + "/" + cfg_.output.stem + ".h5", "fem");
@@ -226,6 +246,21 @@ void Solver<dim>::write_record(const FemReport& rep, const InputFile* input,
   w.write("series/cutbacks", cuts);
   w.write("series/sigma", sigma, n, 6);
   w.write("series/eps", eps, n, 6);
+  // The last converged state per cell (centre, yielded fraction, p, q, plastic shear strain),
+  // for plots of the yielded zone without a VTU reader.
+  const auto& f = final_cells;
+  const std::size_t nc = f.size() / (dim + 4);
+  std::vector<double> pos(nc * dim), yl(nc), fp(nc), fq(nc), fe(nc);
+  for (std::size_t c = 0; c < nc; ++c) {
+    const double* row = &f[c * (dim + 4)];
+    for (int d = 0; d < dim; ++d) pos[c * dim + d] = row[d];
+    yl[c] = row[dim], fp[c] = row[dim + 1], fq[c] = row[dim + 2], fe[c] = row[dim + 3];
+  }
+  w.write("final/position", pos, nc, dim);
+  w.write("final/yielding", yl);
+  w.write("final/p", fp);
+  w.write("final/q", fq);
+  w.write("final/eps_q_p", fe);
   w.attribute("/", "status", rep.status == RunStatus::Completed ? "completed" : "failed");
   w.attribute("/", "message", rep.message);
   w.attribute("/", "dofs", static_cast<double>(rep.n_dofs));

@@ -1,0 +1,97 @@
+// `clastic bench fem`: what the FE solver costs. A 3-D square footing on MCC (quarter model,
+// Q1, about 1e5 unknowns by default) loaded in a few fixed steps; prints unknowns, Newton
+// iterations per step, assembly throughput (unknowns x assemblies / assembly seconds, the
+// constitutive calls included) and linear-solve time. Under `mpirun -np 2 clastic bench fem`
+// each rank first runs the problem alone (MPI_COMM_SELF, both at once, one core each), then
+// both run it together (MPI_COMM_WORLD): the ratio of the wall times is the 1 -> 2 rank speed-up.
+#include "commands.hpp"
+
+#ifdef CLASTIC_HAVE_FEM
+
+#include "clastic/core/input.hpp"
+#include "clastic/fem/environment.hpp"
+#include "clastic/fem/fem_params.hpp"
+#include "clastic/fem/run.hpp"
+
+#include <fmt/format.h>
+
+namespace clastic::app {
+
+namespace {
+
+std::string footing_3d(int n, int degree, int steps) {
+  return fmt::format(R"(
+mesh: {{dim: 3, degree: {}, shape: footing, lx: 4, ly: 4, lz: 3, nx: {}, ny: {}, nz: {},
+        footing_half_width: 0.5}}
+material: {{model: mcc, M: 1.25, lambda: 0.2, kappa: 0.02, nu: 0.25}}
+initial_stress: {{kind: geostatic, unit_weight: 1.0e4, surcharge: 2.0e4, k0: 0.5, ocr: 1.5}}
+loading: {{t_end: 1, dt: {}, dt_max: {}, growth: 1}}
+solver: {{tolerance: 1.0e-8, linear_tolerance: 1.0e-8}}
+output: {{monitor_face: footing, vtu: false, record: false}}
+boundary:
+  - {{face: x0, kind: displacement, component: x}}
+  - {{face: y0, kind: displacement, component: y}}
+  - {{face: x1, kind: displacement, component: x}}
+  - {{face: y1, kind: displacement, component: y}}
+  - {{face: z0, kind: displacement, component: z}}
+  - {{face: surface, kind: pressure, value: 2.0e4}}
+  - {{face: footing, kind: displacement, component: z, rate: -0.01}}
+)",
+                     degree, n, n, (n * 15) / 16, 1.0 / steps, 1.0 / steps);
+}
+
+void print(const char* label, const fem::FemReport& r) {
+  long newton = 0;
+  for (std::size_t i = 1; i < r.steps.size(); ++i) newton += r.steps[i].newton_iterations;
+  const double steps = static_cast<double>(r.steps.size() - 1);
+  fmt::print("{:>10}: ranks {} | unknowns {} | cells {} | steps {} | Newton/step {:.2f} | "
+             "assembly {:.3g} unknowns/s ({} assemblies, {:.2f} s) | linear solves {:.2f} s | "
+             "wall {:.2f} s\n",
+             label, r.n_ranks, r.n_dofs, r.n_cells, steps, static_cast<double>(newton) / steps,
+             static_cast<double>(r.n_dofs) * static_cast<double>(r.n_assemblies) /
+                 r.assembly_seconds,
+             r.n_assemblies, r.assembly_seconds, r.solve_seconds, r.wall_seconds);
+}
+
+} // namespace
+
+void add_bench_fem(CLI::App& bench) {
+  auto* cmd = bench.add_subcommand(
+      "fem", "FE solver: assembly unknowns/s, Newton iterations per step, 1 -> 2 rank speed-up "
+             "(run under mpirun -np 2 for the speed-up)");
+  static int n = 32, degree = 1, steps = 3;
+  cmd->add_option("--cells", n, "cells along x and y of the quarter footing model (default 32: "
+                                "about 1e5 unknowns with Q1)")
+      ->check(CLI::Range(4, 512));
+  cmd->add_option("--degree", degree, "element degree 1 or 2")->check(CLI::Range(1, 2));
+  cmd->add_option("--steps", steps, "fixed load steps")->check(CLI::Range(1, 100));
+  cmd->callback([] {
+    int argc = 1;
+    char name[] = "clastic";
+    char* args[] = {name, nullptr};
+    char** argv = args;
+    fem::MpiSession mpi(argc, argv);
+    const bool rank0 = fem::MpiSession::rank() == 0;
+    const auto input = InputFile::parse(footing_3d(n, degree, steps), "<bench fem>");
+    const auto cfg = fem::read_fem_config(input->root());
+    const Log quiet(Verbosity::Quiet);
+    const auto serial = fem::run_fem(cfg, MPI_COMM_SELF, quiet);
+    if (rank0) print("1 rank", serial);
+    if (fem::MpiSession::size() > 1) {
+      const auto par = fem::run_fem(cfg, MPI_COMM_WORLD, quiet);
+      if (rank0) {
+        print(fmt::format("{} ranks", par.n_ranks).c_str(), par);
+        fmt::print("speed-up 1 -> {} ranks: {:.2f} (wall), {:.2f} (assembly), {:.2f} (solve)\n",
+                   par.n_ranks, serial.wall_seconds / par.wall_seconds,
+                   serial.assembly_seconds / par.assembly_seconds,
+                   serial.solve_seconds / par.solve_seconds);
+      }
+    } else if (rank0) {
+      fmt::print("(run under mpirun -np 2 for the 1 -> 2 rank speed-up)\n");
+    }
+  });
+}
+
+} // namespace clastic::app
+
+#endif

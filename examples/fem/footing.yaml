@@ -1,0 +1,20 @@
+# Rough rigid strip footing (B = 2 m) on a 6 m layer of crushable sand, plane strain, half
+# model (symmetry at x = 0). MCC with the crushable-sand parameters of the element tests;
+# geostatic initial stress (K0 = 0.5) under a 20 kPa surcharge, lightly overconsolidated.
+# The footing is pushed down 0.2 m (0.1 B) under displacement control.
+#   clastic fem footing.yaml        (or: mpirun -np 2 clastic fem footing.yaml)
+mesh: {dim: 2, degree: 2, shape: footing, lx: 8, ly: 6, nx: 16, ny: 12, footing_half_width: 1.0}
+material: {model: mcc, M: 1.25, lambda: 0.2, kappa: 0.02, elasticity: constant_poisson, nu: 0.25}
+integrator: {method: implicit}
+initial_stress: {kind: geostatic, unit_weight: 1.0e4, surcharge: 2.0e4, k0: 0.5, ocr: 1.5, e0: 0.6}
+loading: {t_end: 1, dt: 0.02, dt_max: 0.05, dt_min: 1.0e-5}
+solver: {tolerance: 1.0e-9}
+output: {directory: out, basename: footing, monitor_face: footing, vtu_every: 10}
+boundary:
+  - {face: x0, kind: displacement, component: x}     # symmetry
+  - {face: x1, kind: displacement, component: x}     # far side: smooth rigid wall
+  - {face: y0, kind: displacement, component: x}     # rough rigid base
+  - {face: y0, kind: displacement, component: y}
+  - {face: surface, kind: pressure, value: 2.0e4}    # the surcharge beside the footing
+  - {face: footing, kind: displacement, component: x}                # rough footing
+  - {face: footing, kind: displacement, component: y, rate: -0.2}    # settlement 0.2 m at t = 1

@@ -1,0 +1,17 @@
+# Homogeneous specimen (smooth platens), drained triaxial compression, the FE counterpart of
+# element_drained.yaml: crushable sand at MPa pressures, p0 = 20 MPa, OCR 2 (the DEM samples of
+# the seed paper after loading to 40 MPa and unloading to 20 MPa). Axial direction x.
+#   clastic fem specimen_drained.yaml
+mesh: {dim: 3, degree: 1, nx: 2, ny: 2, nz: 2}
+material: {model: mcc, M: 1.25, lambda: 0.2, kappa: 0.02, elasticity: constant_poisson, nu: 0.25}
+integrator: {method: implicit}
+initial_stress: {kind: isotropic, p0: 20.0e6, ocr: 2.0, e0: 0.6}
+loading: {t_end: 1, dt: 0.005, dt_max: 0.005, growth: 1}
+output: {directory: out, basename: specimen_drained, monitor_face: x1}
+boundary:
+  - {face: x0, kind: displacement, component: x}
+  - {face: y0, kind: displacement, component: y}
+  - {face: z0, kind: displacement, component: z}
+  - {face: x1, kind: displacement, component: x, rate: -0.15}   # eps_a = 0.15 at t = 1
+  - {face: y1, kind: pressure, value: 20.0e6}                   # constant cell pressure
+  - {face: z1, kind: pressure, value: 20.0e6}
