@@ -32,8 +32,11 @@ void System::set_local_damping(double alpha) {
 }
 
 void System::init() {
-  if (!(dt_ > 0)) throw NumericalError("time step not set (dt must be > 0)");
+  validate();
   shifts_.update(box.length());
+  wall_travel_.assign(walls.size(), 0.0);
+  wall_cand_.clear();
+  wall_shear_.clear();
   pairs_ = {};
   setup_bonds();
   rebuild();
@@ -76,6 +79,8 @@ void System::rebuild() {
   pending_.clear();
   force_rebuild_ = false;
   shifts_.update(box.length());
+  if (!walls.empty() || fx_.walls) wall_candidates();
+  if (fx_.auto_dt || fx_.density_scaling) update_time_step();
 }
 
 void System::setup_bonds() {
@@ -293,6 +298,7 @@ void System::forces() {
   }
   dispatch([this](auto V, auto T, auto E) { force_pass<decltype(V)::value, decltype(T)::value, decltype(E)::value>(); }, fx_.viscous,
            fx_.tangential, fx_.energy);
+  if (fx_.walls) wall_pass();
   if (fx_.bonds)
     dispatch([this](auto V) { bond_pass<decltype(V)::value>(); }, fx_.viscous);
 }
@@ -403,7 +409,13 @@ void System::step() {
     const Vec3 d = ns_.displacement(x[b], b, lo, ratio);
     dmax2 = std::max(dmax2, dot(d, d));
   }
-  if (force_rebuild_ || ns_.needs_rebuild(dmax2, box.length())) rebuild();
+  double dmax = std::sqrt(dmax2);
+  if (fx_.walls) {
+    // Walls move relative to the balls too: their travel since the rebuild adds up.
+    move_walls();
+    dmax += *std::max_element(wall_travel_.begin(), wall_travel_.end());
+  }
+  if (force_rebuild_ || ns_.needs_rebuild(dmax * dmax, box.length())) rebuild();
   forces();
   finish(h);
   deform();

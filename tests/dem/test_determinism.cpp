@@ -10,14 +10,35 @@
 using namespace clastic::dem;
 
 namespace {
+// Every effect at once: periodic in x and y (shrinking), walls in z (the top one a servo),
+// gravity, contact bonds between lattice neighbours (some break), friction, viscous and local
+// damping, energy ledgers.
 System granular_box() {
   System s;
-  s.box = clastic::dem::testing::periodic_cube(10 * 1.02e-3);
-  s.balls = clastic::dem::testing::lattice_balls(10, 1.02e-3, 0.5e-3, 0.05e-3, 17, 0.2);
+  const double a = 1.02e-3, l = 10 * a;
+  s.box = clastic::dem::testing::periodic_cube(l);
+  s.box.periodic[2] = false;
+  s.balls = clastic::dem::testing::lattice_balls(10, a, 0.5e-3, 0.05e-3, 17, 0.2);
   s.set_contact_law({2000, 2000.0 * 2 / 7, 2e4, 1e4, 0.5});
   s.set_time_step(1e-6);
   s.set_skin(0.05e-3);
-  s.set_box_velocity(-0.1 * 10.2e-3 / (2000 * 1e-6) * Vec3{1, 1, 1});
+  s.set_box_velocity(-0.1 * l / (2000 * 1e-6) * Vec3{1, 1, 0});
+  for (std::uint32_t b = 0; b + 1 < s.balls.size(); b += 3)
+    if (norm(s.balls.x[b] - s.balls.x[b + 1]) < 1.1e-3)
+      s.bonds.add(b, b + 1, norm(s.balls.x[b] - s.balls.x[b + 1]), 4000, 4000, 2e-3, 2e-3, int(b));
+  Wall bottom, top;
+  bottom.normal = {0, 0, 1};
+  bottom.kn = 4000;
+  bottom.kt = 1000;
+  bottom.mu = 0.3;
+  top = bottom;
+  top.point = {0, 0, l};
+  top.normal = {0, 0, -1};
+  top.servo = true;
+  top.target = 1e3;
+  top.area = l * l;
+  top.v_max = 0.02;
+  s.walls = {bottom, top};
   s.set_energy_tracking(true);
   s.set_local_damping(0.3);
   s.set_gravity({0, 0, -9.81});
@@ -46,6 +67,14 @@ TEST(Determinism, BitwiseIdenticalForOneAndTwoThreads) {
   ASSERT_EQ(a.shear_history().size(), b.shear_history().size());
   for (std::size_t q = 0; q < a.shear_history().size(); ++q)
     ASSERT_EQ(a.shear_history()[q], b.shear_history()[q]) << q;
+  EXPECT_GT(a.break_events().size(), 0u);
+  ASSERT_EQ(a.break_events().size(), b.break_events().size());
+  for (std::size_t k = 0; k < a.break_events().size(); ++k) {
+    EXPECT_EQ(a.break_events()[k].step, b.break_events()[k].step);
+    EXPECT_EQ(a.break_events()[k].ball_i, b.break_events()[k].ball_i);
+    EXPECT_EQ(a.break_events()[k].position, b.break_events()[k].position);
+  }
+  EXPECT_EQ(a.walls[1].point, b.walls[1].point);
   EXPECT_EQ(a.energy().friction, b.energy().friction);
   EXPECT_EQ(a.energy().local_damping, b.energy().local_damping);
 }

@@ -21,6 +21,7 @@
 #include "clastic/dem/contact_linear.hpp"
 #include "clastic/dem/neighbor.hpp"
 #include "clastic/dem/particles.hpp"
+#include "clastic/dem/walls.hpp"
 
 #include <cstdint>
 #include <vector>
@@ -36,6 +37,9 @@ struct Effects {
   bool local_damping = false; ///< PFC local damping F (1 - alpha sgn(F v)) per component
   bool energy = false;        ///< accumulate friction and damping dissipation every step
   bool bonds = false;         ///< PFC contact bonds (set when the bond list is not empty)
+  bool walls = false;         ///< planar walls (set when there are walls)
+  bool auto_dt = false;       ///< time step = safety x critical, re-evaluated at rebuilds
+  bool density_scaling = false; ///< inertial masses scaled so that the critical step is dt
 };
 
 /// Energy dissipated and work done, accumulated every step when Effects::energy is on [J].
@@ -52,6 +56,7 @@ public:
   Particles balls;
   Box box;
   BondList bonds; ///< set before init(); sorted by (i, j) there
+  std::vector<Wall> walls; ///< set before init(); their positions and velocities evolve
 
   void set_contact_law(const LinearContact& law);
   void set_time_step(double dt) { dt_ = dt; }
@@ -68,6 +73,25 @@ public:
   /// Edge velocity of the periodic box per axis [m/s] (affine deformation, step 5).
   void set_box_velocity(Vec3 v) { box_velocity_ = v; }
   [[nodiscard]] Vec3 box_velocity() const { return box_velocity_; }
+
+  /// Time step from the critical one: dt = safety * dt_crit, re-evaluated at every rebuild.
+  void set_time_step_auto(double safety) {
+    fx_.auto_dt = true;
+    safety_ = safety;
+  }
+  /// Density scaling for quasi-static runs: each ball's inertial mass (and inertia) is raised
+  /// so that its own critical step is dt / safety (PFC's scheme); reported by mass_scale().
+  void set_density_scaling(double safety) {
+    fx_.density_scaling = true;
+    safety_ = safety;
+  }
+  /// Largest and mean ratio inertial / physical mass (1 without density scaling).
+  [[nodiscard]] std::pair<double, double> mass_scale() const;
+  /// Critical time step min_b sqrt(m_b / K_b) over translation and rotation, K_b the summed
+  /// stiffness of the ball's contacts, bonds and walls per axis (as YADE's
+  /// GlobalStiffnessTimeStepper); a ball without contacts counts one contact of stiffness kn.
+  [[nodiscard]] double critical_time_step() const;
+  [[nodiscard]] const std::vector<WallState>& wall_states() const { return wall_state_; }
 
   /// First neighbour build and force evaluation; call after the balls and the box are set.
   void init();
@@ -139,6 +163,21 @@ private:
   std::vector<Pending> pending_; // shear-broken bonds in compression: become contacts
   std::vector<BreakEvent> events_;
   bool force_rebuild_ = false;
+  double safety_ = 0.8;
+  std::vector<double> mass_phys_; // physical masses under density scaling
+  // Walls: candidate balls within reach at the last rebuild, with shear history.
+  std::vector<std::vector<std::uint32_t>> wall_cand_;
+  std::vector<std::vector<Vec3>> wall_shear_;
+  std::vector<WallState> wall_state_;
+  std::vector<double> wall_travel_;
+  std::vector<Vec3> wall_force_;
+
+  void validate() const;
+  void stiffness(std::vector<Vec3>& kt, std::vector<Vec3>& kr) const;
+  void update_time_step();
+  void wall_candidates();
+  void wall_pass();
+  void move_walls();
 
   void setup_bonds();
   [[nodiscard]] bool bonded(std::uint32_t i, std::uint32_t j) const;
