@@ -423,7 +423,42 @@ void System::step() {
   time_ += dt;
 }
 
+void System::set_cell_stress_control(int axis, double target, double max_rate, double alpha) {
+  if (axis < 0 || axis > 2 || !(max_rate > 0) || !(alpha > 0 && alpha <= 1))
+    throw NumericalError("cell stress control needs an axis 0..2, max_rate > 0, 0 < alpha <= 1");
+  cell_servo_[axis] = {true, target, max_rate, alpha};
+}
+
+void System::cell_servo() {
+  double vs[3] = {0, 0, 0}, k[3] = {0, 0, 0};
+  bool any = false;
+  for (const auto& c : cell_servo_) any = any || c.on;
+  if (!any) return;
+  for (std::size_t q = 0; q < pairs_.size(); ++q) {
+    const Vec3 fq = -slot_[q].f;
+    if (fq == Vec3{}) continue;
+    const Vec3 d = pair_separation(q);
+    const double d2 = dot(d, d);
+    for (int a = 0; a < 3; ++a) {
+      vs[a] += d[a] * fq[a];
+      k[a] += law_.kn * d[a] * d[a] * d[a] * d[a] / d2;
+    }
+  }
+  const double vol = box.volume();
+  const Vec3 len = box.length();
+  for (int a = 0; a < 3; ++a) {
+    const auto& c = cell_servo_[a];
+    if (!c.on) continue;
+    const double sigma = vs[a] / vol, stiff = k[a] / vol;
+    double rate = stiff > 0 ? c.alpha * (sigma - c.target) / (stiff * dt_)
+                            : (sigma > c.target ? c.max_rate : -c.max_rate);
+    rate = std::clamp(rate, -c.max_rate, c.max_rate);
+    box_velocity_[a] = rate * len[a];
+  }
+}
+
 void System::deform() {
+  cell_servo();
   if (box_velocity_ == Vec3{}) return;
   const Vec3 l0 = box.length();
   Vec3 l1 = l0 + dt_ * box_velocity_;

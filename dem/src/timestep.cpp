@@ -110,6 +110,9 @@ void System::validate() const {
     if (fx_.gravity && box.periodic[a] && gravity_[a] != 0)
       throw NumericalError(fmt::format("gravity and the periodic cell are incompatible along {}: "
                                        "nothing supports the weight", "xyz"[a]));
+    if (cell_servo_[a].on && !box.periodic[a])
+      throw NumericalError(fmt::format("cell stress control along open axis {}: only a periodic "
+                                       "axis deforms with the cell", "xyz"[a]));
     if (box_velocity_[a] != 0 && !box.periodic[a])
       throw NumericalError(fmt::format("box deformation along open axis {}: only a periodic "
                                        "axis deforms with the cell", "xyz"[a]));

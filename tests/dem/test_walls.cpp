@@ -158,3 +158,23 @@ TEST(TimeStep, CriticalStepOfAContactAndItsAutomaticUse) {
   EXPECT_NEAR(s.critical_time_step(), expected, 1e-15 * expected);
   EXPECT_NEAR(s.dt(), 0.8 * expected, 1e-15 * expected);
 }
+
+TEST(PeriodicCell, ReachesATargetStressOnEveryAxis) {
+  // A loose periodic lattice (solid fraction 0.3) compressed by the cell's servo to 2 kPa
+  // isotropic; local damping removes the kinetic energy. Each normal stress must settle within
+  // 1 % of the target.
+  System s;
+  const double a = 1.2e-3;
+  s.box = clastic::dem::testing::periodic_cube(6 * a);
+  s.balls = clastic::dem::testing::lattice_balls(6, a, 0.5e-3, 0.05e-3, 9, 0.0);
+  s.set_contact_law({2000, 500, 0, 0, 0.3});
+  s.set_local_damping(0.7);
+  s.set_time_step(2e-6);
+  s.set_skin(0.05e-3);
+  for (int ax = 0; ax < 3; ++ax) s.set_cell_stress_control(ax, 2e3, 20.0);
+  s.init();
+  s.run(60000);
+  const auto m = measure(s);
+  for (int ax = 0; ax < 3; ++ax) EXPECT_NEAR(m.stress[ax] / 2e3, 1.0, 0.01) << "axis " << ax;
+  EXPECT_LT(m.porosity, 0.7 - 0.05); // it was compressed
+}

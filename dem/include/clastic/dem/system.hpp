@@ -70,6 +70,10 @@ public:
     min_parallel_ = n;
     ns_.set_min_parallel(n);
   }
+  /// Stress control of periodic axis `axis`: the edge follows a servo on the Love-Weber normal
+  /// stress, strain rate = alpha (sigma_aa - target) / (K_aa dt) (extension positive) with
+  /// K_aa = sum kn d_a^4 / |d|^2 / V the cell's affine stiffness, capped at max_rate [1/s].
+  void set_cell_stress_control(int axis, double target, double max_rate, double alpha = 0.5);
   /// Edge velocity of the periodic box per axis [m/s] (affine deformation, step 5).
   void set_box_velocity(Vec3 v) { box_velocity_ = v; }
   [[nodiscard]] Vec3 box_velocity() const { return box_velocity_; }
@@ -138,6 +142,12 @@ private:
   Vec3 gravity_{};
   double alpha_ = 0.7;
   Vec3 box_velocity_{};
+  struct CellServo {
+    bool on = false;
+    double target = 0, max_rate = 0, alpha = 0.5;
+  };
+  std::array<CellServo, 3> cell_servo_{};
+  void cell_servo();
   NeighborSearch ns_;
   PairList pairs_;
   ImageShifts shifts_;
