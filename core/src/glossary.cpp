@@ -81,6 +81,11 @@ const std::vector<GlossaryEntry>& glossary() {
       {"survival_probability", "-", "survival probability P_s (rank estimate i / (N + 1))"},
       {"radius", "m", "ball radius"},
       {"velocity", "m/s", "velocity x y z"},
+      {"spin", "rad/s", "angular velocity x y z"},
+      {"normal_force", "N", "normal force of a contact or bond, compression positive"},
+      {"shear_force", "N", "magnitude of the shear force of a contact or bond"},
+      {"bond_state", "-", "snapshot line: 0 contact, 1 intact bond, 2 contact where a bond broke"},
+      {"image", "-", "snapshot point: 1 where it is a periodic image drawn as a line end, else 0"},
       // --- finite elements
       {"load", "N", "resultant load on a boundary"},
       {"settlement", "m", "displacement of a loaded boundary"},
