@@ -46,16 +46,25 @@ std::string find_plot_script() {
   throw Error("--plot: cannot find plot_element_test.py (looked in: " + tried + ")");
 }
 
+// The interpreter: $CLASTIC_PYTHON, else the system /usr/bin/python3 (where Debian's
+// python3-matplotlib and python3-h5py live), else python3 on PATH.
+std::string python() {
+  if (const char* env = std::getenv("CLASTIC_PYTHON"); env && *env) return env;
+  if (fs::exists("/usr/bin/python3")) return "/usr/bin/python3";
+  return "python3";
+}
+
 void plot(const std::string& record, const std::string& png, const Log& log) {
   const std::string script = find_plot_script();
-  const std::string cmd = fmt::format("python3 {} {} -o {}", shell_quote(script),
-                                      shell_quote(record), shell_quote(png));
+  const std::string cmd = fmt::format("{} {} {} -o {}", shell_quote(python()),
+                                      shell_quote(script), shell_quote(record), shell_quote(png));
   log.detail("plot: " + cmd);
   const int status = std::system(cmd.c_str());
   const int rc = status == -1 ? -1 : WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   if (rc == 127)
-    throw Error("--plot: python3 was not found on PATH (install python3 with matplotlib and "
-                "h5py, e.g. apt-get install python3-matplotlib python3-h5py)");
+    throw Error("--plot: " + python() +
+                " was not found (install python3 with matplotlib and h5py, e.g. apt-get install "
+                "python3-matplotlib python3-h5py, or set CLASTIC_PYTHON)");
   if (rc != 0)
     throw Error(fmt::format("--plot: {} failed (exit code {}); the record {} was written",
                             script, rc, record));
