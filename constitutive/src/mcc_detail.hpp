@@ -125,9 +125,13 @@ template <int N> Dual<N> exp(const Dual<N>& a) {
   const double e = std::exp(a.v);
   return a.chain(e, e);
 }
+/// At a.v = 0 the derivative is taken as 0: sqrt is used only on sums of squares (the distance
+/// to the ellipse centre), whose own derivative vanishes there, and 0 * inf would give NaN.
+/// The state at the ellipse centre (p = pc / 2, q = 0) is deep inside the surface, so the
+/// value of this subgradient never steers a return.
 template <int N> Dual<N> sqrt(const Dual<N>& a) {
   const double r = std::sqrt(a.v);
-  return a.chain(r, 0.5 / r);
+  return a.chain(r, r > 0.0 ? 0.5 / r : 0.0);
 }
 
 /// psi(t) = (1 - e^-t) / t and psi'(t): the secant specific volume over a step is v_n psi(d eps_v)

@@ -323,3 +323,30 @@ TEST(HardCases, NewtonFailureReturnsCutAndSubsteppingRecovers) {
 }
 
 } // namespace
+
+// The ellipse centre p = pc / 2, q = 0 (isotropic OCR 2, the seed paper's state after unloading
+// from 40 to 20 MPa): the distance-form yield residual has a square root of zero there. A zero
+// increment must return the start state unchanged, and small increments in any direction
+// must be elastic steps with the elastic tangent (found by the FE solver's t = 0 check).
+TEST(HardCases, EllipseCentreIsAnOrdinaryElasticState) {
+  for (const auto el : kAll) {
+    for (const auto integ : {Integrator::Implicit, Integrator::Explicit}) {
+      const MccParameters par = sand(el);
+      const MaterialState s0 = mcc_isotropic_state(par, 20e6, 2.0, 0.5);
+      ASSERT_DOUBLE_EQ(mean_stress(s0.stress), 0.5 * s0.pc);
+      const StepResult r0 = mcc_step(par, tight(integ), s0, Vec6::Zero());
+      ASSERT_EQ(r0.status, StepStatus::Ok) << name_of(el) << ": " << r0.reason;
+      EXPECT_FALSE(r0.plastic);
+      EXPECT_LE((r0.state.stress - s0.stress).norm(), 1e-12 * s0.stress.norm());
+      EXPECT_TRUE(r0.tangent.allFinite());
+      const Mat6 De = mcc_elastic_tangent(par, s0);
+      EXPECT_LE((r0.tangent - De).norm(), 1e-8 * De.norm()) << name_of(el);
+      Vec6 d;
+      d << 1e-6, -2e-6, 0.5e-6, 1e-6, 0.0, -1e-6;
+      const StepResult r1 = mcc_step(par, tight(integ), s0, d);
+      ASSERT_EQ(r1.status, StepStatus::Ok) << name_of(el) << ": " << r1.reason;
+      EXPECT_FALSE(r1.plastic);
+      EXPECT_TRUE(r1.state.stress.allFinite());
+    }
+  }
+}
