@@ -17,9 +17,13 @@ add_test(NAME app.params_unknown_section
 
 # docs/parameters.md and the glossary in docs/records.md are generated from the declarations;
 # this fails when they are stale (regenerate with: cmake --build build --target update-docs).
-add_test(NAME app.docs_parameters_current
-         COMMAND ${CMAKE_COMMAND} -DEXE=${CLASTIC_EXE} -DSRC=${PROJECT_SOURCE_DIR}
-                 -DMODE=check -P ${PROJECT_SOURCE_DIR}/cmake/ClasticDocs.cmake)
+# The docs describe the full build (with the deal.II solver, whose fem.* tables are listed), so
+# the check runs only there.
+if(TARGET clastic_fem)
+  add_test(NAME app.docs_parameters_current
+           COMMAND ${CMAKE_COMMAND} -DEXE=${CLASTIC_EXE} -DSRC=${PROJECT_SOURCE_DIR}
+                   -DMODE=check -P ${PROJECT_SOURCE_DIR}/cmake/ClasticDocs.cmake)
+endif()
 
 # cmake --install gives a prefix with the executable, libraries, headers and a working
 # find_package(Clastic) config.
