@@ -47,10 +47,8 @@ run_population(std::size_t n, std::uint64_t base_seed, int threads,
   for (const auto& g : out.grains)
     if (g.failed) strengths.push_back(g.strength);
   out.n_failed = strengths.size();
-  if (strengths.size() < 3)
-    throw NumericalError(fmt::format("only {} of {} grains failed: no Weibull fit (raise the "
-                                     "maximum strain or check the strengths)",
-                                     strengths.size(), n));
+  // Fewer than 3 strengths give no fit: the outcome says so by rank.n == 0.
+  if (strengths.size() < 3) return out;
   out.rank = weibull_rank_fit(strengths);
   out.mle = weibull_mle_fit(strengths, confidence);
   return out;

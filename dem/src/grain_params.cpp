@@ -27,6 +27,13 @@ const ParamTable& grain_param_table() {
           choice("orientation", {"random", "axial", "fixed"}, "random",
                  "uniform random rotation, random rotation about z (the platen axis) only, or "
                  "the lattice frame"),
+          positive("density", "kg/m^3", 2650.0, "ball density (quartz; the paper gives none)"),
+          positive("kn", "N/m", 4e6, "ball contact normal stiffness (seed paper)"),
+          positive("ks", "N/m", 4e6, "ball contact shear stiffness (seed paper)"),
+          real("friction", "-", 0.5, 0.0, 10.0, "ball-ball friction coefficient (seed paper)"),
+          positive("bond_kn", "N/m", 4e6,
+                   "contact bond normal stiffness (PFC contact bond: the contact's, by default)"),
+          positive("bond_ks", "N/m", 4e6, "contact bond shear stiffness"),
           integer("seed", 1, 0, 9007199254740991L,
                   "base seed; grain i of a population uses an independent stream derived from "
                   "(seed, i)"),
@@ -45,6 +52,12 @@ GrainSpec grain_spec_from(const ParamValues& v) {
   s.orientation = o == "random"  ? Orientation::Random
                   : o == "axial" ? Orientation::Axial
                                  : Orientation::Fixed;
+  s.material.density = v.real("density");
+  s.material.kn = v.real("kn");
+  s.material.ks = v.real("ks");
+  s.material.friction = v.real("friction");
+  s.material.bond_kn = v.real("bond_kn");
+  s.material.bond_ks = v.real("bond_ks");
   // At least two balls must remain after omission (connectivity is checked when building).
   const auto n = lattice_sphere(s.lattice, 1.0, s.cutoff_ratio).size();
   const auto n_omit = static_cast<std::size_t>(std::llround(s.omit_fraction * double(n)));

@@ -17,9 +17,9 @@ const ParamTable& bond_strength_param_table() {
           choice("scheme", {"constant", "flaws", "weibull", "normal", "list"}, "flaws",
                  "X = 1; the seed paper's flaws; Weibull(m, 1); normal(1, cv) truncated at 0; "
                  "drawn from `factors`"),
-          positive("normal_strength", "N", 5.0,
+          positive("normal_strength", "N", 0.5,
                    "tensile strength of an unflawed bond (the paper gives none: docs/grains.md)"),
-          positive("shear_strength", "N", 5.0, "shear strength of an unflawed bond"),
+          positive("shear_strength", "N", 0.5, "shear strength of an unflawed bond"),
           real("unflawed_min", "-", 0.4, 0.0, 1.0,
                "flaws: a, lower end of the per-grain unflawed probability U(a, b)"),
           real("unflawed_max", "-", 1.0, 0.0, 1.0,

@@ -63,17 +63,14 @@ TEST(CrushPopulation, SameResultsForAnyThreadCountAndDistinctSeeds) {
   EXPECT_GT(one.mle.m_hi, 3.0);
 }
 
-TEST(CrushPopulation, ErrorsComeOutOfTheThreadsAndTooFewFailuresAreReported) {
+TEST(CrushPopulation, ErrorsComeOutOfTheThreadsAndTooFewFailuresGiveNoFit) {
   const auto bad = [](std::size_t i, std::uint64_t) -> CrushOutcome {
     if (i == 5) throw NumericalError("grain 5 blew up");
     return {};
   };
   EXPECT_THROW((void)run_population(10, 1, 2, bad), NumericalError);
   const auto none = [](std::size_t, std::uint64_t) { return CrushOutcome{}; };
-  try {
-    (void)run_population(10, 1, 2, none);
-    FAIL();
-  } catch (const NumericalError& e) {
-    EXPECT_NE(std::string(e.what()).find("only 0 of 10 grains failed"), std::string::npos);
-  }
+  const auto p = run_population(10, 1, 2, none);
+  EXPECT_EQ(p.n_failed, 0u);
+  EXPECT_EQ(p.rank.n, 0u) << "no Weibull fit from fewer than 3 strengths";
 }

@@ -8,11 +8,17 @@
 // every orientation, as McDowell & Bolton's d is the nominal grain size. The initial platen gap
 // (the grain's height along z, 4.27 d to 5 d for HCP-57 by orientation) is recorded beside it.
 //
-// This header holds the parts of the protocol that do not depend on the DEM engine: the failure
-// criterion and the population runner (seeds, threads, Weibull analysis). The crushing of one
-// grain itself needs rigid walls and contact bonds from the engine.
+// Parts: the failure criterion and the population runner (seeds, threads, Weibull analysis) are
+// independent of the engine; crush_grain() runs one test on the DEM engine (system.hpp): balls
+// and contact bonds of the grain, two rigid walls as platens, local damping, the time step from
+// the critical one.
 #pragma once
 
+#include "clastic/core/input.hpp"
+#include "clastic/core/params.hpp"
+#include "clastic/dem/bonds.hpp"
+#include "clastic/dem/grain.hpp"
+#include "clastic/dem/grain_strength.hpp"
 #include "clastic/dem/weibull.hpp"
 
 #include <cstdint>
@@ -57,6 +63,60 @@ struct CrushOutcome {
   std::int32_t largest_fragment = 0; ///< balls in the largest piece at the end
 };
 
+/// The platens and the loading (the `crush` section).
+struct PlatenSpec {
+  double speed = 0.05;               ///< upper platen speed [m/s]
+  double kn = 4e6, ks = 4e6;         ///< platen stiffness [N/m]
+  double friction = 0.5;             ///< platen-ball friction [-]
+  double damping = 0.7;              ///< local damping alpha (PFC) [-]
+  double dt_safety = 0.8;            ///< time step / critical time step [-]
+  double max_strain = 0.2;           ///< stop at this platen travel / D [-]
+  double post_failure_strain = 0.02; ///< further travel / D after failure, for the fragments
+  double drop_fraction = 0.5;        ///< failure: force below (1 - drop) x peak [-]
+  double min_peak_ratio = 0.1;       ///< failure only once the peak exceeds this x normal_strength
+  long sample_every = 50;            ///< steps between samples of the curve
+};
+
+/// The force-displacement curve of one test, one entry per sample.
+struct CrushCurve {
+  std::vector<double> displacement;             ///< platen travel [m]
+  std::vector<double> force;                    ///< mean of the two platen forces [N]
+  std::vector<double> force_upper, force_lower; ///< each platen's force, compression positive
+  std::vector<double> bonds_broken;
+};
+
+struct CrushRun {
+  CrushOutcome outcome;
+  CrushCurve curve;
+  std::vector<BreakEvent> breaks;
+  std::vector<std::int32_t> fragment_sizes; ///< balls per connected piece at the end, largest first
+  long steps = 0;
+  double dt = 0; ///< time step used [s]
+  std::size_t n_balls = 0, n_bonds = 0;
+  double bounding_diameter = 0; ///< D [m]
+};
+
+/// Crush the grain of seed `seed` between platens normal to z (crush_grain.cpp).
+[[nodiscard]] CrushRun crush_grain(const GrainSpec& grain, const BondStrengthSpec& bonds,
+                                   const PlatenSpec& platen, std::uint64_t seed);
+
+const ParamTable& crush_param_table();
+[[nodiscard]] PlatenSpec platen_spec_from(const ParamValues& v);
+
+/// Everything a `clastic crush` input file sets: sections grain, bond_strength, crush.
+struct CrushSetup {
+  GrainSpec grain;
+  std::uint64_t seed = 1;
+  BondStrengthSpec bonds;
+  PlatenSpec platen;
+  std::size_t n_grains = 100;
+  int threads = 0;
+  std::size_t curves = 10;
+  double confidence = 0.95;
+  std::vector<ParamValues> values; ///< for the record's /parameters
+};
+[[nodiscard]] CrushSetup read_crush_setup(const InputFile& input);
+
 /// Seed of grain i of a population with base seed `base_seed` (random.hpp: independent streams,
 /// the same for any thread count).
 [[nodiscard]] std::uint64_t population_seed(std::uint64_t base_seed, std::size_t i);
@@ -70,11 +130,21 @@ struct PopulationOutcome {
 
 /// Run `crush(i, seed_i)` for i = 0 .. n - 1 on `threads` OpenMP threads (0: the default), each
 /// result kept at its index, then fit Weibull statistics to the strengths of the grains that
-/// failed. The result does not depend on the thread count when `crush` is a pure function of its
-/// arguments. Throws NumericalError if fewer than 3 grains failed.
+/// failed (none, rank.n == 0, when fewer than 3 failed). The result does not depend on the thread
+/// count when `crush` is a pure function of its arguments.
 [[nodiscard]] PopulationOutcome
 run_population(std::size_t n, std::uint64_t base_seed, int threads,
                const std::function<CrushOutcome(std::size_t, std::uint64_t)>& crush,
                double confidence = 0.95);
+
+/// A population of crushing tests and all that goes into its record.
+struct CrushPopulation {
+  PopulationOutcome population;
+  std::vector<CrushRun> runs; ///< every grain's run (curves of the first `curves` kept)
+};
+[[nodiscard]] CrushPopulation crush_population(const CrushSetup& setup);
+
+/// Record layout (docs/grains.md): /grains/*, /weibull/*, /curves/grain_<i>/*, /breaks/*.
+void write_crush_record(RecordWriter& w, const CrushSetup& setup, const CrushPopulation& c);
 
 } // namespace clastic::dem

@@ -36,12 +36,24 @@ enum class Orientation {
   Fixed,  ///< lattice frame = grain frame
 };
 
+/// What the grain's balls and bonds are made of (seed paper: kn = ks = 4e6 N/m, friction 0.5;
+/// density and bond stiffness not given, docs/grains.md).
+struct GrainMaterial {
+  double density = 2650; ///< ball density [kg/m^3] (quartz)
+  double kn = 4e6;       ///< ball contact normal stiffness [N/m]
+  double ks = 4e6;       ///< ball contact shear stiffness [N/m]
+  double friction = 0.5; ///< ball-ball friction coefficient [-]
+  double bond_kn = 4e6;  ///< contact bond normal stiffness [N/m]
+  double bond_ks = 4e6;  ///< contact bond shear stiffness [N/m]
+};
+
 struct GrainSpec {
   Lattice lattice = Lattice::Hcp;
   double ball_diameter = 1e-4; ///< d [m]
   double cutoff_ratio = 2.0;   ///< radius of the cutting sphere / d [-]
   double omit_fraction = 0.0;  ///< share of the lattice sphere's balls removed at random [-]
   Orientation orientation = Orientation::Random;
+  GrainMaterial material;
 };
 
 using Bond = std::array<std::int32_t, 2>; ///< ball indices, first < second

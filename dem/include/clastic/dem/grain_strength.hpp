@@ -31,8 +31,8 @@ enum class StrengthScheme { Constant, Flaws, Weibull, Normal, List };
 
 struct BondStrengthSpec {
   StrengthScheme scheme = StrengthScheme::Flaws;
-  double normal_strength = 5.0;   ///< tensile strength of an unflawed bond [N]
-  double shear_strength = 5.0;    ///< shear strength of an unflawed bond [N]
+  double normal_strength = 0.5;   ///< tensile strength of an unflawed bond [N]
+  double shear_strength = 0.5;    ///< shear strength of an unflawed bond [N]
   double unflawed_min = 0.4;      ///< a: lower end of U(a, b) [-]
   double unflawed_max = 1.0;      ///< b: upper end of U(a, b) [-]
   double flaw_factor = 0.05;      ///< f: flawed strength / unflawed strength [-]
