@@ -7,6 +7,7 @@
 #include "clastic/core/glossary.hpp"
 #include "clastic/dem/grain.hpp"
 #include "clastic/dem/grain_strength.hpp"
+#include "clastic/dem/scene.hpp"
 #ifdef CLASTIC_HAVE_FEM
 #include "clastic/fem/fem_params.hpp"
 #endif
@@ -22,6 +23,7 @@ std::vector<const ParamTable*> all_param_tables() {
       &constitutive::element_initial_param_table(), &constitutive::driver_param_table(),
       &dem::grain_param_table(),
       &dem::bond_strength_param_table(),
+      &dem::scene_particles_param_table(), &dem::scene_generate_param_table(), &dem::scene_contact_param_table(), &dem::scene_bonds_param_table(), &dem::scene_wall_param_table(), &dem::scene_periodic_param_table(), &dem::scene_damping_param_table(), &dem::scene_gravity_param_table(), &dem::scene_time_param_table(), &dem::scene_run_param_table(), // scene.hpp
   };
   for (const auto* t : constitutive::stage_param_tables()) tables.push_back(t); // element-test
 #ifdef CLASTIC_HAVE_FEM

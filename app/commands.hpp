@@ -23,6 +23,7 @@ std::vector<const ParamTable*> all_param_tables();
 void add_params_command(CLI::App& app);
 void add_element_test_command(CLI::App& app);
 void add_crush_command(CLI::App& app); // cmd_crush.cpp
+void add_dem_command(CLI::App& app);   // cmd_dem.cpp: `clastic dem run`
 void add_bench_command(CLI::App& app); // `clastic bench <what>`, see cmd_bench.cpp
 void add_fem_command(CLI::App& app);   // cmd_fem.cpp, only with CLASTIC_HAVE_FEM
 

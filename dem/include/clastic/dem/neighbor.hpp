@@ -20,6 +20,9 @@
 
 namespace clastic::dem {
 
+class StateWriter;
+class StateReader;
+
 struct PairList {
   std::vector<std::uint32_t> i, j;
   std::vector<std::uint8_t> image; ///< image_code of the pair (kNoImage if none)
@@ -59,6 +62,9 @@ public:
   [[nodiscard]] Vec3 ratio(Vec3 length_now) const;
 
   [[nodiscard]] long n_builds() const { return n_builds_; }
+  /// Checkpoint of what needs_rebuild() and displacement() read (checkpoint_state.cpp).
+  void save_state(StateWriter& out) const;
+  void load_state(StateReader& in);
   [[nodiscard]] Vec3 grid() const { return {double(nc_[0]), double(nc_[1]), double(nc_[2])}; }
 
 private:

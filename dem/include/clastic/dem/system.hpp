@@ -28,6 +28,9 @@
 
 namespace clastic::dem {
 
+class StateWriter;
+class StateReader;
+
 /// Which effects run. A disabled effect costs nothing in the step loop.
 struct Effects {
   bool contact = true;        ///< linear contact (kn, with kt/mu where tangential)
@@ -103,6 +106,10 @@ public:
   void run(long n_steps) {
     for (long s = 0; s < n_steps; ++s) step();
   }
+  /// Checkpoint: every member that the next step reads, bitwise (checkpoint_state.cpp); a
+  /// System restored with load_state() continues exactly as the saved one would have.
+  void save_state(StateWriter& out) const;
+  void load_state(StateReader& in);
 
   [[nodiscard]] const Effects& effects() const { return fx_; }
   [[nodiscard]] const LinearContact& contact_law() const { return law_; }

@@ -1,0 +1,111 @@
+#include "clastic/dem/run.hpp"
+
+#include "clastic/core/files.hpp"
+#include "clastic/dem/checkpoint.hpp"
+#include "clastic/dem/measures.hpp"
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+
+namespace clastic::dem {
+
+void measure_row(const System& s, RunSeries& out) {
+  const Measures m = measure(s);
+  // Love-Weber over bonds too (Potyondy & Cundall 2004, eq. 21): sigma += (1/V) d (x) F,
+  // d = x_i - x_j (nearest image), F the bond force on i; intact bonds only carry force.
+  std::array<double, 6> sig = m.stress;
+  double e_bond = 0;
+  long n_intact = 0;
+  const auto& bf = s.bond_forces();
+  const Vec3 len = s.box.length();
+  for (std::size_t k = 0; k < s.bonds.size(); ++k) {
+    if (!s.bonds.alive[k]) continue;
+    ++n_intact;
+    Vec3 d = s.balls.x[s.bonds.i[k]] - s.balls.x[s.bonds.j[k]];
+    for (int a = 0; a < 3; ++a)
+      if (s.box.periodic[a]) d[a] -= len[a] * std::nearbyint(d[a] / len[a]);
+    const Vec3 f = bf[k].f;
+    sig[0] += d.x * f.x / m.volume;
+    sig[1] += d.y * f.y / m.volume;
+    sig[2] += d.z * f.z / m.volume;
+    sig[3] += 0.5 * (d.y * f.z + d.z * f.y) / m.volume;
+    sig[4] += 0.5 * (d.x * f.z + d.z * f.x) / m.volume;
+    sig[5] += 0.5 * (d.x * f.y + d.y * f.x) / m.volume;
+    const double dn = s.bonds.d0[k] - norm(d);
+    const Vec3 u = s.bonds.us[k];
+    e_bond += 0.5 * s.bonds.kn[k] * dn * dn + 0.5 * s.bonds.ks[k] * dot(u, u);
+  }
+  const double p = (sig[0] + sig[1] + sig[2]) / 3.0;
+  // q = sqrt(3 J2), J2 = ((sxx-syy)^2 + (syy-szz)^2 + (szz-sxx)^2) / 6 + syz^2 + sxz^2 + sxy^2.
+  const double j2 = ((sig[0] - sig[1]) * (sig[0] - sig[1]) + (sig[1] - sig[2]) * (sig[1] - sig[2]) +
+                     (sig[2] - sig[0]) * (sig[2] - sig[0])) / 6.0 +
+                    sig[3] * sig[3] + sig[4] * sig[4] + sig[5] * sig[5];
+  const EnergyLedger& e = s.energy();
+  double wall_work = 0;
+  for (const auto& ws : s.wall_states()) wall_work += ws.work;
+  const double row[kSeriesNames.size()] = {
+      double(s.step_count()), s.time(), s.dt(), p, std::sqrt(3 * j2), double(m.n_contacts),
+      m.coordination, m.porosity, m.unbalanced, m.kinetic_energy, m.strain_energy + e_bond,
+      e.boundary_work + wall_work, e.friction, e.local_damping, e.viscous, e.body_work,
+      double(n_intact), double(s.bonds.size() - std::size_t(n_intact)), double(s.n_rebuilds())};
+  for (std::size_t c = 0; c < kSeriesNames.size(); ++c) out.col[c].push_back(row[c]);
+  out.sigma.insert(out.sigma.end(), sig.begin(), sig.end());
+  out.n_walls = s.walls.size();
+  for (std::size_t w = 0; w < s.walls.size(); ++w)
+    out.sigma_wall.push_back(w < s.wall_states().size() ? s.wall_states()[w].stress : 0.0);
+}
+
+namespace {
+
+void snapshot(const System& s, RunState& st, const RunOutput& out) {
+  const std::string file = fmt::format("{}_{:09d}.vtp", out.stem, s.step_count());
+  write_vtp((std::filesystem::path(out.snapshot_dir) / file).string(), s);
+  st.snapshots.push_back({s.time(), file});
+  write_text_atomic((std::filesystem::path(out.snapshot_dir) / (out.stem + ".pvd")).string(),
+                    pvd_text(st.snapshots));
+}
+
+} // namespace
+
+bool run_scene(Scene& sc, RunState& st, const RunOutput& out, const Log& log) {
+  System& s = sc.system;
+  const RunControl& ctl = sc.run;
+  const bool snapshots = ctl.snapshot_every > 0 && !out.snapshot_dir.empty();
+  if (snapshots) std::filesystem::create_directories(out.snapshot_dir);
+  if (st.series.rows() == 0) {
+    // A fresh run: the initial state is row 0 and snapshot 0.
+    measure_row(s, st.series);
+    if (snapshots) snapshot(s, st, out);
+  }
+  using Clock = std::chrono::steady_clock;
+  auto last_ckpt = Clock::now();
+  const long start = s.step_count();
+  Progress progress(log, "dem run", double(ctl.n_steps - start));
+  const long progress_every = std::max<long>(1, std::min<long>(ctl.measure_every, 1000));
+  while (s.step_count() < ctl.n_steps) {
+    s.step();
+    const long k = s.step_count();
+    if (k % ctl.measure_every == 0 || k == ctl.n_steps) measure_row(s, st.series);
+    if (snapshots && (k % ctl.snapshot_every == 0 || k == ctl.n_steps)) snapshot(s, st, out);
+    if (!out.checkpoint.empty()) {
+      const bool by_step = ctl.checkpoint_every > 0 && k % ctl.checkpoint_every == 0;
+      const bool by_time =
+          ctl.checkpoint_minutes > 0 &&
+          std::chrono::duration<double>(Clock::now() - last_ckpt).count() >= 60 * ctl.checkpoint_minutes;
+      if ((by_step || by_time) && k < ctl.n_steps) {
+        write_checkpoint(out.checkpoint, sc, st);
+        last_ckpt = Clock::now();
+        log.detail(fmt::format("checkpoint at step {}: {}", k, out.checkpoint));
+      }
+    }
+    if (k % progress_every == 0) progress.update(double(k - start));
+    if (k == out.stop_at_step) return false;
+  }
+  progress.finish();
+  return true;
+}
+
+} // namespace clastic::dem
