@@ -9,6 +9,7 @@ void add_bench_command(CLI::App& app) {
   bench->require_subcommand(1);
   add_bench_constitutive(*bench);
   add_bench_dem(*bench);
+  add_bench_dem_bonded(*bench);
 #ifdef CLASTIC_HAVE_FEM
   add_bench_fem(*bench);
 #endif
