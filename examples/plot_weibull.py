@@ -68,7 +68,7 @@ def main():
                 label=f"ML: m = {d['m_mle']:.2f} [{d['m_ci'][0]:.2f}, {d['m_ci'][1]:.2f}], "
                       f"$\\sigma_0$ = {d['s0_mle'] / scale:.3g} [{d['s0_ci'][0] / scale:.3g}, "
                       f"{d['s0_ci'][1] / scale:.3g}] {shown} ({pct} %)")
-    ax.set_xlabel(f"ln($\\sigma$ / {shown}),  $\\sigma = F / d^2$")
+    ax.set_xlabel(f"ln($\\sigma$ / {shown}),  $\\sigma = F / D^2$")
     ax.set_ylabel("ln(-ln $P_s$)")
     ax.set_title("Weibull plot of grain crushing strengths")
     ax.grid(alpha=0.3)
