@@ -5,7 +5,7 @@ add_test(NAME app.version COMMAND ${CLASTIC_EXE} --version)
 set_tests_properties(app.version PROPERTIES PASS_REGULAR_EXPRESSION "clastic [0-9]+\\.[0-9]+\\.[0-9]+")
 
 add_test(NAME app.help COMMAND ${CLASTIC_EXE} --help)
-set_tests_properties(app.help PROPERTIES PASS_REGULAR_EXPRESSION "element-test.*params")
+set_tests_properties(app.help PROPERTIES PASS_REGULAR_EXPRESSION "params.*element-test.*crush.*dem.*bench")
 
 add_test(NAME app.no_subcommand_fails COMMAND ${CLASTIC_EXE})
 set_tests_properties(app.no_subcommand_fails PROPERTIES WILL_FAIL TRUE)
