@@ -37,17 +37,16 @@ hid_t checked(hid_t id, const std::string& what, const std::string& file) {
 
 void set_string_attr(hid_t obj, const std::string& name, const std::string& value,
                      const std::string& file) {
+  // Variable-length UTF-8: h5py reads these as Python str (fixed-length ones come back as bytes).
   hid_t type = H5Tcopy(H5T_C_S1);
-  H5Tset_size(type, value.empty() ? 1 : value.size());
+  H5Tset_size(type, H5T_VARIABLE);
   H5Tset_cset(type, H5T_CSET_UTF8);
-  H5Tset_strpad(type, H5T_STR_NULLPAD);
   hid_t space = H5Screate(H5S_SCALAR);
   if (H5Aexists(obj, name.c_str()) > 0) H5Adelete(obj, name.c_str());
   hid_t attr = checked(H5Acreate2(obj, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT),
                        "create attribute " + name, file);
-  const char zero = '\0';
-  check(H5Awrite(attr, type, value.empty() ? &zero : value.data()), "write attribute " + name,
-        file);
+  const char* text = value.c_str();
+  check(H5Awrite(attr, type, &text), "write attribute " + name, file);
   H5Aclose(attr);
   H5Sclose(space);
   H5Tclose(type);

@@ -37,6 +37,20 @@ TEST(Record, WritesReadableLayoutAndRenamesOnCommit) {
   EXPECT_NE(r.attribute("/", "clastic_version").find('.'), std::string::npos);
 }
 
+TEST(Record, EmptyAndLongTextAttributesRoundTrip) {
+  const std::string path = "record_test/text.h5";
+  const std::string long_text(100000, 'x');
+  {
+    RecordWriter w(path, "element_test");
+    w.attribute("/", "empty", std::string());
+    w.attribute("/", "long", long_text);
+    w.commit();
+  }
+  RecordReader r(path);
+  EXPECT_EQ(r.attribute("/", "empty"), "");
+  EXPECT_EQ(r.attribute("/", "long"), long_text);
+}
+
 TEST(Record, UncommittedWriterLeavesNothing) {
   const std::string path = "record_test/aborted.h5";
   std::string tmp;
