@@ -33,6 +33,26 @@ Measures measure(const System& s, double volume) {
       m.strain_energy += 0.5 * law.kt * dot(u, u);
     }
   }
+  // Bonds carry force too (bonded pairs are not in the pair list): the same Love-Weber term
+  // d_a F_b, d the bond's nearest-image separation as in the bond pass, F the force its slot
+  // applied to ball i (zero for a broken bond, except the contact force of a bond that broke
+  // in shear while compressed, on its step of breaking).
+  const auto& bonds = s.bonds;
+  const auto& bf = s.bond_forces();
+  const Vec3 len = s.box.length();
+  for (std::size_t k = 0; k < bonds.size() && k < bf.size(); ++k) {
+    if (bf[k].f == Vec3{}) continue;
+    Vec3 d = p.x[bonds.i[k]] - p.x[bonds.j[k]];
+    for (int a = 0; a < 3; ++a)
+      if (s.box.periodic[a]) d[a] -= len[a] * std::nearbyint(d[a] / len[a]);
+    const Vec3 f = bf[k].f;
+    m.stress[0] += d.x * f.x;
+    m.stress[1] += d.y * f.y;
+    m.stress[2] += d.z * f.z;
+    m.stress[3] += 0.5 * (d.y * f.z + d.z * f.y);
+    m.stress[4] += 0.5 * (d.x * f.z + d.z * f.x);
+    m.stress[5] += 0.5 * (d.x * f.y + d.y * f.x);
+  }
   for (auto& c : m.stress) c /= m.volume;
   m.pressure = (m.stress[0] + m.stress[1] + m.stress[2]) / 3.0;
   double solid = 0, sum_fb = 0;

@@ -3,7 +3,8 @@
 //
 // Love-Weber stress (Love 1927; Weber 1966; Christoffersen et al. 1981), compression positive:
 //   sigma_ab = (1/V) [ sum_contacts d_a F_b + sum_balls m v_a v_b ],
-// d = x_i - x_j (image included) and F the force on i. The kinetic part is reported apart.
+// d = x_i - x_j (image included) and F the force on i; the sum runs over touching pairs and
+// intact bonds. The kinetic part is reported apart.
 #pragma once
 
 #include "clastic/dem/system.hpp"
@@ -13,9 +14,9 @@
 namespace clastic::dem {
 
 struct Measures {
-  std::array<double, 6> stress{}; ///< Love-Weber, contacts only, Voigt xx yy zz yz xz xy [Pa]
+  std::array<double, 6> stress{}; ///< Love-Weber, contacts and bonds, Voigt xx yy zz yz xz xy [Pa]
   std::array<double, 6> stress_kinetic{}; ///< sum m v v / V [Pa]
-  double pressure = 0;       ///< trace(stress)/3 (contacts) [Pa]
+  double pressure = 0;       ///< trace(stress)/3 (contacts and bonds) [Pa]
   long n_contacts = 0;       ///< touching pairs
   double coordination = 0;   ///< 2 n_contacts / n_balls
   double kinetic_energy = 0; ///< translational + rotational [J]
