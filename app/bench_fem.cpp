@@ -66,11 +66,7 @@ void add_bench_fem(CLI::App& bench) {
   cmd->add_option("--degree", degree, "element degree 1 or 2")->check(CLI::Range(1, 2));
   cmd->add_option("--steps", steps, "fixed load steps")->check(CLI::Range(1, 100));
   cmd->callback([] {
-    int argc = 1;
-    char name[] = "clastic";
-    char* args[] = {name, nullptr};
-    char** argv = args;
-    fem::MpiSession mpi(argc, argv);
+    fem::MpiSession mpi;
     const bool rank0 = fem::MpiSession::rank() == 0;
     const auto input = InputFile::parse(footing_3d(n, degree, steps), "<bench fem>");
     const auto cfg = fem::read_fem_config(input->root());

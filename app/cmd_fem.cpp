@@ -24,11 +24,7 @@ void add_fem_command(CLI::App& app) {
   cmd->add_flag("-v,--verbose", verbose, "print every load step and its Newton residuals");
   cmd->add_flag("-q,--quiet", quiet, "print nothing but errors");
   cmd->callback([] {
-    int argc = 1;
-    char name[] = "clastic";
-    char* args[] = {name, nullptr};
-    char** argv = args;
-    fem::MpiSession mpi(argc, argv);
+    fem::MpiSession mpi;
     const bool rank0 = fem::MpiSession::rank() == 0;
     const Log log(!rank0 || quiet ? Verbosity::Quiet
                   : verbose       ? Verbosity::Verbose

@@ -10,6 +10,9 @@ namespace clastic::fem {
 class MpiSession {
 public:
   MpiSession(int& argc, char**& argv);
+  /// For a subcommand whose arguments were already parsed: initialises with the program name
+  /// only (MPI needs no arguments of ours).
+  MpiSession();
   ~MpiSession();
   MpiSession(const MpiSession&) = delete;
   MpiSession& operator=(const MpiSession&) = delete;
