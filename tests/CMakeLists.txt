@@ -10,6 +10,17 @@ endfunction()
 clastic_test(test_core core/test_params.cpp core/test_record.cpp)
 target_link_libraries(test_core PRIVATE clastic::core clastic::hdf5)
 
+# MPI batches: the same test on 1, 2 and 3 ranks (3 does not divide the item counts evenly).
+add_executable(test_core_mpi core/test_mpi.cpp)
+target_link_libraries(test_core_mpi PRIVATE clastic::core GTest::gtest)
+clastic_warnings(test_core_mpi)
+foreach(np 1 2 3)
+  add_test(NAME core.mpi_ranks_${np}
+           COMMAND ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe ${MPIEXEC_NUMPROC_FLAG} ${np}
+                   $<TARGET_FILE:test_core_mpi>)
+  set_tests_properties(core.mpi_ranks_${np} PROPERTIES TIMEOUT 120 PROCESSORS ${np})
+endforeach()
+
 foreach(module constitutive dem fem calibration app)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
