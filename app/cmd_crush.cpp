@@ -4,6 +4,7 @@
 
 #include "clastic/core/input.hpp"
 #include "clastic/core/log.hpp"
+#include "clastic/core/mpi.hpp"
 #include "clastic/core/record.hpp"
 #include "clastic/dem/crush.hpp"
 
@@ -21,30 +22,44 @@ void add_crush_command(CLI::App& app) {
   static std::string file, output;
   static long grains = 0;
   static int threads = -1;
+  static double speed = 0;
   static bool quiet = false;
   cmd->add_option("file", file, "YAML input with sections grain, bond_strength, crush")->required();
   cmd->add_option("-o,--output", output, "HDF5 record (default: <input stem>.h5)");
   cmd->add_option("-n,--grains", grains, "override crush.n_grains");
   cmd->add_option("-t,--threads", threads, "override crush.threads");
+  cmd->add_option("--platen-speed", speed, "override crush.platen_speed [m/s]")
+      ->check(CLI::PositiveNumber);
   cmd->add_flag("-q,--quiet", quiet, "no summary");
   cmd->callback([] {
-    const Log log(quiet ? Verbosity::Quiet : Verbosity::Normal);
+    // Under mpirun the grains are shared round-robin by the ranks (crush_population); every
+    // rank ends with the whole population, and rank 0 alone writes the record and reports.
+    const mpi::Session session;
+    const bool root = mpi::rank() == 0;
+    const Log log(quiet || !root ? Verbosity::Quiet : Verbosity::Normal);
     const auto input = InputFile::load(file);
     dem::CrushSetup setup = dem::read_crush_setup(*input);
     if (grains > 0) setup.n_grains = static_cast<std::size_t>(grains);
     if (threads >= 0) setup.threads = threads;
+    if (speed > 0) setup.platen.speed = speed;
     if (output.empty()) output = std::filesystem::path(file).stem().string() + ".h5";
-    log.info(fmt::format("crush: {} grains ({} lattice, cutoff {} d), platen speed {} m/s",
+    log.info(fmt::format("crush: {} grains ({} lattice, cutoff {} d), platen speed {} m/s, "
+                         "{} MPI rank(s)",
                          setup.n_grains, dem::lattice_name(setup.grain.lattice),
-                         setup.grain.cutoff_ratio, setup.platen.speed));
+                         setup.grain.cutoff_ratio, setup.platen.speed, mpi::size()));
     const auto t0 = std::chrono::steady_clock::now();
     const dem::CrushPopulation c = dem::crush_population(setup);
     const double secs =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (!root) return;
     RecordWriter w(output, "crush");
     w.provenance(input.get(), command_line());
     write_crush_record(w, setup, c);
     w.attribute("/", "run_seconds", secs);
+    w.attribute("/", "mpi_ranks", double(mpi::size()));
+    // The values used, command-line overrides included (/parameters holds the file's).
+    w.attribute("/", "platen_speed", setup.platen.speed);
+    w.attribute("/", "n_grains", double(setup.n_grains));
     w.commit();
     const auto& p = c.population;
     log.info(fmt::format("  {} of {} grains failed; {:.3g} s ({:.3g} s per grain)", p.n_failed,

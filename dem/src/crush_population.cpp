@@ -1,7 +1,8 @@
-// Populations of grain crushing tests on threads (crush.hpp).
+// Populations of grain crushing tests on MPI ranks and threads (crush.hpp).
 #include "clastic/dem/crush.hpp"
 
 #include "clastic/core/error.hpp"
+#include "clastic/core/mpi.hpp"
 #include "clastic/dem/random.hpp"
 
 #include <fmt/format.h>
@@ -24,15 +25,20 @@ run_population(std::size_t n, std::uint64_t base_seed, int threads,
                double confidence) {
   PopulationOutcome out;
   out.grains.resize(n);
-  // Errors must not cross the parallel region: keep the first (lowest index) and rethrow.
+  // Grain k runs on rank k % size (mpi::mine), on one of that rank's threads; every result is
+  // a function of the grain's seed only, so the outcome is the same for any ranks x threads.
+  std::vector<std::size_t> local;
+  for (std::size_t k = 0; k < n; ++k)
+    if (mpi::mine(k)) local.push_back(k);
+  // Errors must not cross the parallel region: keep each grain's and decide after the loop.
   std::vector<std::exception_ptr> error(n);
-  const auto count = static_cast<long>(n);
+  const auto count = static_cast<long>(local.size());
 #ifdef _OPENMP
   const int nt = threads > 0 ? threads : omp_get_max_threads();
 #pragma omp parallel for schedule(dynamic, 1) num_threads(nt)
 #endif
   for (long i = 0; i < count; ++i) {
-    const auto k = static_cast<std::size_t>(i);
+    const std::size_t k = local[static_cast<std::size_t>(i)];
     try {
       out.grains[k] = crush(k, population_seed(base_seed, k));
       out.grains[k].seed = population_seed(base_seed, k);
@@ -40,8 +46,28 @@ run_population(std::size_t n, std::uint64_t base_seed, int threads,
       error[k] = std::current_exception();
     }
   }
-  for (const auto& e : error)
-    if (e) std::rethrow_exception(e);
+  // Every rank learns every grain's error message, so that all of them throw together (one
+  // rank throwing alone would leave the others waiting in the exchange below). The lowest
+  // grain's error is thrown: as itself on the rank that ran it, as an Error naming it elsewhere.
+  std::vector<std::string> message(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    if (!error[k]) continue;
+    try {
+      std::rethrow_exception(error[k]);
+    } catch (const std::exception& e) {
+      message[k] = *e.what() ? e.what() : "error without a message";
+    } catch (...) {
+      message[k] = "unknown error";
+    }
+  }
+  message = mpi::combine_bytes(message);
+  for (std::size_t k = 0; k < n; ++k) {
+    if (message[k].empty()) continue;
+    if (error[k]) std::rethrow_exception(error[k]);
+    throw Error(fmt::format("grain {} (on MPI rank {}): {}", k, k % std::size_t(mpi::size()),
+                            message[k]));
+  }
+  mpi::combine(out.grains);
 
   std::vector<double> strengths;
   for (const auto& g : out.grains)

@@ -1,4 +1,5 @@
 // Populations of platen tests and their record (crush.hpp, docs/grains.md section 5).
+#include "clastic/core/mpi.hpp"
 #include "clastic/core/record.hpp"
 #include "clastic/dem/crush.hpp"
 
@@ -20,6 +21,15 @@ CrushPopulation crush_population(const CrushSetup& setup) {
         return o;
       },
       setup.confidence);
+  if (mpi::size() > 1) {
+    // Each rank holds the runs of its own grains; afterwards every rank holds all of them.
+    std::vector<std::string> bytes(setup.n_grains);
+    for (std::size_t i = 0; i < setup.n_grains; ++i)
+      if (mpi::mine(i)) bytes[i] = pack_crush_run(c.runs[i]);
+    bytes = mpi::combine_bytes(bytes);
+    for (std::size_t i = 0; i < setup.n_grains; ++i)
+      c.runs[i] = unpack_crush_run(bytes[i]);
+  }
   return c;
 }
 

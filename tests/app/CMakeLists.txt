@@ -32,3 +32,18 @@ add_test(NAME app.install_and_find_package
                  -DWORK=${CMAKE_CURRENT_BINARY_DIR}/install_test
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/install_consumer.cmake)
 set_tests_properties(app.install_and_find_package PROPERTIES TIMEOUT 600)
+
+# `clastic crush` under mpirun -np 1 and -np 2 gives bitwise the same record (grains run
+# round-robin on the ranks; each depends only on its seed).
+if(TARGET clastic_dem AND MPIEXEC_EXECUTABLE)
+  add_executable(crush_compare_records crush_compare_records.cpp)
+  target_link_libraries(crush_compare_records PRIVATE clastic::core)
+  clastic_warnings(crush_compare_records)
+  add_test(NAME app.crush_mpi_one_vs_two_ranks
+           COMMAND ${CMAKE_COMMAND} -DEXE=${CLASTIC_EXE} -DCOMPARE=$<TARGET_FILE:crush_compare_records>
+                   -DMPIEXEC=${MPIEXEC_EXECUTABLE} -DNPFLAG=${MPIEXEC_NUMPROC_FLAG}
+                   -DINPUT=${CMAKE_CURRENT_SOURCE_DIR}/crush_mpi.yaml
+                   -DWORK=${CMAKE_CURRENT_BINARY_DIR}/crush_mpi
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/crush_mpi.cmake)
+  set_tests_properties(app.crush_mpi_one_vs_two_ranks PROPERTIES TIMEOUT 300 PROCESSORS 2)
+endif()

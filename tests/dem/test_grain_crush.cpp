@@ -1,12 +1,14 @@
 // The platen test on the DEM engine: a grain with identical bonds and fixed orientation crushes
 // in quasi-static equilibrium with consistent breaks and fragments; populations are the same for
-// any thread count.
+// any thread count and survive the packing that carries them between MPI ranks.
+#include "clastic/core/error.hpp"
 #include "clastic/core/record.hpp"
 #include "clastic/dem/crush.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <numeric>
 
@@ -87,4 +89,33 @@ TEST(CrushGrain, PopulationIsTheSameOnOneAndTwoThreadsAndRecorded) {
   EXPECT_EQ(r.reals("weibull/rank/strength").size(), two.population.n_failed);
   EXPECT_EQ(r.reals("curves/grain_1/force"), two.runs[1].curve.force);
   EXPECT_EQ(r.attribute("/grains/strength", "unit"), "Pa");
+}
+
+TEST(CrushGrain, RunSurvivesPackingForTheExchangeBetweenRanksBitwise) {
+  // What crush_population sends between MPI ranks: a real run (curve, breaks, fragments) packed
+  // and unpacked must come back equal in every field; truncated or padded bytes are errors.
+  auto c = fast_setup();
+  c.bonds.scheme = StrengthScheme::Flaws;
+  c.grain.orientation = Orientation::Random;
+  const CrushRun a = crush_grain(c.grain, c.bonds, c.platen, 11);
+  ASSERT_FALSE(a.breaks.empty());
+  ASSERT_FALSE(a.curve.force.empty());
+  const std::string bytes = pack_crush_run(a);
+  const CrushRun b = unpack_crush_run(bytes);
+  EXPECT_EQ(std::memcmp(&a.outcome, &b.outcome, sizeof a.outcome), 0);
+  EXPECT_EQ(a.curve.displacement, b.curve.displacement);
+  EXPECT_EQ(a.curve.force, b.curve.force);
+  EXPECT_EQ(a.curve.force_upper, b.curve.force_upper);
+  EXPECT_EQ(a.curve.force_lower, b.curve.force_lower);
+  EXPECT_EQ(a.curve.bonds_broken, b.curve.bonds_broken);
+  ASSERT_EQ(a.breaks.size(), b.breaks.size());
+  EXPECT_EQ(std::memcmp(a.breaks.data(), b.breaks.data(), a.breaks.size() * sizeof(BreakEvent)), 0);
+  EXPECT_EQ(a.fragment_sizes, b.fragment_sizes);
+  EXPECT_EQ(a.steps, b.steps);
+  EXPECT_EQ(a.dt, b.dt);
+  EXPECT_EQ(a.n_balls, b.n_balls);
+  EXPECT_EQ(a.n_bonds, b.n_bonds);
+  EXPECT_EQ(a.bounding_diameter, b.bounding_diameter);
+  EXPECT_THROW((void)unpack_crush_run(bytes.substr(0, bytes.size() - 1)), Error);
+  EXPECT_THROW((void)unpack_crush_run(bytes + "x"), Error);
 }

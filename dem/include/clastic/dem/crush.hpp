@@ -23,6 +23,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <string>
 #include <vector>
 
 namespace clastic::dem {
@@ -128,10 +129,12 @@ struct PopulationOutcome {
   WeibullMleFit mle;
 };
 
-/// Run `crush(i, seed_i)` for i = 0 .. n - 1 on `threads` OpenMP threads (0: the default), each
-/// result kept at its index, then fit Weibull statistics to the strengths of the grains that
-/// failed (none, rank.n == 0, when fewer than 3 failed). The result does not depend on the thread
-/// count when `crush` is a pure function of its arguments.
+/// Run `crush(i, seed_i)` for i = 0 .. n - 1, each result kept at its index, then fit Weibull
+/// statistics to the strengths of the grains that failed (none, rank.n == 0, when fewer than 3
+/// failed). Under MPI (clastic/core/mpi.hpp) rank r runs the grains i with i % size == r, each
+/// rank on `threads` OpenMP threads (0: the default), and every rank gets every outcome; on one
+/// rank it is a plain thread loop. The result does not depend on the rank or thread count when
+/// `crush` is a pure function of its arguments. A grain's error is thrown on every rank.
 [[nodiscard]] PopulationOutcome
 run_population(std::size_t n, std::uint64_t base_seed, int threads,
                const std::function<CrushOutcome(std::size_t, std::uint64_t)>& crush,
@@ -142,7 +145,14 @@ struct CrushPopulation {
   PopulationOutcome population;
   std::vector<CrushRun> runs; ///< every grain's run (curves of the first `curves` kept)
 };
+/// Under MPI every rank runs its share of the grains (run_population) and then gets every run
+/// (curves, breaks, fragments) through pack_crush_run / unpack_crush_run.
 [[nodiscard]] CrushPopulation crush_population(const CrushSetup& setup);
+
+/// A run as bytes and back (crush_exchange.cpp): everything but the outcome, which travels as
+/// the plain struct it is. unpack(pack(r)) equals r field by field, bitwise.
+[[nodiscard]] std::string pack_crush_run(const CrushRun& run);
+[[nodiscard]] CrushRun unpack_crush_run(const std::string& bytes);
 
 /// Record layout (docs/grains.md): /grains/*, /weibull/*, /curves/grain_<i>/*, /breaks/*.
 void write_crush_record(RecordWriter& w, const CrushSetup& setup, const CrushPopulation& c);
