@@ -46,6 +46,11 @@ Measures measure(const System& s, double volume) {
     for (int a = 0; a < 3; ++a)
       if (s.box.periodic[a]) d[a] -= len[a] * std::nearbyint(d[a] / len[a]);
     const Vec3 f = bf[k].f;
+    if (bonds.alive[k]) {
+      const double stretch = bonds.d0[k] - norm(d);
+      m.bond_energy += 0.5 * bonds.kn[k] * stretch * stretch +
+                       0.5 * bonds.ks[k] * dot(bonds.us[k], bonds.us[k]);
+    }
     m.stress[0] += d.x * f.x;
     m.stress[1] += d.y * f.y;
     m.stress[2] += d.z * f.z;

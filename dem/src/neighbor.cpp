@@ -88,4 +88,48 @@ bool NeighborSearch::needs_rebuild(double max_delta_sq, Vec3 length_now) const {
   return 4.0 * max_delta_sq >= allowance * allowance;
 }
 
+void index_by_second(PairList& p, std::size_t n, std::vector<std::uint32_t>& scratch) {
+  const std::size_t np = p.size();
+  p.jfirst.assign(n + 1, 0);
+  for (std::size_t q = 0; q < np; ++q) ++p.jfirst[p.j[q] + 1];
+  for (std::size_t b = 0; b < n; ++b) p.jfirst[b + 1] += p.jfirst[b];
+  p.jpairs.resize(np);
+  scratch.assign(n, 0);
+  for (std::size_t q = 0; q < np; ++q) {
+    const std::uint32_t b = p.j[q];
+    p.jpairs[p.jfirst[b] + scratch[b]++] = std::uint32_t(q);
+  }
+}
+
+std::vector<std::uint32_t> insert_pairs(PairList& p, std::size_t n,
+                                        const std::vector<AddedPair>& add) {
+  const std::size_t np0 = p.size(), np = np0 + add.size();
+  if (np >= kAddedPair)
+    throw NumericalError(fmt::format("pair list of {} pairs: more than the 2^31 the index holds", np));
+  PairList out;
+  out.i.resize(np), out.j.resize(np), out.image.resize(np);
+  out.first.assign(n + 1, 0);
+  std::vector<std::uint32_t> from(np);
+  std::size_t a = 0, o = 0;
+  for (std::size_t q = 0; q < np; ++q) {
+    // Take the added pair when it sorts before the next old one by (i, j).
+    const bool take_add =
+        a < add.size() &&
+        (o == np0 || add[a].i < p.i[o] || (add[a].i == p.i[o] && add[a].j < p.j[o]));
+    if (take_add) {
+      out.i[q] = add[a].i, out.j[q] = add[a].j, out.image[q] = add[a].image;
+      from[q] = kAddedPair | std::uint32_t(a++);
+    } else {
+      out.i[q] = p.i[o], out.j[q] = p.j[o], out.image[q] = p.image[o];
+      from[q] = std::uint32_t(o++);
+    }
+    ++out.first[out.i[q] + 1];
+  }
+  for (std::size_t b = 0; b < n; ++b) out.first[b + 1] += out.first[b];
+  std::vector<std::uint32_t> scratch;
+  index_by_second(out, n, scratch);
+  p = std::move(out);
+  return from;
+}
+
 } // namespace clastic::dem

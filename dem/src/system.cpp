@@ -206,16 +206,57 @@ template <bool V> void System::bond_pass() {
     ev.fn = fn;
     ev.fs = bonds.ks[k] * norm(bonds.us[k]);
     events_.push_back(ev);
+    // From now on the pair is a contact candidate: it joins the pair list at once, through
+    // its nearest image (valid until the next rebuild, as positions are wrapped only there).
+    // Bonded pairs were left out of the list however close, so the pair may touch already;
+    // one that has moved apart costs an overlap test until the next rebuild drops it.
+    AddedPair ap{i, j, std::uint8_t(kNoImage)};
+    int sgn[3] = {0, 0, 0};
+    const Vec3 dij = x[i] - x[j];
+    for (int a = 0; a < 3; ++a)
+      if (box.periodic[a]) sgn[a] = std::clamp(-int(std::nearbyint(dij[a] / len[a])), -1, 1);
+    ap.image = std::uint8_t(image_code(sgn[0], sgn[1], sgn[2]));
+    Vec3 us{};
     if (ev.mode == BreakMode::Shear && fn > 0 && fx_.contact) {
       // Contact history: the same shear force under the contact's stiffness, at most mu F_n.
-      Vec3 us = bonds.us[k];
+      us = bonds.us[k];
       const double lim = law_.mu * fn;
       if (ev.fs > lim && ev.fs > 0) us = (lim / ev.fs) * us;
       if (law_.kt > 0) us = (bonds.ks[k] / law_.kt) * us;
-      pending_.push_back({i, j, us});
     }
-    force_rebuild_ = true;
+    added_.push_back(ap);
+    added_shear_.push_back(us);
   }
+  insert_broken_pairs();
+}
+
+// Breaks cost one merge of the sorted pair list (O(pairs), serial, so the same for any thread
+// count) instead of a neighbour rebuild: the bonds are in (i, j) order, so added_ is too.
+void System::insert_broken_pairs() {
+  if (added_.empty()) return;
+  const std::vector<std::uint32_t> from = insert_pairs(pairs_, balls.size(), added_);
+  const std::size_t np = pairs_.size();
+  old_shear_.resize(np);
+  std::vector<Reaction> slot(np);
+  std::vector<double> meff(np);
+  for (std::size_t q = 0; q < np; ++q) {
+    const std::uint32_t o = from[q];
+    if (o & kAddedPair) {
+      const std::uint32_t k = o & ~kAddedPair;
+      old_shear_[q] = added_shear_[k];
+      slot[q] = Reaction{};
+      meff[q] = 1.0 / (balls.inv_m[pairs_.i[q]] + balls.inv_m[pairs_.j[q]]);
+    } else {
+      old_shear_[q] = shear_[o];
+      slot[q] = slot_[o];
+      meff[q] = meff_[o];
+    }
+  }
+  std::swap(shear_, old_shear_);
+  slot_ = std::move(slot);
+  meff_ = std::move(meff);
+  added_.clear();
+  added_shear_.clear();
 }
 
 template <bool V, bool T, bool E> void System::force_pass() {
@@ -429,11 +470,13 @@ void System::set_cell_stress_control(int axis, double target, double max_rate, d
   cell_servo_[axis] = {true, target, max_rate, alpha};
 }
 
-void System::cell_servo() {
-  double vs[3] = {0, 0, 0}, k[3] = {0, 0, 0};
-  bool any = false;
-  for (const auto& c : cell_servo_) any = any || c.on;
-  if (!any) return;
+// Love-Weber virial of the cell, V sigma_aa = sum d_a F_a, over contacts and bonds (bond forces
+// are a bonded pair's only force, so a bonded sample leaving them out is servoed on the wrong
+// stress), and the cell's affine stiffness sum k_n d_a^4 / |d|^2 over touching contacts and
+// intact bonds: a uniform strain rate eps_a changes the normal force of an interaction along d
+// by k_n d_a^2 eps_a / |d|, hence V sigma_aa by k_n d_a^4 / |d|^2 eps_a.
+void System::cell_virial(double vs[3], double k[3]) const {
+  for (int a = 0; a < 3; ++a) vs[a] = k[a] = 0;
   for (std::size_t q = 0; q < pairs_.size(); ++q) {
     const Vec3 fq = -slot_[q].f;
     if (fq == Vec3{}) continue;
@@ -444,6 +487,23 @@ void System::cell_servo() {
       k[a] += law_.kn * d[a] * d[a] * d[a] * d[a] / d2;
     }
   }
+  if (!fx_.bonds) return;
+  const Vec3 len = box.length();
+  for (std::size_t b = 0; b < bonds.size() && b < bond_slot_.size(); ++b) {
+    const Vec3 fb = bond_slot_[b].f; // force on bonds.i (also a just shear-broken contact's)
+    if (fb == Vec3{} && !bonds.alive[b]) continue;
+    Vec3 d = balls.x[bonds.i[b]] - balls.x[bonds.j[b]];
+    for (int a = 0; a < 3; ++a)
+      if (box.periodic[a]) d[a] -= len[a] * std::nearbyint(d[a] / len[a]);
+    const double d2 = dot(d, d);
+    for (int a = 0; a < 3; ++a) {
+      vs[a] += d[a] * fb[a];
+      if (bonds.alive[b]) k[a] += bonds.kn[b] * d[a] * d[a] * d[a] * d[a] / d2;
+    }
+  }
+}
+
+void System::cell_servo(const double vs[3], const double k[3]) {
   const double vol = box.volume();
   const Vec3 len = box.length();
   for (int a = 0; a < 3; ++a) {
@@ -458,7 +518,11 @@ void System::cell_servo() {
 }
 
 void System::deform() {
-  cell_servo();
+  bool servo = false;
+  for (const auto& c : cell_servo_) servo = servo || c.on;
+  double vs[3] = {0, 0, 0}, kc[3] = {0, 0, 0};
+  if (servo || (fx_.energy && !(box_velocity_ == Vec3{}))) cell_virial(vs, kc);
+  if (servo) cell_servo(vs, kc);
   if (box_velocity_ == Vec3{}) return;
   const Vec3 l0 = box.length();
   Vec3 l1 = l0 + dt_ * box_velocity_;
@@ -474,14 +538,8 @@ void System::deform() {
   if (fx_.energy) {
     // Work done on the sample by the deforming cell: -V sigma_kk d eps_kk with compression
     // positive stress and d eps_kk = -(dL/L): W = sum_k sigma_kk V (-dL_k / L_k), where
-    // V sigma_kk = sum over pairs of d_k F_k (Love-Weber; kinetic part neglected).
-    double vs[3] = {0, 0, 0};
-    for (std::size_t q = 0; q < pairs_.size(); ++q) {
-      const Vec3 d = pair_separation(q);
-      const Vec3 fq = -slot_[q].f;
-      for (int k = 0; k < 3; ++k) vs[k] += d[k] * fq[k];
-    }
-    for (int k = 0; k < 3; ++k) ledger_.boundary_work += vs[k] * (-(l1[k] - l0[k]) / l0[k]);
+    // V sigma_kk = sum of d_k F_k over contacts and bonds (Love-Weber; kinetic part neglected).
+    for (int a = 0; a < 3; ++a) ledger_.boundary_work += vs[a] * (-(l1[a] - l0[a]) / l0[a]);
   }
   const std::size_t n = balls.size();
   Vec3* x = balls.x.data();

@@ -36,7 +36,10 @@ void System::stiffness(std::vector<Vec3>& kt, std::vector<Vec3>& kr) const {
   }
   for (std::size_t k = 0; k < bonds.size(); ++k) {
     if (!bonds.alive[k]) continue;
-    const Vec3 d = balls.x[bonds.i[k]] - balls.x[bonds.j[k]];
+    // Nearest image, as the bond pass takes it (a bond across the periodic boundary).
+    Vec3 d = balls.x[bonds.i[k]] - balls.x[bonds.j[k]];
+    for (int a = 0; a < 3; ++a)
+      if (box.periodic[a]) d[a] -= box.length()[a] * std::nearbyint(d[a] / box.length()[a]);
     const Vec3 u = d * (1.0 / norm(d));
     add(bonds.i[k], u, bonds.kn[k], bonds.ks[k]);
     add(bonds.j[k], u, bonds.kn[k], bonds.ks[k]);

@@ -31,6 +31,23 @@ struct PairList {
   [[nodiscard]] std::size_t size() const { return i.size(); }
 };
 
+/// Rebuild the CSR by second member (jfirst, jpairs) of a list sorted by (i, j), n balls: a
+/// stable counting sort, so each ball's pairs as second member stay in pair order.
+void index_by_second(PairList& p, std::size_t n, std::vector<std::uint32_t>& scratch);
+
+/// A pair to add to a list between builds (a bond that broke: from then on a contact candidate).
+struct AddedPair {
+  std::uint32_t i, j;  ///< i < j
+  std::uint8_t image;  ///< image code
+};
+
+/// Merge `add` (sorted by (i, j), none of them listed) into `p` (sorted by (i, j)) for n balls,
+/// in one pass over the list. Returns, for each pair of the new list, the index it had in the
+/// old list, or kAddedPair | k for add[k]: the caller moves its aligned per-pair arrays with it.
+inline constexpr std::uint32_t kAddedPair = 0x80000000u;
+std::vector<std::uint32_t> insert_pairs(PairList& p, std::size_t n,
+                                        const std::vector<AddedPair>& add);
+
 class NeighborSearch {
 public:
   explicit NeighborSearch(double skin = 0) : skin_(skin) {}

@@ -100,16 +100,7 @@ void NeighborSearch::build(Particles& p, const Box& box, PairList& out, Exclude&
       out.image[c] = im;
     }
   }
-  // Pairs by second member: a stable counting sort keeps pair order within each ball.
-  out.jfirst.assign(n + 1, 0);
-  for (std::size_t q = 0; q < np; ++q) ++out.jfirst[out.j[q] + 1];
-  for (std::size_t b = 0; b < n; ++b) out.jfirst[b + 1] += out.jfirst[b];
-  out.jpairs.resize(np);
-  count_.assign(n, 0);
-  for (std::size_t q = 0; q < np; ++q) {
-    const std::uint32_t b = out.j[q];
-    out.jpairs[out.jfirst[b] + count_[b]++] = std::uint32_t(q);
-  }
+  index_by_second(out, n, count_);
   ++n_builds_;
 }
 

@@ -154,7 +154,8 @@ private:
     double target = 0, max_rate = 0, alpha = 0.5;
   };
   std::array<CellServo, 3> cell_servo_{};
-  void cell_servo();
+  void cell_virial(double vs[3], double k[3]) const;
+  void cell_servo(const double vs[3], const double k[3]);
   NeighborSearch ns_;
   PairList pairs_;
   ImageShifts shifts_;
@@ -178,6 +179,10 @@ private:
     Vec3 shear;
   };
   std::vector<Pending> pending_; // shear-broken bonds in compression: become contacts
+  // Bonds broken in this step's bond pass: inserted into the pair list at once (no rebuild).
+  std::vector<AddedPair> added_;
+  std::vector<Vec3> added_shear_;
+  void insert_broken_pairs();
   std::vector<BreakEvent> events_;
   bool force_rebuild_ = false;
   double safety_ = 0.8;

@@ -1,0 +1,80 @@
+// The periodic cell's stress servo and work ledger see bond forces (issue 3 items 4, 5).
+//
+// A jittered simple-cubic lattice joined by contact bonds only (no pair touches without a bond),
+// servoed to an isotropic compressive target. Bond forces are the only forces, so a servo that
+// sums contact forces alone measures zero stress and compresses at its rate cap for ever; the
+// Love-Weber stress with the bonds (measure()) must reach the target, and the work the cell
+// does must equal what the sample stores and dissipates.
+#include "clastic/dem/measures.hpp"
+
+#include "dem_fixtures.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+using namespace clastic::dem;
+
+namespace {
+
+constexpr int kN = 5;          // 5^3 balls
+constexpr double kA = 1.0e-3;  // lattice spacing [m]
+constexpr double kKn = 5000;   // bond stiffness, normal and shear [N/m]
+
+// Bonds between lattice neighbours (the periodic ones included), reference length the
+// initial nearest-image distance: the lattice starts stress-free and at rest.
+System bonded_lattice() {
+  System s;
+  s.box = clastic::dem::testing::periodic_cube(kN * kA);
+  s.balls = clastic::dem::testing::lattice_balls(kN, kA, 0.5 * kA, 0.05 * kA, 3, 0.0);
+  auto site = [](int i, int j, int k) {
+    return std::uint32_t(((k + kN) % kN * kN + (j + kN) % kN) * kN + (i + kN) % kN);
+  };
+  const Vec3 len = s.box.length();
+  for (int k = 0; k < kN; ++k)
+    for (int j = 0; j < kN; ++j)
+      for (int i = 0; i < kN; ++i) {
+        const std::uint32_t a = site(i, j, k);
+        for (const std::uint32_t b : {site(i + 1, j, k), site(i, j + 1, k), site(i, j, k + 1)}) {
+          Vec3 d = s.balls.x[a] - s.balls.x[b];
+          for (int c = 0; c < 3; ++c) d[c] -= len[c] * std::nearbyint(d[c] / len[c]);
+          s.bonds.add(std::min(a, b), std::max(a, b), norm(d), kKn, kKn, 10.0, 10.0);
+        }
+      }
+  s.set_contact_law({kKn, kKn, 0, 0, 0.5});
+  s.set_local_damping(0.7);
+  s.set_time_step(2e-6); // 0.2 of sqrt(m / (2 kn)) = 1.1e-5 s
+  s.set_skin(0.05e-3);
+  s.set_energy_tracking(true);
+  return s;
+}
+
+} // namespace
+
+TEST(EngineCellBonds, ServoReachesTheTargetOnTheStressThatIncludesBonds) {
+  System s = bonded_lattice();
+  // 20 kPa: an edge strain of sigma a / kn = 4e-3 in the bonds (0.02 N each, far below their
+  // 10 N strength). Rate cap 1/s: at least 2000 steps of compression.
+  const double target = 20e3;
+  for (int ax = 0; ax < 3; ++ax) s.set_cell_stress_control(ax, target, 1.0);
+  s.init();
+  s.run(10000); // settled after 2000 steps (stress within 1e-5 of the target, measured)
+  const Measures m = measure(s);
+  EXPECT_EQ(m.n_contacts, 0); // the bonds carry everything
+  EXPECT_EQ(s.bonds.n_intact(), s.bonds.size());
+  for (int ax = 0; ax < 3; ++ax) EXPECT_NEAR(m.stress[ax] / target, 1.0, 0.01) << "axis " << ax;
+  // The strain it took: sigma = kn eps / a for a simple cubic lattice of bonds.
+  const double eps = 1.0 - s.box.length().x / (kN * kA);
+  EXPECT_NEAR(eps, target * kA / kKn, 0.05 * target * kA / kKn);
+
+  // Work ledger: the cell's work is the bonds' strain energy, the kinetic energy and the local
+  // damping (the balls start at rest; the jitter makes them move a little). The ledger takes the stress of each step's force pass times that step's strain
+  // increment (a left Riemann sum of sigma dV): with the strain reached in no fewer than 2000
+  // steps its error is below 1/2000 of the work, so the balance must hold to 1e-3.
+  const EnergyLedger& led = s.energy();
+  ASSERT_GT(led.boundary_work, 0.0);
+  const double stored = m.bond_energy + m.kinetic_energy + led.local_damping;
+  EXPECT_NEAR(stored / led.boundary_work, 1.0, 1e-3)
+      << "bond " << m.bond_energy << " KE " << m.kinetic_energy << " damping "
+      << led.local_damping << " work " << led.boundary_work;
+}
