@@ -24,6 +24,8 @@ void add_params_command(CLI::App& app);
 void add_element_test_command(CLI::App& app);
 void add_crush_command(CLI::App& app); // cmd_crush.cpp
 void add_dem_command(CLI::App& app);   // cmd_dem.cpp: `clastic dem run`
+void add_lab_command(CLI::App& app);   // cmd_lab.cpp: `clastic lab FILE`
+void add_prepare_command(CLI::App& app); // cmd_prepare.cpp: `clastic prepare`
 void add_bench_command(CLI::App& app); // `clastic bench <what>`, see cmd_bench.cpp
 void add_fem_command(CLI::App& app);   // cmd_fem.cpp, only with CLASTIC_HAVE_FEM
 
@@ -31,6 +33,7 @@ void add_fem_command(CLI::App& app);   // cmd_fem.cpp, only with CLASTIC_HAVE_FE
 void add_bench_constitutive(CLI::App& bench);
 void add_bench_dem(CLI::App& bench);
 void add_bench_dem_bonded(CLI::App& bench); // bench_dem_bonded.cpp
+void add_bench_crush(CLI::App& bench);      // bench_crush.cpp
 void add_bench_fem(CLI::App& bench); // bench_fem.cpp, only with CLASTIC_HAVE_FEM
 
 } // namespace clastic::app
