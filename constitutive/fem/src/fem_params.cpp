@@ -48,6 +48,10 @@ const ParamTable& mesh_param_table() {
           integer("seed", 1, 0, 1000000000, "random seed of the distortion"),
           positive("footing_half_width", "m", 0.5,
                    "footing: half width B/2 of the loaded strip (square in 3-D) at x0 (and y0)"),
+          boolean("axisymmetric", false,
+                  "dim 2 only: axisymmetric about the y axis (x = r; hoop strain u_r / r, "
+                  "integrals over the full circle); box = cylinder, footing = circular, "
+                  "quarter_ring = hollow sphere"),
       });
   return t;
 }
@@ -136,6 +140,11 @@ const ParamTable& solver_param_table() {
                  "GMRES with Trilinos ML algebraic multigrid, or a direct solve (Amesos KLU)"),
           real("linear_tolerance", "-", 1e-12, 1e-16, 1e-2, "Krylov tolerance relative to ||b||"),
           integer("linear_max_iterations", 2000, 1, 1000000, "Krylov iterations"),
+          choice("amg_rebuild", {"iteration", "step", "adaptive"}, "adaptive",
+                 "AMG hierarchy rebuilt at every Newton iteration, at every load step, or only "
+                 "when the Krylov count exceeds amg_growth times the count after the last build"),
+          real("amg_growth", "-", 1.5, 1.0, 100.0,
+               "adaptive: rebuild when the Krylov count grows by this factor", false, true),
       });
   return t;
 }
@@ -158,10 +167,33 @@ const ParamTable& output_param_table() {
   return t;
 }
 
+const ParamTable& control_param_table() {
+  static const ParamTable t(
+      "fem.controls[]",
+      "One item of the `controls:` list: a normal pressure of unknown magnitude on `faces` (a "
+      "YAML list of face names), solved by the global Newton together with the displacements "
+      "so that a volume-averaged quantity follows g(t) = g(0) + value + rate t: the element-test "
+      "driver's stress-path conditions on the FE specimen.",
+      {
+          choice("hold", {"p", "q", "eps_v", "path"}, std::nullopt,
+                 "p (constant mean stress), q = sigma_axial - mean lateral, eps_v (undrained, "
+                 "isochoric), path: q - slope p (a straight path dq/dp = slope)"),
+          choice("axial", {"x", "y", "z"}, "x", "axial direction of q (y in axisymmetry)"),
+          real("slope", "-", 0.0, -inf, inf, "path: dq/dp", true, true),
+          real("pressure0", "Pa", std::nullopt, -inf, inf,
+               "the pressure on the faces at t = 0 (it must balance the initial stress)", true,
+               true),
+          real("value", "Pa or -", 0.0, -inf, inf, "change of the held quantity at t = 0", true,
+               true),
+          real("rate", "Pa or -", 0.0, -inf, inf, "its change per unit pseudo-time", true, true),
+      });
+  return t;
+}
+
 std::vector<const ParamTable*> fem_param_tables() {
   return {&mesh_param_table(),    &linear_elastic_param_table(), &initial_stress_param_table(),
-          &boundary_param_table(), &loading_param_table(),       &solver_param_table(),
-          &output_param_table()};
+          &boundary_param_table(), &control_param_table(),       &loading_param_table(),
+          &solver_param_table(),   &output_param_table()};
 }
 
 namespace {
@@ -198,6 +230,9 @@ MeshConfig read_mesh(const ParamValues& v) {
   m.distortion = v.real("distortion");
   m.seed = static_cast<unsigned>(v.integer("seed"));
   m.footing_half_width = v.real("footing_half_width");
+  m.axisymmetric = v.boolean("axisymmetric");
+  v.require(!m.axisymmetric || m.dim == 2, "axisymmetric", "needs the r-z plane",
+            "dim: 2 (x = r, y = z)");
   if (m.shape == Shape::QuarterRing)
     v.require(m.outer_radius > m.inner_radius, "outer_radius", "must exceed inner_radius",
               fmt::format("> {}", m.inner_radius));
@@ -264,6 +299,41 @@ BoundaryCondition read_bc(const Section& item, const MeshConfig& mesh, ParamValu
   return bc;
 }
 
+ControlConfig read_control(const Section& item, const MeshConfig& mesh, ParamValues* keep) {
+  const auto v = item.read(control_param_table(), {"faces"});
+  ControlConfig c;
+  const auto& h = v.text("hold");
+  c.hold = h == "p" ? ControlHold::P : h == "q" ? ControlHold::Q
+           : h == "eps_v" ? ControlHold::EpsV : ControlHold::Path;
+  c.axial = v.text("axial")[0] - 'x';
+  v.require(c.axial < mesh.dim || mesh.axisymmetric, "axial", "no such axis in plane strain",
+            "x or y");
+  c.slope = v.real("slope");
+  v.require(c.hold == ControlHold::Path || !v.given("slope"), "slope", "used only by hold: path",
+            "remove slope, or hold: path");
+  v.require(c.hold != ControlHold::Path || v.given("slope"), "hold", "path needs its slope",
+            "slope: dq/dp");
+  c.pressure0 = v.real("pressure0");
+  c.value = v.real("value");
+  c.rate = v.real("rate");
+  c.where = item.where();
+  const auto faces = faces_of(mesh);
+  const auto node = item.has("faces") ? item.node()["faces"] : YAML::Node();
+  if (!node || !node.IsSequence() || node.size() == 0)
+    item.fail("faces", node && node.IsScalar() ? node.Scalar() : "", "not a list of faces",
+              "e.g. faces: [y1, z1], from: " + join(faces));
+  for (const auto& f : node) {
+    const auto name = f.IsScalar() ? f.Scalar() : std::string();
+    if (std::find(faces.begin(), faces.end(), name) == faces.end())
+      item.fail("faces", name, "no such face on this mesh", "one of: " + join(faces));
+    if (std::find(c.faces.begin(), c.faces.end(), name) != c.faces.end())
+      item.fail("faces", name, "listed twice", "each face once");
+    c.faces.push_back(name);
+  }
+  if (keep) *keep = v;
+  return c;
+}
+
 } // namespace
 
 double BoundaryCondition::at(double t) const {
@@ -279,8 +349,8 @@ double BoundaryCondition::at(double t) const {
 }
 
 FemConfig read_fem_config(const Section& root, std::vector<ParamValues>* values) {
-  root.only_keys({"mesh", "material", "integrator", "initial_stress", "boundary", "loading",
-                  "solver", "output"});
+  root.only_keys({"mesh", "material", "integrator", "initial_stress", "boundary", "controls",
+                  "loading", "solver", "output"});
   FemConfig c;
   const auto keep = [&](const ParamValues& v) {
     if (values) values->push_back(v);
@@ -351,6 +421,38 @@ FemConfig read_fem_config(const Section& root, std::vector<ParamValues>* values)
     }
   }
 
+  // On the axis r = 0 the hoop strain u_r / r is bounded only if u_r = 0 there.
+  if (c.mesh.axisymmetric) {
+    bool held = false;
+    for (const auto& bc : c.boundary)
+      held = held || (bc.face == "x0" && bc.kind == BcKind::Displacement && bc.component == 0 &&
+                      bc.table.empty() && bc.value == 0 && bc.rate == 0);
+    if (!held)
+      root.child("mesh").fail("axisymmetric", "true",
+                              "the axis (face x0, r = 0) needs u_r = 0",
+                              "a boundary item {face: x0, kind: displacement, component: x}");
+  }
+
+  if (root.has("controls")) {
+    for (const auto& item : root.child("controls").items()) {
+      ParamValues v;
+      c.controls.push_back(read_control(item, c.mesh, &v));
+      keep(v);
+      // A control face carries only the control's pressure.
+      for (const auto& f : c.controls.back().faces) {
+        for (const auto& bc : c.boundary)
+          if (bc.face == f && bc.kind != BcKind::Displacement)
+            item.fail("faces", f, "also loaded by the boundary item at " + bc.where.str(),
+                      "a face with a control has no pressure or traction item");
+        for (std::size_t k = 0; k + 1 < c.controls.size(); ++k)
+          for (const auto& g : c.controls[k].faces)
+            if (g == f)
+              item.fail("faces", f, "already in the control at " + c.controls[k].where.str(),
+                        "each face in one control");
+      }
+    }
+  }
+
   const auto lsec = root.optional_child("loading");
   const auto lv = lsec ? lsec->read(loading_param_table()) : loading_param_table().defaults();
   keep(lv);
@@ -378,6 +480,11 @@ FemConfig read_fem_config(const Section& root, std::vector<ParamValues>* values)
       sv.text("linear_solver") == "direct" ? LinearSolver::Direct : LinearSolver::GmresAmg;
   c.solver.linear_tolerance = sv.real("linear_tolerance");
   c.solver.linear_max_iterations = static_cast<int>(sv.integer("linear_max_iterations"));
+  const auto& ar = sv.text("amg_rebuild");
+  c.solver.amg_rebuild = ar == "iteration" ? AmgRebuild::Iteration
+                         : ar == "step"    ? AmgRebuild::Step
+                                           : AmgRebuild::Adaptive;
+  c.solver.amg_growth = sv.real("amg_growth");
 
   const auto osec = root.optional_child("output");
   const auto ov = osec ? osec->read(output_param_table()) : output_param_table().defaults();

@@ -22,13 +22,17 @@
 #include <deal.II/dofs/dof_handler.h>
 #include <deal.II/fe/fe_system.h>
 #include <deal.II/fe/mapping_q.h>
+#include <deal.II/fe/fe_values.h>
 #include <deal.II/lac/affine_constraints.h>
+#include <deal.II/lac/trilinos_precondition.h>
 #include <deal.II/lac/trilinos_sparse_matrix.h>
 #include <deal.II/lac/trilinos_vector.h>
 
 #include <map>
 #include <memory>
+#include <numbers>
 #include <string>
+#include <vector>
 
 namespace clastic::fem {
 
@@ -44,6 +48,35 @@ struct PointData {
   int iterations_committed = 0, iterations_trial = 0;
 };
 
+/// Voigt vector (xx yy zz yz xz xy, engineering shear) of a deal.II symmetric strain tensor.
+/// In 2-D the out-of-plane components are zero (plane strain) except zz = `hoop`, the hoop
+/// strain u_r / r of an axisymmetric problem (x = r).
+template <int dim>
+constitutive::Vec6 voigt(const dealii::SymmetricTensor<2, dim>& t, double hoop = 0) {
+  constitutive::Vec6 v = constitutive::Vec6::Zero();
+  if constexpr (dim == 3) {
+    v << t[0][0], t[1][1], t[2][2], 2 * t[1][2], 2 * t[0][2], 2 * t[0][1];
+  } else {
+    v << t[0][0], t[1][1], hoop, 0, 0, 2 * t[0][1];
+  }
+  return v;
+}
+
+/// Integration weight at point q: JxW, times 2 pi r in axisymmetry (the integral over the
+/// full circle of the ring through the point). Needs update_quadrature_points when axisymmetric.
+template <int dim>
+double weight(const dealii::FEValuesBase<dim>& fv, unsigned q, bool axisymmetric) {
+  return axisymmetric ? fv.JxW(q) * 2 * std::numbers::pi * fv.quadrature_point(q)[0]
+                      : fv.JxW(q);
+}
+
+/// A stress-path control as linear weights: g = a . sigma + b . eps (compression positive).
+struct ControlWeights {
+  constitutive::Vec6 a = constitutive::Vec6::Zero(), b = constitutive::Vec6::Zero();
+  bool on_stress = true; ///< scale of the condition: ||sigma|| (stress) or 1 (strain)
+};
+ControlWeights control_weights(const ControlConfig& c);
+
 /// Result of one global evaluation (reduced over all ranks).
 struct Evaluation {
   bool ok = true;           ///< every point returned Ok
@@ -51,6 +84,10 @@ struct Evaluation {
   std::string reason;       ///< a point's reason (rank-local text of the first failure)
   double residual = 0;      ///< ||R|| over the free degrees of freedom [N]
   double scale = 0;         ///< max(||f_int||, ||f_ext||) over all degrees of freedom [N]
+  constitutive::Vec6 avg_sigma = constitutive::Vec6::Zero(); ///< volume average [Pa]
+  constitutive::Vec6 avg_deps = constitutive::Vec6::Zero();  ///< of the increment
+  std::vector<double> control;  ///< residual c_k of each control condition [Pa or -]
+  double merit = 0;  ///< sqrt(||R||^2 + sum (scale c_k / cscale_k)^2) [N]: Newton's measure
 };
 
 /// Face name -> boundary id, and each face's outward unit normal when it is planar.
@@ -91,6 +128,13 @@ private:
   /// One load step t -> t + dt; true on convergence (then u_ holds the new solution).
   bool newton_step(double t, double dt, StepRecord& rec, double& cut_factor, std::string& why);
   bool solve_linear(Vector& x, const Vector& b); ///< false when the Krylov solver fails
+  /// The Newton update of displacements and control pressures for the assembled system: the
+  /// bordered system [K -F; h^T 0] [du; dl] = [R; -c] solved by block elimination with
+  /// 1 + n_controls solves of K (docs/fem.md). `cons` distributes du (inhomogeneous in the
+  /// predictor), `hom` the homogeneous parts. False when a linear solve fails.
+  bool solve_update(const Evaluation& ev, const dealii::AffineConstraints<double>& cons,
+                    const dealii::AffineConstraints<double>& hom, Vector& du,
+                    std::vector<double>& dlambda);
 
   // --- solver_output.cpp
   StepRecord measure(double t) const;
@@ -120,6 +164,22 @@ private:
   Vector u_n_;        ///< committed displacement (owned)
   Vector u_;          ///< current iterate (owned)
   dealii::CellDataStorage<CellIt, PointData> history_;
+
+  // Stress-path controls: the unit-pressure load of each (condensed), the gradient h_k of its
+  // condition at the last evaluation, its pressure (trial and committed) and g(t = 0).
+  std::vector<ControlWeights> control_w_;
+  std::vector<Vector> control_load_, control_grad_;
+  std::vector<double> lambda_, lambda_n_, g0_;
+  constitutive::Vec6 eps_avg_n_ = constitutive::Vec6::Zero();     ///< committed avg strain
+  constitutive::Vec6 eps_avg_trial_ = constitutive::Vec6::Zero(); ///< at the last evaluation
+
+  // AMG reuse (solver.amg_rebuild).
+  std::unique_ptr<dealii::TrilinosWrappers::PreconditionAMG> amg_;
+  bool matrix_fresh_ = true;   ///< assembled since the last AMG build
+  bool step_start_ = true;     ///< the next solve is a load step's first
+  unsigned amg_ref_iterations_ = 0;
+  long n_linear_solves_ = 0, n_krylov_ = 0, n_amg_builds_ = 0;
+  double amg_seconds_ = 0;
 
   std::vector<std::pair<double, std::string>> pvd_;
   double assembly_seconds_ = 0, solve_seconds_ = 0;

@@ -21,6 +21,7 @@
 
 #include <fmt/format.h>
 
+#include <array>
 #include <chrono>
 #include <cmath>
 
@@ -30,22 +31,26 @@ using namespace dealii;
 using constitutive::Mat6;
 using constitutive::Vec6;
 
-namespace {
-
-/// Voigt vector (xx yy zz yz xz xy, engineering shear) of a deal.II symmetric tensor. In 2-D
-/// (plane strain) the out-of-plane components are zero.
-template <int dim>
-Vec6 voigt(const SymmetricTensor<2, dim>& t) {
-  Vec6 v = Vec6::Zero();
-  if constexpr (dim == 3) {
-    v << t[0][0], t[1][1], t[2][2], 2 * t[1][2], 2 * t[0][2], 2 * t[0][1];
-  } else {
-    v << t[0][0], t[1][1], 0, 0, 0, 2 * t[0][1];
+// The element-test driver's conditions (element_test_stages.cpp) as weights on the volume-
+// averaged stress and strain: p = tr(sigma) / 3, q = sigma_a - (sigma_l1 + sigma_l2) / 2,
+// eps_v = tr(eps), and q - k p for the straight path dq/dp = k.
+ControlWeights control_weights(const ControlConfig& c) {
+  ControlWeights w;
+  Vec6 wp = Vec6::Zero(), wq = Vec6::Zero();
+  wp.head<3>().setConstant(1.0 / 3.0);
+  wq.head<3>().setConstant(-0.5);
+  wq[c.axial] = 1;
+  switch (c.hold) {
+  case ControlHold::P: w.a = wp; break;
+  case ControlHold::Q: w.a = wq; break;
+  case ControlHold::Path: w.a = wq - c.slope * wp; break;
+  case ControlHold::EpsV:
+    w.b.head<3>().setConstant(1.0);
+    w.on_stress = false;
+    break;
   }
-  return v;
+  return w;
 }
-
-} // namespace
 
 template <int dim>
 Solver<dim>::Solver(const FemConfig& cfg, MPI_Comm comm, const Log& log)
@@ -81,6 +86,49 @@ void Solver<dim>::setup() {
   sp.compress();
   matrix_.reinit(sp);
   rhs_.reinit(owned_, comm_);
+
+  // Each control's load: a unit pressure on its faces (traction -n), condensed with the
+  // homogeneous constraints (zero on prescribed degrees of freedom), as the column F_k of the
+  // bordered system; its magnitude lambda_k is the unknown pressure.
+  const bool axi = cfg_.mesh.axisymmetric;
+  const unsigned n_dofs_cell = fe_.n_dofs_per_cell();
+  FEFaceValues<dim> ffv(mapping_, fe_, face_quadrature_,
+                        update_values | update_normal_vectors | update_JxW_values |
+                            update_quadrature_points);
+  const FEValuesExtractors::Vector disp(0);
+  std::vector<types::global_dof_index> dofs(n_dofs_cell);
+  dealii::Vector<double> f_cell(n_dofs_cell);
+  control_w_.clear();
+  control_load_.clear();
+  control_grad_.clear();
+  lambda_.clear();
+  for (const auto& c : cfg_.controls) {
+    control_w_.push_back(control_weights(c));
+    lambda_.push_back(c.pressure0);
+    Vector f(owned_, comm_);
+    for (const auto& cell : dof_handler_.active_cell_iterators()) {
+      if (!cell->is_locally_owned()) continue;
+      for (const auto fi : cell->face_indices()) {
+        if (!cell->face(fi)->at_boundary()) continue;
+        bool mine = false;
+        for (const auto& name : c.faces) mine = mine || faces_.at(name).id == cell->face(fi)->boundary_id();
+        if (!mine) continue;
+        ffv.reinit(cell, fi);
+        f_cell = 0;
+        for (unsigned q = 0; q < face_quadrature_.size(); ++q)
+          for (unsigned i = 0; i < n_dofs_cell; ++i)
+            f_cell(i) -= ffv[disp].value(i, q) * ffv.normal_vector(q) * weight(ffv, q, axi);
+        cell->get_dof_indices(dofs);
+        hom.distribute_local_to_global(f_cell, dofs, f);
+      }
+    }
+    f.compress(VectorOperation::add);
+    control_load_.push_back(f);
+    control_grad_.emplace_back(owned_, comm_);
+  }
+  lambda_n_ = lambda_;
+  g0_.assign(cfg_.controls.size(), 0.0);
+
   f_int_.reinit(owned_, comm_);
   u_n_.reinit(owned_, comm_);
   u_.reinit(owned_, comm_);
@@ -151,17 +199,28 @@ Evaluation Solver<dim>::evaluate(const Vector& du, bool predictor, double t,
   f_int_ = 0;
   Vector f_ext(owned_, comm_);
 
+  const bool axi = cfg_.mesh.axisymmetric;
   FEValues<dim> fv(mapping_, fe_, quadrature_,
-                   update_values | update_gradients | update_JxW_values);
+                   update_values | update_gradients | update_JxW_values |
+                       update_quadrature_points);
   FEFaceValues<dim> ffv(mapping_, fe_, face_quadrature_,
-                        update_values | update_normal_vectors | update_JxW_values);
+                        update_values | update_normal_vectors | update_JxW_values |
+                            update_quadrature_points);
   const FEValuesExtractors::Vector disp(0);
   const unsigned n_dofs = fe_.n_dofs_per_cell(), n_q = quadrature_.size();
   FullMatrix<double> k_cell(n_dofs, n_dofs);
   dealii::Vector<double> r_cell(n_dofs), fint_cell(n_dofs), fext_cell(n_dofs);
   std::vector<types::global_dof_index> dofs(n_dofs);
   std::vector<SymmetricTensor<2, dim>> grad_du(n_q);
+  std::vector<Tensor<1, dim>> du_q(n_q);
   std::vector<Vec6> B(n_dofs), CB(n_dofs);
+  // Controls: d(avg sigma)/du and d(avg eps)/du enter h_k = -(C^T a_k + b_k) . B_i / V.
+  const std::size_t n_c = cfg_.controls.size();
+  std::vector<dealii::Vector<double>> h_cell(n_c, dealii::Vector<double>(n_dofs));
+  std::vector<Vec6> ca(n_c);
+  for (auto& h : control_grad_) h = 0;
+  // [volume, sigma (6), d_eps (6)] over the body, for the controls and their scales
+  std::array<double, 13> avg{};
   Tensor<1, dim> body;
   body[dim - 1] = -cfg_.initial.unit_weight; // gravity along -y (2-D) or -z (3-D)
   const bool has_body = cfg_.initial.unit_weight > 0;
@@ -173,15 +232,21 @@ Evaluation Solver<dim>::evaluate(const Vector& du, bool predictor, double t,
     k_cell = 0;
     fint_cell = 0;
     fext_cell = 0;
-    if (!predictor) fv[disp].get_function_symmetric_gradients(du, grad_du);
+    for (auto& h : h_cell) h = 0;
+    if (!predictor) {
+      fv[disp].get_function_symmetric_gradients(du, grad_du);
+      if (axi) fv[disp].get_function_values(du, du_q);
+    }
     auto data = history_.get_data(CellIt(cell));
     for (unsigned q = 0; q < n_q; ++q) {
       PointData& pd = *data[q];
       const Mat6* C = &pd.tangent_committed;
       const Vec6* sigma = &pd.committed.stress;
+      const double r = fv.quadrature_point(q)[0]; // the radius in axisymmetry
+      Vec6 d_eps = Vec6::Zero();
       if (!predictor) {
         // The one place where signs change: the law sees compression-positive strain.
-        const Vec6 d_eps = -voigt<dim>(grad_du[q]);
+        d_eps = -voigt<dim>(grad_du[q], axi ? du_q[q][0] / r : 0.0);
         const auto res = law_.step(pd.committed, d_eps);
         if (res.status != constitutive::StepStatus::Ok) {
           if (ev.ok) ev.reason = res.reason;
@@ -198,8 +263,16 @@ Evaluation Solver<dim>::evaluate(const Vector& du, bool predictor, double t,
         C = &pd.tangent_trial;
         sigma = &pd.trial.stress;
       }
-      const double jxw = fv.JxW(q);
-      for (unsigned i = 0; i < n_dofs; ++i) B[i] = voigt<dim>(fv[disp].symmetric_gradient(i, q));
+      const double jxw = weight(fv, q, axi);
+      for (unsigned i = 0; i < n_dofs; ++i)
+        B[i] = voigt<dim>(fv[disp].symmetric_gradient(i, q),
+                          axi ? fv[disp].value(i, q)[0] / r : 0.0);
+      avg[0] += jxw;
+      for (int k = 0; k < 6; ++k) avg[1 + k] += (*sigma)[k] * jxw, avg[7 + k] += d_eps[k] * jxw;
+      for (std::size_t k = 0; k < n_c; ++k) {
+        ca[k] = C->transpose() * control_w_[k].a + control_w_[k].b;
+        for (unsigned i = 0; i < n_dofs; ++i) h_cell[k](i) -= B[i].dot(ca[k]) * jxw;
+      }
       // f_int with the tension-positive stress -sigma; K with C unchanged (two sign flips).
       for (unsigned i = 0; i < n_dofs; ++i) fint_cell(i) -= B[i].dot(*sigma) * jxw;
       for (unsigned j = 0; j < n_dofs; ++j) CB[j] = (*C) * B[j];
@@ -208,44 +281,69 @@ Evaluation Solver<dim>::evaluate(const Vector& du, bool predictor, double t,
       if (has_body)
         for (unsigned i = 0; i < n_dofs; ++i) fext_cell(i) += fv[disp].value(i, q) * body * jxw;
     }
-    // Tractions: pressure acts against the outward normal (compression positive).
+    // Tractions: pressure acts against the outward normal (compression positive); a control's
+    // faces carry its current pressure lambda_k.
     for (const auto f : cell->face_indices()) {
       if (!cell->face(f)->at_boundary()) continue;
       const auto id = cell->face(f)->boundary_id();
       bool reinit = false;
-      for (const auto& bc : cfg_.boundary) {
-        if (bc.kind == BcKind::Displacement || faces_.at(bc.face).id != id) continue;
+      const auto add_traction = [&](BcKind kind, int component, double value) {
         if (!reinit) ffv.reinit(cell, f), reinit = true;
-        const double value = bc.at(t);
         for (unsigned q = 0; q < face_quadrature_.size(); ++q) {
           Tensor<1, dim> tr;
-          if (bc.kind == BcKind::Pressure)
+          if (kind == BcKind::Pressure)
             tr = -value * ffv.normal_vector(q);
           else
-            tr[bc.component] = value;
+            tr[component] = value;
           for (unsigned i = 0; i < n_dofs; ++i)
-            fext_cell(i) += ffv[disp].value(i, q) * tr * ffv.JxW(q);
+            fext_cell(i) += ffv[disp].value(i, q) * tr * weight(ffv, q, axi);
         }
-      }
+      };
+      for (const auto& bc : cfg_.boundary)
+        if (bc.kind != BcKind::Displacement && faces_.at(bc.face).id == id)
+          add_traction(bc.kind, bc.component, bc.at(t));
+      for (std::size_t k = 0; k < n_c; ++k)
+        for (const auto& name : cfg_.controls[k].faces)
+          if (faces_.at(name).id == id) add_traction(BcKind::Pressure, 0, lambda_[k]);
     }
     for (unsigned i = 0; i < n_dofs; ++i) r_cell(i) = fext_cell(i) - fint_cell(i);
     cell->get_dof_indices(dofs);
     constraints.distribute_local_to_global(k_cell, r_cell, dofs, matrix_, rhs_);
     f_int_.add(dofs, fint_cell);
     f_ext.add(dofs, fext_cell);
+    for (std::size_t k = 0; k < n_c; ++k) control_grad_[k].add(dofs, h_cell[k]);
   }
   matrix_.compress(VectorOperation::add);
   rhs_.compress(VectorOperation::add);
   f_int_.compress(VectorOperation::add);
   f_ext.compress(VectorOperation::add);
+  matrix_fresh_ = true;
 
+  // Volume averages and the control conditions c_k = g_k(avg sigma, avg eps) - g_k(0) - target.
+  Utilities::MPI::sum(ArrayView<const double>(avg.data(), avg.size()), comm_,
+                      ArrayView<double>(avg.data(), avg.size()));
+  for (int k = 0; k < 6; ++k)
+    ev.avg_sigma[k] = avg[1 + k] / avg[0], ev.avg_deps[k] = avg[7 + k] / avg[0];
+  eps_avg_trial_ = eps_avg_n_ + ev.avg_deps;
+  double c2 = 0;
+  for (std::size_t k = 0; k < n_c; ++k) {
+    control_grad_[k].compress(VectorOperation::add);
+    control_grad_[k] *= 1.0 / avg[0];
+    const auto& w = control_w_[k];
+    const auto& c = cfg_.controls[k];
+    ev.control.push_back(w.a.dot(ev.avg_sigma) + w.b.dot(eps_avg_trial_) - g0_[k] -
+                         (c.value + c.rate * t));
+    const double cscale = w.on_stress ? std::max(ev.avg_sigma.norm(), 1e-300) : 1.0;
+    c2 += std::pow(ev.control.back() / cscale, 2);
+  }
   // Every rank must agree whether the evaluation is usable.
   ev.ok = Utilities::MPI::min(ev.ok ? 1 : 0, comm_) == 1;
   ev.cut_factor = Utilities::MPI::min(ev.cut_factor, comm_);
   if (!ev.ok && ev.reason.empty()) ev.reason = "a quadrature point on another rank";
   ev.residual = rhs_.l2_norm();
   ev.scale = std::max(f_int_.l2_norm(), f_ext.l2_norm());
-  if (ev.ok && !std::isfinite(ev.residual)) {
+  ev.merit = std::sqrt(ev.residual * ev.residual + ev.scale * ev.scale * c2);
+  if (ev.ok && !std::isfinite(ev.merit)) {
     ev.ok = false;
     ev.reason = "non-finite residual";
     ev.cut_factor = cfg_.loading.cut;
@@ -268,6 +366,8 @@ void Solver<dim>::commit() {
     }
   }
   u_n_ = u_;
+  lambda_n_ = lambda_;
+  eps_avg_n_ = eps_avg_trial_;
 }
 
 template class Solver<2>;

@@ -7,6 +7,13 @@
 //      followed by a residual-decrease line search (step-42): u_k+1 = u_k + alpha du with
 //      alpha = 1, 1/2, 1/4, ... until ||R(u_k+1)|| < (1 - 1e-4 alpha) ||R(u_k)||;
 //   3. converged when ||R|| <= tolerance max(||f_int||, ||f_ext||) (f_int includes reactions).
+// Stress-path controls add one unknown pressure lambda_k and one condition c_k = 0 each
+// (config.hpp); the Newton update solves the bordered system
+//   [ K    -F ] [du]   [ R ]        R = f_ext(lambda) - f_int(u),  F_k = d f_ext / d lambda_k,
+//   [ h^T   0 ] [dl] = [-c ]        h_k = d c_k / du,
+// by block elimination: K x = R and K W_k = F_k (one matrix, 1 + n solves), then
+// (h^T W) dl = -(c + h^T x) and du = x + W dl. The line search and the convergence test use
+// the merit sqrt(||R||^2 + sum (scale c_k / cscale_k)^2), cscale ||sigma|| or 1 for strains.
 // The step is rejected (and cut) when a quadrature point returns Cut or Failed, the residual is
 // not finite, the linear solver fails, or Newton needs more than max_iterations. A rejected
 // step leaves the committed states untouched; after an easy step dt grows.
@@ -15,6 +22,8 @@
 #include "clastic/core/error.hpp"
 
 #include <deal.II/dofs/dof_tools.h>
+#include <deal.II/lac/full_matrix.h>
+#include <deal.II/lac/vector.h>
 #include <deal.II/lac/solver_control.h>
 #include <deal.II/lac/solver_gmres.h>
 #include <deal.II/lac/trilinos_precondition.h>
@@ -44,28 +53,109 @@ bool Solver<dim>::solve_linear(Vector& x, const Vector& b) {
         direct.solve(matrix_, x, b);
       } else {
         // Smoothed-aggregation AMG for elasticity: the rigid translations as near-null space.
-        TrilinosWrappers::PreconditionAMG amg;
-        TrilinosWrappers::PreconditionAMG::AdditionalData data;
-        std::vector<std::vector<bool>> modes;
-        DoFTools::extract_constant_modes(dof_handler_, ComponentMask(dim, true), modes);
-        data.constant_modes = modes;
-        data.elliptic = true;
-        data.higher_order_elements = cfg_.mesh.degree > 1;
-        data.smoother_sweeps = 2;
-        data.aggregation_threshold = 0.02;
-        amg.initialize(matrix_, data);
+        const auto build = [&] {
+          const auto t0 = std::chrono::steady_clock::now();
+          TrilinosWrappers::PreconditionAMG::AdditionalData data;
+          std::vector<std::vector<bool>> modes;
+          DoFTools::extract_constant_modes(dof_handler_, ComponentMask(dim, true), modes);
+          data.constant_modes = modes;
+          data.elliptic = true;
+          data.higher_order_elements = cfg_.mesh.degree > 1;
+          data.smoother_sweeps = 2;
+          data.aggregation_threshold = 0.02;
+          amg_ = std::make_unique<TrilinosWrappers::PreconditionAMG>();
+          amg_->initialize(matrix_, data);
+          matrix_fresh_ = false;
+          step_start_ = false;
+          amg_ref_iterations_ = 0;
+          ++n_amg_builds_;
+          amg_seconds_ +=
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        };
+        // A hierarchy built from an older tangent is still a fixed linear preconditioner of
+        // the current matrix (ML's finest level applies the matrix it points to, whose values
+        // are re-assembled in place), so GMRES meets the same tolerance; reuse only trades
+        // set-up time against Krylov iterations.
+        const auto policy = cfg_.solver.amg_rebuild;
+        bool fresh = false;
+        if (!amg_ || (policy == AmgRebuild::Iteration && matrix_fresh_) ||
+            (policy == AmgRebuild::Step && step_start_)) {
+          build();
+          fresh = true;
+        }
         // Right preconditioning: the tolerance applies to the true residual ||b - A x||.
-        SolverControl control(static_cast<unsigned>(cfg_.solver.linear_max_iterations),
-                              cfg_.solver.linear_tolerance * bnorm);
-        SolverGMRES<Vector> gmres(control, typename SolverGMRES<Vector>::AdditionalData(200, true));
-        gmres.solve(matrix_, x, b, amg);
+        const auto gmres_solve = [&]() -> unsigned {
+          SolverControl control(static_cast<unsigned>(cfg_.solver.linear_max_iterations),
+                                cfg_.solver.linear_tolerance * bnorm);
+          SolverGMRES<Vector> gmres(control,
+                                    typename SolverGMRES<Vector>::AdditionalData(200, true));
+          x = 0;
+          try {
+            gmres.solve(matrix_, x, b, *amg_);
+          } catch (const SolverControl::NoConvergence&) {
+            n_krylov_ += control.last_step();
+            throw;
+          }
+          n_krylov_ += control.last_step();
+          return control.last_step();
+        };
+        unsigned its = 0;
+        try {
+          its = gmres_solve();
+        } catch (const SolverControl::NoConvergence&) {
+          if (fresh) throw;
+          build(); // a stale hierarchy may be too weak: one retry with the current tangent
+          fresh = true;
+          its = gmres_solve();
+        }
+        if (fresh || amg_ref_iterations_ == 0) amg_ref_iterations_ = std::max(its, 1u);
+        else if (policy == AmgRebuild::Adaptive &&
+                 its > cfg_.solver.amg_growth * amg_ref_iterations_)
+          amg_.reset(); // the next solve builds a hierarchy of its matrix
       }
     } catch (const SolverControl::NoConvergence&) {
       ok = false;
     }
   }
+  ++n_linear_solves_;
   solve_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return ok;
+}
+
+template <int dim>
+bool Solver<dim>::solve_update(const Evaluation& ev, const AffineConstraints<double>& cons,
+                               const AffineConstraints<double>& hom, Vector& du,
+                               std::vector<double>& dlambda) {
+  if (!solve_linear(du, rhs_)) return false;
+  cons.distribute(du);
+  const auto n = static_cast<unsigned>(control_load_.size());
+  dlambda.assign(n, 0.0);
+  if (n == 0) return true;
+  std::vector<Vector> W(n, Vector(owned_, comm_));
+  for (unsigned l = 0; l < n; ++l) {
+    if (!solve_linear(W[l], control_load_[l])) return false;
+    hom.distribute(W[l]);
+  }
+  FullMatrix<double> S(n, n);
+  dealii::Vector<double> r(n), d(n);
+  for (unsigned k = 0; k < n; ++k) {
+    r(k) = ev.control[k] + control_grad_[k] * du;
+    for (unsigned l = 0; l < n; ++l) S(k, l) = control_grad_[k] * W[l];
+  }
+  // S is regular when each control's pressure changes its own condition (e.g. a lateral
+  // pressure and p): a singular S means the controls cannot be met by these faces.
+  try {
+    S.gauss_jordan();
+  } catch (...) {
+    return false;
+  }
+  S.vmult(d, r);
+  for (unsigned l = 0; l < n; ++l) {
+    dlambda[l] = -d(l);
+    if (!std::isfinite(dlambda[l])) return false;
+    du.add(dlambda[l], W[l]);
+  }
+  return true;
 }
 
 template <int dim>
@@ -76,7 +166,10 @@ bool Solver<dim>::newton_step(double t, double dt, StepRecord& rec, double& cut_
   const double t1 = t + dt;
   Vector ghosted(owned_, relevant_, comm_);
   Vector du(owned_, comm_), work(owned_, comm_);
+  std::vector<double> dlambda;
   cut_factor = cfg_.loading.cut;
+  lambda_ = lambda_n_;
+  step_start_ = true;
 
   // Evaluate the law at iterate `u` (increment from the committed u_n).
   const auto evaluate_at = [&](const Vector& u) {
@@ -88,14 +181,14 @@ bool Solver<dim>::newton_step(double t, double dt, StepRecord& rec, double& cut_
 
   // 1. predictor
   ghosted = 0;
-  (void)evaluate(ghosted, true, t1, inhom);
-  if (!solve_linear(du, rhs_)) {
+  const Evaluation ev_pred = evaluate(ghosted, true, t1, inhom);
+  if (!solve_update(ev_pred, inhom, hom, du, dlambda)) {
     why = "linear solver did not converge (predictor)";
     return false;
   }
-  inhom.distribute(du);
   u_ = u_n_;
   u_ += du;
+  for (std::size_t k = 0; k < lambda_.size(); ++k) lambda_[k] += dlambda[k];
   int solves = 1;
   Evaluation ev = evaluate_at(u_);
   rec.residuals.clear();
@@ -108,22 +201,22 @@ bool Solver<dim>::newton_step(double t, double dt, StepRecord& rec, double& cut_
       return false;
     }
     const double scale = std::max(ev.scale, 1e-300);
-    rec.residuals.push_back(ev.residual / scale);
-    if (ev.residual <= std::max(cfg_.solver.tolerance * scale, cfg_.solver.abs_tolerance)) {
+    rec.residuals.push_back(ev.merit / scale);
+    if (ev.merit <= std::max(cfg_.solver.tolerance * scale, cfg_.solver.abs_tolerance)) {
       rec.newton_iterations = solves;
       return true;
     }
     if (solves >= cfg_.solver.max_iterations) {
       why = fmt::format("Newton did not converge in {} iterations (relative residual {:.3e})",
-                        solves, ev.residual / scale);
+                        solves, ev.merit / scale);
       return false;
     }
-    if (!solve_linear(du, rhs_)) {
+    if (!solve_update(ev, hom, hom, du, dlambda)) {
       why = fmt::format("linear solver did not converge (Newton iteration {})", solves);
       return false;
     }
-    hom.distribute(du);
     ++solves;
+    const std::vector<double> lambda_k = lambda_;
 
     const int n_tries = cfg_.solver.line_search ? cfg_.solver.max_line_search : 1;
     double alpha = 1;
@@ -132,9 +225,11 @@ bool Solver<dim>::newton_step(double t, double dt, StepRecord& rec, double& cut_
     for (int k = 0; k < n_tries; ++k, alpha *= 0.5) {
       u_try = u_;
       u_try.add(alpha, du);
+      for (std::size_t c = 0; c < lambda_.size(); ++c)
+        lambda_[c] = lambda_k[c] + alpha * dlambda[c];
       ev_try = evaluate_at(u_try);
       if (ev_try.ok && (!cfg_.solver.line_search ||
-                        ev_try.residual < (1 - 1e-4 * alpha) * ev.residual))
+                        ev_try.merit < (1 - 1e-4 * alpha) * ev.merit))
         break;
     }
     // Without sufficient decrease the shortest step is kept if usable (max_iterations bounds
@@ -165,6 +260,8 @@ FemReport Solver<dim>::run(const InputFile* input,
     make_constraints(0, 0, inhom, hom);
     Vector zero(owned_, relevant_, comm_);
     const auto ev = evaluate(zero, true, 0.0, hom);
+    // The held quantities of the controls start from the initial state (strain zero).
+    for (std::size_t k = 0; k < g0_.size(); ++k) g0_[k] = control_w_[k].a.dot(ev.avg_sigma);
     const double r0 = ev.residual / std::max(ev.scale, 1e-300);
     if (r0 > 1e-6 && rank0_)
       log_.warn(fmt::format("fem: the initial stress is not in equilibrium with the loads at "
@@ -204,6 +301,7 @@ FemReport Solver<dim>::run(const InputFile* input,
       cutbacks = 0;
     } else {
       u_ = u_n_; // roll back: trial states are recomputed from the committed ones
+      lambda_ = lambda_n_;
       ++cutbacks;
       dt = h * std::min(L.cut, cut);
       if (rank0_)
@@ -224,6 +322,10 @@ FemReport Solver<dim>::run(const InputFile* input,
   rep.assembly_seconds = Utilities::MPI::max(assembly_seconds_, comm_);
   rep.solve_seconds = Utilities::MPI::max(solve_seconds_, comm_);
   rep.n_assemblies = n_assemblies_;
+  rep.n_linear_solves = n_linear_solves_;
+  rep.n_krylov_iterations = n_krylov_;
+  rep.n_amg_builds = n_amg_builds_;
+  rep.amg_seconds = Utilities::MPI::max(amg_seconds_, comm_);
   rep.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (cfg_.output.record) write_record(rep, input, parameters, command_line);
   if (rank0_) {
@@ -235,6 +337,12 @@ FemReport Solver<dim>::run(const InputFile* input,
   return rep;
 }
 
+template bool Solver<2>::solve_update(const Evaluation&, const AffineConstraints<double>&,
+                                      const AffineConstraints<double>&, Vector&,
+                                      std::vector<double>&);
+template bool Solver<3>::solve_update(const Evaluation&, const AffineConstraints<double>&,
+                                      const AffineConstraints<double>&, Vector&,
+                                      std::vector<double>&);
 template bool Solver<2>::solve_linear(Vector&, const Vector&);
 template bool Solver<3>::solve_linear(Vector&, const Vector&);
 template bool Solver<2>::newton_step(double, double, StepRecord&, double&, std::string&);

@@ -31,9 +31,13 @@ StepRecord Solver<dim>::measure(double t) const {
   u = u_n_;
 
   // Volume averages over the body; total strain from the displacement (compression positive).
-  FEValues<dim> fv(mapping_, fe_, quadrature_, update_gradients | update_JxW_values);
+  const bool axi = cfg_.mesh.axisymmetric;
+  FEValues<dim> fv(mapping_, fe_, quadrature_,
+                   update_values | update_gradients | update_JxW_values |
+                       update_quadrature_points);
   const FEValuesExtractors::Vector disp(0);
   std::vector<SymmetricTensor<2, dim>> eps(quadrature_.size());
+  std::vector<Tensor<1, dim>> u_q(quadrature_.size());
   // [volume, stress(6), strain(6), pc, v, yielded volume, |u|^2]
   std::array<double, 17> sums{};
   std::array<double, 6> s_max, s_min;
@@ -43,17 +47,12 @@ StepRecord Solver<dim>::measure(double t) const {
     if (!cell->is_locally_owned()) continue;
     fv.reinit(cell);
     fv[disp].get_function_symmetric_gradients(u, eps);
+    if (axi) fv[disp].get_function_values(u, u_q);
     const auto data = history_.get_data(CellIt(cell));
     for (unsigned q = 0; q < quadrature_.size(); ++q) {
-      const double w = fv.JxW(q);
+      const double w = weight(fv, q, axi);
       const auto& s = data[q]->committed;
-      Vec6 e = Vec6::Zero();
-      if constexpr (dim == 3)
-        e << eps[q][0][0], eps[q][1][1], eps[q][2][2], 2 * eps[q][1][2], 2 * eps[q][0][2],
-            2 * eps[q][0][1];
-      else
-        e << eps[q][0][0], eps[q][1][1], 0, 0, 0, 2 * eps[q][0][1];
-      e = -e;
+      const Vec6 e = -voigt<dim>(eps[q], axi ? u_q[q][0] / fv.quadrature_point(q)[0] : 0.0);
       sums[0] += w;
       for (int k = 0; k < 6; ++k) sums[1 + k] += w * s.stress[k], sums[7 + k] += w * e[k];
       sums[13] += w * s.pc;
@@ -66,13 +65,14 @@ StepRecord Solver<dim>::measure(double t) const {
   // ||u||_L2 with two more Gauss points: exact for the patch-test field on distorted cells
   // (|u|^2 times the Jacobian of a trilinear map is of degree 2 k + 2 per direction).
   const QGauss<dim> fine(static_cast<unsigned>(cfg_.mesh.degree) + 2);
-  FEValues<dim> fvu(mapping_, fe_, fine, update_values | update_JxW_values);
+  FEValues<dim> fvu(mapping_, fe_, fine,
+                    update_values | update_JxW_values | update_quadrature_points);
   std::vector<Tensor<1, dim>> uf_q(fine.size());
   for (const auto& cell : dof_handler_.active_cell_iterators()) {
     if (!cell->is_locally_owned()) continue;
     fvu.reinit(cell);
     fvu[disp].get_function_values(u, uf_q);
-    for (unsigned q = 0; q < fine.size(); ++q) sums[16] += fvu.JxW(q) * uf_q[q].norm_square();
+    for (unsigned q = 0; q < fine.size(); ++q) sums[16] += weight(fvu, q, axi) * uf_q[q].norm_square();
   }
   Utilities::MPI::sum(ArrayView<const double>(sums.data(), sums.size()), comm_,
                       ArrayView<double>(sums.data(), sums.size()));
@@ -82,6 +82,7 @@ StepRecord Solver<dim>::measure(double t) const {
   r.v = sums[14] / V;
   r.yielded_fraction = sums[15] / V;
   r.u_l2 = std::sqrt(sums[16]);
+  r.control_pressure = lambda_n_;
   for (int k = 0; k < 6; ++k)
     r.stress_spread = std::max(r.stress_spread, Utilities::MPI::max(s_max[k], comm_) -
                                                     Utilities::MPI::min(s_min[k], comm_));
@@ -107,7 +108,8 @@ StepRecord Solver<dim>::measure(double t) const {
     double force = 0;
     for (const auto i : on_face)
       if (owned_.is_element(i)) force += f_int_[i];
-    FEFaceValues<dim> ffv(mapping_, fe_, face_quadrature_, update_values | update_JxW_values);
+    FEFaceValues<dim> ffv(mapping_, fe_, face_quadrature_,
+                          update_values | update_JxW_values | update_quadrature_points);
     std::vector<Tensor<1, dim>> uf(face_quadrature_.size());
     double area = 0, u_int = 0;
     for (const auto& cell : dof_handler_.active_cell_iterators()) {
@@ -117,7 +119,7 @@ StepRecord Solver<dim>::measure(double t) const {
         ffv.reinit(cell, f);
         ffv[disp].get_function_values(u, uf);
         for (unsigned q = 0; q < face_quadrature_.size(); ++q)
-          area += ffv.JxW(q), u_int += uf[q][axis] * ffv.JxW(q);
+          area += weight(ffv, q, axi), u_int += uf[q][axis] * weight(ffv, q, axi);
       }
     }
     std::array<double, 3> s{force, area, u_int};

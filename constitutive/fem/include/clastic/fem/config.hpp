@@ -3,7 +3,8 @@
 //
 // Conventions: SI units; stresses, strains and pressures compression positive (as in the
 // constitutive module); displacements are ordinary vectors along x, y (, z). In 2-D the
-// problem is plane strain in the x-y plane (eps_zz = eps_xz = eps_yz = 0).
+// problem is plane strain in the x-y plane (eps_zz = eps_xz = eps_yz = 0), or axisymmetric
+// about the y axis (x = r, y = z; Voigt xx = rr, yy = zz, zz = hoop theta-theta, xy = rz).
 #pragma once
 
 #include "clastic/constitutive/mcc.hpp"
@@ -35,6 +36,11 @@ struct MeshConfig {
   double distortion = 0; ///< interior vertices moved at random by this fraction of the cell size
   unsigned seed = 1;    ///< for the distortion
   double footing_half_width = 0.5; ///< Footing: half width B/2 [m] (the mesh has a symmetry plane x0)
+  /// dim 2 only: axisymmetric about the y axis (x = r >= 0). The hoop strain u_r / r enters
+  /// the strain and every volume and face integral carries 2 pi r: forces are totals over the
+  /// full circle [N]. Box: a solid cylinder (x0 the axis); Footing: a circular footing of
+  /// radius footing_half_width; QuarterRing: a hollow sphere.
+  bool axisymmetric = false;
 };
 
 enum class BcKind {
@@ -53,6 +59,25 @@ struct BoundaryCondition {
   std::vector<std::array<double, 2>> table;
   SourceLocation where; ///< the entry in the input file, for messages
   [[nodiscard]] double at(double t) const;
+};
+
+/// A stress-path control (docs/fem.md): a normal pressure of unknown magnitude on `faces`,
+/// found by the global Newton together with the displacements, such that the held quantity
+///   g(avg sigma, avg eps) = g(t = 0) + value + rate t
+/// where avg is the volume average over the body (compression positive). The targets are the
+/// element-test driver's conditions: p, q (axial minus mean lateral), eps_v, and q - slope p
+/// (a straight path dq/dp = slope).
+enum class ControlHold { P, Q, EpsV, Path };
+
+struct ControlConfig {
+  std::vector<std::string> faces;
+  ControlHold hold = ControlHold::P;
+  int axial = 0;         ///< axis of q (Voigt index 0, 1, 2)
+  double slope = 0;      ///< Path: dq/dp
+  double pressure0 = 0;  ///< the pressure at t = 0 [Pa], compression positive
+  double value = 0;      ///< change of the held quantity at t = 0 [Pa or -]
+  double rate = 0;       ///< its change per unit pseudo-time
+  SourceLocation where;
 };
 
 enum class InitialStress { None, Isotropic, Geostatic };
@@ -88,6 +113,16 @@ struct LoadingConfig {
 
 enum class LinearSolver { GmresAmg, Direct };
 
+/// When the AMG hierarchy is rebuilt from the current tangent. The hierarchy of an older
+/// tangent is still a fixed linear preconditioner, so GMRES converges to the same tolerance
+/// with any choice; only the iteration count and time differ.
+enum class AmgRebuild {
+  Iteration, ///< at every linear solve of a new matrix (every Newton iteration)
+  Step,      ///< at the predictor of every load step, reused by its corrections
+  Adaptive,  ///< only when the Krylov count exceeds amg_growth x the count right after the
+             ///< last build, or a solve fails (then retried once with a fresh build)
+};
+
 struct SolverConfig {
   double tolerance = 1e-10;     ///< ||R|| / max(||f_int||, ||f_ext||) for convergence
   double abs_tolerance = 1e-14; ///< absolute floor on ||R|| [N]
@@ -97,6 +132,8 @@ struct SolverConfig {
   LinearSolver linear = LinearSolver::GmresAmg;
   double linear_tolerance = 1e-12; ///< relative to the right-hand side
   int linear_max_iterations = 2000;
+  AmgRebuild amg_rebuild = AmgRebuild::Adaptive;
+  double amg_growth = 1.5;
 };
 
 struct OutputConfig {
@@ -112,6 +149,7 @@ struct OutputConfig {
 struct FemConfig {
   MeshConfig mesh;
   std::vector<BoundaryCondition> boundary;
+  std::vector<ControlConfig> controls;
   InitialConfig initial;
   MaterialConfig material;
   LoadingConfig loading;

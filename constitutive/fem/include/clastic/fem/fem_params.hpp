@@ -1,7 +1,7 @@
 // Declared parameters of a `clastic fem` input file (docs/fem.md) and reading them into a
 // FemConfig. Sections of the file:
 //   mesh, material (model: mcc | linear_elastic), integrator (mcc only), initial_stress,
-//   boundary (a list), loading, solver, output.
+//   boundary (a list), controls (a list), loading, solver, output.
 #pragma once
 
 #include "clastic/core/input.hpp"
@@ -14,6 +14,7 @@ namespace clastic::fem {
 
 const ParamTable& mesh_param_table();
 const ParamTable& boundary_param_table();
+const ParamTable& control_param_table();
 const ParamTable& initial_stress_param_table();
 const ParamTable& linear_elastic_param_table();
 const ParamTable& loading_param_table();

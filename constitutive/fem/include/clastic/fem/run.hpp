@@ -35,6 +35,7 @@ struct StepRecord {
   double yielded_fraction = 0;     ///< volume fraction of quadrature points on the yield surface
   double stress_spread = 0;        ///< max over components of (max - min) over all points [Pa]
   double u_l2 = 0;                 ///< ||u||_L2 over the body [m^(1 + dim/2)], a global check
+  std::vector<double> control_pressure; ///< the pressure of each stress-path control [Pa]
 };
 
 enum class RunStatus { Completed, Failed };
@@ -50,6 +51,10 @@ struct FemReport {
   double assembly_seconds = 0;     ///< in residual/tangent assembly (constitutive calls included)
   double solve_seconds = 0;        ///< in the linear solver (with preconditioner set-up)
   long n_assemblies = 0;
+  long n_linear_solves = 0;        ///< Krylov (or direct) solves
+  long n_krylov_iterations = 0;    ///< summed over the solves
+  long n_amg_builds = 0;           ///< AMG hierarchies built
+  double amg_seconds = 0;          ///< in AMG set-up (part of solve_seconds)
   std::vector<std::string> files;  ///< outputs written (rank 0's view)
 };
 
