@@ -1,9 +1,10 @@
 #!/usr/bin/env python3
-"""Load-settlement curve and yielded zone of the strip footing (clastic fem record).
+"""Load-settlement curve and yielded zone of the strip or circular footing (clastic fem record).
 
-    python3 plot_footing.py out/footing.h5 -o fig.png [--half-width 1.0]
-The record holds the half model (symmetry at x = 0): the mean bearing pressure under the full
-footing is the load on the half footing divided by the half width.
+    python3 plot_footing.py out/footing.h5 -o fig.png [--half-width 1.0] [--circular]
+Strip: the record holds the half model (symmetry at x = 0): the mean bearing pressure under the
+full footing is the load on the half footing divided by the half width. Circular (axisymmetric
+record, x = r): the load is the total force, the mean pressure load / (pi R^2).
 """
 import argparse
 
@@ -19,7 +20,8 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("record")
     ap.add_argument("-o", "--output", required=True)
-    ap.add_argument("--half-width", type=float, default=1.0, help="B/2 [m]")
+    ap.add_argument("--half-width", type=float, default=1.0, help="B/2 (or the radius) [m]")
+    ap.add_argument("--circular", action="store_true", help="axisymmetric circular footing")
     a = ap.parse_args()
     with h5py.File(a.record, "r") as f:
         load = f["series/load"][:]
@@ -30,16 +32,19 @@ def main():
         status = f.attrs["status"]
         status = status.decode() if isinstance(status, bytes) else str(status)
     b = 2 * a.half_width
-    qb = load / a.half_width / 1e3  # kPa, per unit length of the strip
+    if a.circular:
+        qb = load / (np.pi * a.half_width**2) / 1e3  # kPa, total force over the footing area
+    else:
+        qb = load / a.half_width / 1e3  # kPa, per unit length of the strip
     fig, ax = plt.subplots(1, 2, figsize=(12, 4.5), gridspec_kw={"width_ratios": [1, 1.4]})
     ax[0].plot(100 * s / b, qb, "o-", ms=3)
     ax[0].set(xlabel="settlement / B [%]", ylabel="mean bearing pressure [kPa]",
-              title=f"strip footing, B = {b:g} m ({status})")
+              title=f"{'circular' if a.circular else 'strip'} footing, B = {b:g} m ({status})")
     ax[0].grid(alpha=0.3)
     sc = ax[1].scatter(pos[:, 0], pos[:, 1], c=eq, s=12, cmap="viridis", marker="s")
     yes = yl > 0.5
     ax[1].scatter(pos[yes, 0], pos[yes, 1], s=3, c="r", label="yielding (last step)")
-    ax[1].set(xlabel="x [m]", ylabel="y [m]", aspect="equal",
+    ax[1].set(xlabel="r [m]" if a.circular else "x [m]", ylabel="y [m]", aspect="equal",
               title="plastic shear strain eps_q^p, yielding points")
     fig.colorbar(sc, ax=ax[1], label="eps_q^p [-]")
     ax[1].legend(loc="lower right")
