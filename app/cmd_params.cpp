@@ -8,6 +8,7 @@
 #include "clastic/dem/crush.hpp"
 #include "clastic/dem/grain.hpp"
 #include "clastic/dem/grain_strength.hpp"
+#include "clastic/dem/lab_input.hpp"
 #include "clastic/dem/scene.hpp"
 #ifdef CLASTIC_HAVE_FEM
 #include "clastic/fem/fem_params.hpp"
@@ -28,6 +29,7 @@ std::vector<const ParamTable*> all_param_tables() {
       &dem::crush_param_table(),
   };
   for (const auto* t : constitutive::stage_param_tables()) tables.push_back(t); // element-test
+  for (const auto* t : dem::lab_param_tables()) tables.push_back(t); // clastic lab
 #ifdef CLASTIC_HAVE_FEM
   for (const auto* t : fem::fem_param_tables()) tables.push_back(t); // clastic fem
 #endif

@@ -31,6 +31,7 @@ int main(int argc, char** argv) {
   app::add_element_test_command(cli);
   app::add_crush_command(cli);
   app::add_dem_command(cli);
+  app::add_lab_command(cli);
   app::add_bench_command(cli);
 #ifdef CLASTIC_HAVE_FEM
   app::add_fem_command(cli);

@@ -6,4 +6,9 @@ if(CLASTIC_DEM_TESTS AND TARGET clastic_dem)
   target_compile_definitions(test_dem PRIVATE
     CLASTIC_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
     CLASTIC_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
+  # Probe fans shared by two MPI ranks give the results of one rank (test_lab_fan.cpp).
+  add_test(NAME dem.lab_fan_two_ranks
+           COMMAND ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe ${MPIEXEC_NUMPROC_FLAG} 2
+                   $<TARGET_FILE:test_dem> --gtest_filter=LabFan.*)
+  set_tests_properties(dem.lab_fan_two_ranks PROPERTIES TIMEOUT 300 PROCESSORS 2)
 endif()

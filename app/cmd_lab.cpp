@@ -1,0 +1,63 @@
+// `clastic lab FILE`: laboratory protocols on a soil sample in a box of six walls: 1D
+// compression, isotropic loading and unloading, stress-path probes and fans of probes from one
+// state (docs/lab-tests.md). Under mpirun the probes of a fan are shared among the ranks; rank 0
+// writes the record.
+#include "commands.hpp"
+
+#include "clastic/core/input.hpp"
+#include "clastic/core/log.hpp"
+#include "clastic/core/mpi.hpp"
+#include "clastic/core/record.hpp"
+#include "clastic/dem/lab_input.hpp"
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <filesystem>
+
+namespace clastic::app {
+
+void add_lab_command(CLI::App& app) {
+  auto* cmd = app.add_subcommand(
+      "lab", "Laboratory tests on a DEM soil sample (1D, isotropic, stress-path probes, probe "
+             "fans); writes an HDF5 record");
+  static std::string file, output;
+  static int threads = -1;
+  static bool quiet = false;
+  cmd->add_option("file", file, "YAML input with sections sample, grain, bond_strength, lab, stages")
+      ->required();
+  cmd->add_option("-o,--output", output, "HDF5 record (default: <input stem>.h5)");
+  cmd->add_option("-t,--threads", threads, "override lab.threads (OpenMP threads of a fan)");
+  cmd->add_flag("-q,--quiet", quiet, "no progress lines");
+  cmd->callback([] {
+    const mpi::Session session;
+    const bool root = mpi::rank() == 0;
+    const Log log(quiet || !root ? Verbosity::Quiet : Verbosity::Normal);
+    const auto input = InputFile::load(file);
+    dem::LabSetup setup = dem::read_lab_setup(*input);
+    if (threads >= 0) setup.threads = threads;
+    if (output.empty()) output = std::filesystem::path(file).stem().string() + ".h5";
+    const auto t0 = std::chrono::steady_clock::now();
+    dem::Sample sample = dem::lab_sample(setup);
+    log.info(fmt::format("lab: {} grains, {} balls, {} bonds ({}), e = {:.4f}; {} stages{}",
+                         sample.n_grains, sample.system.balls.size(), sample.system.bonds.size(),
+                         setup.sample_file.empty() ? "grid sample" : setup.sample_file,
+                         dem::macro_void_ratio(sample), setup.stages.size(),
+                         setup.fan.empty() ? std::string()
+                                           : fmt::format(", then a fan of {} probes on {} rank(s)",
+                                                         setup.fan.size(), mpi::size())));
+    const dem::LabRun run = dem::run_lab(setup, sample, &log);
+    const double secs =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (root) {
+      RecordWriter w(output, "lab");
+      w.provenance(input.get(), command_line());
+      dem::write_lab_record(w, setup, sample, run);
+      w.attribute("/", "run_seconds", secs);
+      w.commit();
+    }
+    log.info(fmt::format("  {:.3g} s; record: {}", secs, output));
+  });
+}
+
+} // namespace clastic::app

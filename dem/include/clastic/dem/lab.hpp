@@ -1,0 +1,188 @@
+// Laboratory protocols on a prepared soil sample in a box of six rigid walls (seed paper
+// section 4-5; paper-notes.md 4-5; docs/lab-tests.md).
+//
+// Axes: z is axial (sigma_1 of a triaxial path, the vertical of 1D compression), x and y are
+// lateral. The walls are in BoxWall order (sample.hpp). Stresses are wall forces over the
+// current face areas (the areas follow the box every step); strains are natural strains of
+// the box edges, eps_a = ln(L0_a / L_a), compression positive, so that eps_v = e1 + e2 + e3
+// = ln(V0 / V) exactly. Triaxial invariants (paper-notes 6):
+//   p = (s_x + s_y + s_z) / 3,  q = s_z - (s_x + s_y) / 2,
+//   eps_q = 2/3 (e_z - (e_x + e_y) / 2).
+//
+// Protocols (one Stage each, run in order on the same System; a Fan of probes may end the
+// list and branches from the state the stages left):
+//   oedometer   lateral walls and the bottom fixed, the top wall moves at a constant speed
+//               (strain rate x the initial height);
+//   isotropic   six servo walls, target ramped at `rate` to `pressure` (or to the largest
+//               pressure so far / ocr), then held until equilibrium;
+//   probe       a straight path in (p, q) from the state at its start along (dp, dq):
+//               stress control: six servo walls, targets s1 = s1_0 + t (dp + 2/3 dq),
+//                 s3 = s3_0 + t (dp - 1/3 dq), t ramped at `rate`;
+//               strain control: the axial walls move at the strain rate, the lateral servo
+//                 target follows the measured s1: s3 = s3_0 + (s1 - s1_0) (dp - dq/3) /
+//                 (dp + 2 dq/3), which needs s1 to rise (dp + 2/3 dq > 0) and can follow a
+//                 strength plateau that stress control cannot pass.
+// Every stage stops at the first of its criteria (Stop), and records which.
+#pragma once
+
+#include "clastic/dem/bonds.hpp"
+#include "clastic/dem/grain.hpp"
+#include "clastic/dem/grain_strength.hpp"
+#include "clastic/dem/sample.hpp"
+
+#include <array>
+#include <cstdint>
+#include <limits>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace clastic::dem {
+
+inline constexpr double kNoLimit = std::numeric_limits<double>::infinity();
+
+/// How a breakage increment is counted from the start of a stage.
+enum class BreakageCount {
+  Points, ///< percentage points of all bonds: (B - B0) / N_bonds
+  Intact, ///< fraction of the bonds intact at the start: (B - B0) / (N_bonds - B0)
+};
+
+/// Stop criteria of a stage; the first met wins. Strains and the breakage increment count from
+/// the start of the stage; stresses are the wall measures. Checked at every measured row.
+struct Stop {
+  double axial_strain = kNoLimit;      ///< |eps_z - eps_z,0| >= this
+  double volumetric_strain = kNoLimit; ///< |eps_v - eps_v,0| >= this
+  double shear_strain = kNoLimit;      ///< |eps_q - eps_q,0| >= this
+  double sigma_1 = kNoLimit;           ///< s_z >= this [Pa]
+  double p_max = kNoLimit;             ///< p >= this [Pa]
+  double p_min = -kNoLimit;            ///< p <= this [Pa]
+  double q_max = kNoLimit;             ///< |q| >= this [Pa]
+  double breakage_increment = kNoLimit;
+  BreakageCount breakage_count = BreakageCount::Points;
+  bool wall_contact_lost = false;      ///< a wall has no contact with the sample
+  long max_steps = 10'000'000;         ///< safety net
+};
+
+enum class StageKind { Oedometer, Isotropic, Probe };
+enum class ProbeControl { Auto, Stress, Strain };
+
+struct Stage {
+  StageKind kind = StageKind::Isotropic;
+  std::string name;
+  // oedometer and strain-controlled probes
+  double strain_rate = 10;  ///< axial natural strain rate [1/s]
+  // isotropic
+  double pressure = 0;      ///< target [Pa]; 0 with ocr > 0: largest p so far / ocr
+  double ocr = 0;           ///< over-consolidation ratio of the target (0: not used)
+  double rate = 1e10;       ///< stress ramp rate [Pa/s] (isotropic and stress-controlled probes)
+  double tolerance = 0.01;  ///< isotropic hold: |s_a / P - 1| on every axis [-]
+  double unbalanced = 0.01; ///< isotropic hold: unbalanced force ratio below [-]
+  // probe
+  double dp = 1, dq = 0;    ///< direction in (p, q) (normalised on use)
+  ProbeControl control = ProbeControl::Auto;
+  Stop stop;
+};
+
+/// Walls of the laboratory box: stiffness, friction and servo (walls.hpp).
+struct LabWalls {
+  double kn = 4e7;    ///< [N/m]
+  double kt = 0;      ///< [N/m]
+  double mu = 0;      ///< smooth walls by default [-]
+  double alpha = 0.5; ///< servo relaxation factor [-]
+  double v_max = 1.0; ///< servo velocity cap [m/s]
+};
+
+/// How the run is stepped and measured.
+struct LabControl {
+  long measure_every = 50; ///< steps between rows of the record
+  LabWalls walls;
+};
+
+/// Scalar columns of a laboratory record (glossary names), one value per row.
+inline constexpr std::array<const char*, 29> kLabColumns = {
+    "step",         "time",         "dt",           "stage",          "p",
+    "q",            "sigma_1",      "sigma_2",      "sigma_3",        "sigma_v",
+    "sigma_h",      "k0",           "eps_1",        "eps_2",          "eps_3",
+    "eps_v",        "eps_q",        "e_macro",      "e_ball",         "breakage",
+    "bonds_broken", "coordination", "n_contacts",   "unbalanced",     "kinetic_energy",
+    "inertial_number", "p_lw",      "q_lw",         "boundary_work"};
+
+/// Index of column `name` in kLabColumns (compile time; an unknown name does not compile).
+consteval std::size_t lab_col(std::string_view name) {
+  for (std::size_t c = 0; c < kLabColumns.size(); ++c)
+    if (std::string_view(kLabColumns[c]) == name) return c;
+  throw "unknown laboratory column";
+}
+
+/// A laboratory time series: the scalar columns, the Love-Weber stress (contacts, bonds and
+/// wall contacts; Voigt xx yy zz yz xz xy) and the six walls' stresses per row.
+struct LabSeries {
+  std::array<std::vector<double>, kLabColumns.size()> col;
+  std::vector<double> sigma;      ///< rows x 6
+  std::vector<double> sigma_wall; ///< rows x 6, BoxWall order
+  [[nodiscard]] std::size_t rows() const { return col[0].size(); }
+  [[nodiscard]] const std::vector<double>& operator[](const std::string& name) const;
+};
+
+/// Outcome of one stage.
+struct StageResult {
+  std::string name;
+  std::string stop_reason; ///< which criterion ended it (axial_strain, breakage, target, ...)
+  std::size_t first_row = 0, last_row = 0;
+  long steps = 0;
+  double wall_seconds = 0;
+};
+
+/// The reference of strains and the state counters of a run.
+struct LabReference {
+  Vec3 length0;          ///< box edges at the start of the run [m]
+  double max_p = 0;      ///< largest wall p so far [Pa] (for ocr)
+  double wall_start = 0; ///< steady-clock seconds at the start of the run
+};
+
+/// Grains on a regular grid inside six walls, not yet touching: a quick, deterministic starting
+/// state for tests and demonstrations (a prepared sample comes from `clastic prepare`).
+struct GridSampleSpec {
+  std::array<int, 3> n{3, 3, 3}; ///< grains per axis
+  double spacing = 1.05;         ///< centre spacing / D [-] (> 1: no grain touches another)
+  std::uint64_t seed = 1;        ///< grain i gets population_seed(seed, i)
+  GrainSpec grain;
+  BondStrengthSpec bonds;
+  double damping = 0.7;   ///< local damping alpha
+  double dt_safety = 0.8; ///< time step / critical
+};
+[[nodiscard]] Sample grid_sample(const GridSampleSpec& spec, const LabWalls& walls);
+
+/// Set the walls' stiffness, friction, servo constants and areas for the laboratory.
+void configure_lab_walls(System& s, const LabWalls& walls);
+
+/// Append one row measured on `s` (wall stresses over the current areas, strains against
+/// ref.length0, Love-Weber including the wall contacts; see lab_measure.cpp).
+void lab_measure(const Sample& sample, const LabReference& ref, int stage, LabSeries& out);
+
+/// Run one stage on `sample.system`, appending rows to `series`. Throws NumericalError when the
+/// stresses stop being finite, InputError-free: the stage was validated when read.
+StageResult run_stage(Sample& sample, const Stage& stage, int stage_index,
+                      const LabControl& ctl, LabReference& ref, LabSeries& series);
+
+/// One probe of a fan: its stage, its series from its own start and its new break events.
+struct ProbeResult {
+  StageResult stage;
+  LabSeries series;
+  std::vector<BreakEvent> breaks;
+};
+
+/// Run every probe from a copy of `start` (the branch point), one probe per OpenMP thread
+/// (`threads`, 0: the default) and, under mpirun, round-robin over MPI ranks (clastic::mpi);
+/// every rank returns every probe's result. Bitwise the same for any thread and rank count:
+/// each probe is a function of the copied state only, and results travel as bytes.
+std::vector<ProbeResult> run_fan(const Sample& start, const std::vector<Stage>& probes,
+                                 const LabControl& ctl, const LabReference& ref, int threads);
+
+/// Serialisation of a probe result for the MPI exchange (lab_fan.cpp).
+[[nodiscard]] std::string to_bytes(const ProbeResult& r);
+[[nodiscard]] ProbeResult probe_from_bytes(const std::string& bytes);
+
+[[nodiscard]] const char* stage_kind_name(StageKind k);
+
+} // namespace clastic::dem

@@ -1,0 +1,55 @@
+// `clastic lab FILE`: the laboratory input file, the run of its stages and the record
+// (docs/lab-tests.md). Sections:
+//   sample         where the sample comes from: a prepared sample file, or grains on a grid
+//   grain, bond_strength   (grid samples) the grains and their bonds (docs/grains.md)
+//   lab            walls, servo, cadence, threads
+//   stages         a list, run in order; each item has `type` (oedometer, isotropic, probe, fan)
+//                  and a `stop` mapping; a fan (a list of probes from the same state) ends it.
+#pragma once
+
+#include "clastic/core/input.hpp"
+#include "clastic/core/log.hpp"
+#include "clastic/core/params.hpp"
+#include "clastic/core/record.hpp"
+#include "clastic/dem/lab.hpp"
+
+#include <string>
+#include <vector>
+
+namespace clastic::dem {
+
+struct LabSetup {
+  std::string sample_file; ///< a prepared sample (write_sample); "" : a grid sample
+  GridSampleSpec grid;
+  LabControl control;
+  int threads = 0;          ///< OpenMP threads of the fan (0: the default)
+  std::vector<Stage> stages; ///< before the fan
+  std::string fan_name;      ///< "" : no fan
+  std::vector<Stage> fan;    ///< the fan's probes, each a Probe stage
+  std::vector<ParamValues> values; ///< for the record's /parameters
+};
+
+[[nodiscard]] LabSetup read_lab_setup(const InputFile& input);
+
+/// Tables of the laboratory input, in documentation order (for `clastic params`).
+[[nodiscard]] std::vector<const ParamTable*> lab_param_tables();
+
+struct LabRun {
+  LabSeries series;                 ///< every stage before the fan, one series
+  std::vector<StageResult> stages;
+  std::vector<ProbeResult> probes;  ///< the fan, in input order
+  double fan_seconds = 0;           ///< wall time of the whole fan
+};
+
+/// The sample the setup names (read or built), with the laboratory walls configured.
+[[nodiscard]] Sample lab_sample(const LabSetup& setup);
+
+/// Run the stages, then the fan. `log` reports each stage's end (may be null).
+[[nodiscard]] LabRun run_lab(const LabSetup& setup, Sample& sample, const Log* log);
+
+/// Record layout (docs/lab-tests.md): /series/*, /stages/*, /breaks/*, and per probe of the fan
+/// /probes/<name>/series/* and /probes/<name>/breaks/* with the probe's attributes.
+void write_lab_record(RecordWriter& w, const LabSetup& setup, const Sample& sample,
+                      const LabRun& run);
+
+} // namespace clastic::dem

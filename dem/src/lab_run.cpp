@@ -1,0 +1,148 @@
+// `clastic lab`: the sample, the stages in order, the fan; the record (lab_input.hpp,
+// docs/lab-tests.md "Records").
+#include "clastic/core/error.hpp"
+#include "clastic/core/mpi.hpp"
+#include "clastic/dem/lab_input.hpp"
+
+#include <fmt/format.h>
+
+#include <chrono>
+
+namespace clastic::dem {
+
+Sample lab_sample(const LabSetup& setup) {
+  if (setup.sample_file.empty()) return grid_sample(setup.grid, setup.control.walls);
+  Sample s = read_sample(setup.sample_file);
+  if (s.system.walls.size() != 6)
+    throw IoError(fmt::format("{}: {} walls, not the six of a sample box", setup.sample_file,
+                              s.system.walls.size()));
+  configure_lab_walls(s.system, setup.control.walls);
+  return s;
+}
+
+LabRun run_lab(const LabSetup& setup, Sample& sample, const Log* log) {
+  LabRun run;
+  LabReference ref;
+  ref.length0 = box_size(sample.system);
+  for (std::size_t i = 0; i < setup.stages.size(); ++i) {
+    const Stage& st = setup.stages[i];
+    run.stages.push_back(run_stage(sample, st, int(i), setup.control, ref, run.series));
+    const StageResult& r = run.stages.back();
+    if (log)
+      log->info(fmt::format("  stage {} ({}): {} after {} steps, p = {:.4g} MPa, q = {:.4g} MPa, "
+                            "breakage {:.4g} %, {:.3g} s",
+                            r.name, stage_kind_name(st.kind), r.stop_reason, r.steps,
+                            run.series["p"].back() * 1e-6, run.series["q"].back() * 1e-6,
+                            100 * run.series["breakage"].back(), r.wall_seconds));
+  }
+  if (!setup.fan.empty()) {
+    const auto t0 = std::chrono::steady_clock::now();
+    run.probes = run_fan(sample, setup.fan, setup.control, ref, setup.threads);
+    run.fan_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (log)
+      for (const auto& pr : run.probes)
+        log->info(fmt::format("  probe {}: {} after {} steps, p = {:.4g} MPa, q = {:.4g} MPa, "
+                              "further breakage {:.4g} points, {:.3g} s",
+                              pr.stage.name, pr.stage.stop_reason, pr.stage.steps,
+                              pr.series["p"].back() * 1e-6, pr.series["q"].back() * 1e-6,
+                              100 * (pr.series["breakage"].back() - pr.series["breakage"].front()),
+                              pr.stage.wall_seconds));
+  }
+  return run;
+}
+
+namespace {
+
+void write_series(RecordWriter& w, const std::string& group, const LabSeries& s) {
+  for (std::size_t c = 0; c < kLabColumns.size(); ++c)
+    w.write(group + "/" + kLabColumns[c], s.col[c]);
+  w.write(group + "/sigma", s.sigma, s.rows(), 6);
+  w.write(group + "/sigma_wall", s.sigma_wall, s.rows(), 6);
+  w.attribute("/" + group, "sigma_wall_columns", "walls x-, x+, y-, y+, z-, z+ (BoxWall order)");
+  w.attribute("/" + group, "sigma_note",
+              "Love-Weber stress over contacts, bonds and wall contacts; p, q, sigma_1..3 are wall "
+              "stresses (force / current face area)");
+}
+
+void write_breaks(RecordWriter& w, const std::string& group, const std::vector<BreakEvent>& ev) {
+  std::vector<double> step, time, pos, force;
+  std::vector<std::int64_t> ids, grain, mode;
+  for (const auto& e : ev) {
+    step.push_back(double(e.step));
+    time.push_back(e.time);
+    ids.push_back(e.ball_i);
+    ids.push_back(e.ball_j);
+    grain.push_back(e.grain);
+    mode.push_back(std::int64_t(e.mode));
+    pos.insert(pos.end(), {e.position.x, e.position.y, e.position.z});
+    force.insert(force.end(), {e.fn, e.fs});
+  }
+  w.write(group + "/step", step);
+  w.write(group + "/time", time);
+  w.write(group + "/ball_id", ids);
+  w.write(group + "/grain_id", grain);
+  w.write(group + "/mode", mode);
+  w.write(group + "/position", pos, ev.size(), 3);
+  w.write(group + "/force", force, ev.size(), 2);
+  w.attribute("/" + group, "ball_id_shape", "n x 2 (ball i, ball j), row-major");
+  w.attribute("/" + group, "mode_codes", "0 tensile, 1 shear");
+}
+
+} // namespace
+
+void write_lab_record(RecordWriter& w, const LabSetup& setup, const Sample& sample,
+                      const LabRun& run) {
+  for (const auto& v : setup.values) w.parameters(v);
+  const System& s = sample.system;
+  write_series(w, "series", run.series);
+  std::vector<std::string> type, name, reason;
+  std::vector<double> first, last, steps, secs;
+  for (std::size_t i = 0; i < run.stages.size(); ++i) {
+    type.push_back(stage_kind_name(setup.stages[i].kind));
+    name.push_back(run.stages[i].name);
+    reason.push_back(run.stages[i].stop_reason);
+    first.push_back(double(run.stages[i].first_row));
+    last.push_back(double(run.stages[i].last_row));
+    steps.push_back(double(run.stages[i].steps));
+    secs.push_back(run.stages[i].wall_seconds);
+  }
+  w.write("stages/stage_type", type);
+  w.write("stages/stage_name", name);
+  w.write("stages/stop_reason", reason);
+  w.write("stages/first_row", first);
+  w.write("stages/last_row", last);
+  w.write("stages/steps", steps);
+  w.write("stages/wall_time", secs);
+  // Breaks of the stages before the fan (the probes' own are under /probes/<name>/breaks).
+  write_breaks(w, "breaks", s.break_events());
+  for (std::size_t k = 0; k < run.probes.size(); ++k) {
+    const ProbeResult& pr = run.probes[k];
+    const Stage& st = setup.fan[k];
+    const std::string g = "probes/" + pr.stage.name;
+    write_series(w, g + "/series", pr.series);
+    write_breaks(w, g + "/breaks", pr.breaks);
+    w.attribute("/" + g, "dp", st.dp);
+    w.attribute("/" + g, "dq", st.dq);
+    const double a1 = st.dp + 2.0 / 3.0 * st.dq;
+    const bool strain = st.control == ProbeControl::Strain ||
+                        (st.control == ProbeControl::Auto && a1 > 0);
+    w.attribute("/" + g, "control", strain ? "strain" : "stress");
+    w.attribute("/" + g, "stop_reason", pr.stage.stop_reason);
+    w.attribute("/" + g, "steps", double(pr.stage.steps));
+    w.attribute("/" + g, "wall_time", pr.stage.wall_seconds);
+  }
+  if (!run.probes.empty()) {
+    w.attribute("/probes", "fan", setup.fan_name);
+    w.attribute("/probes", "fan_wall_time", run.fan_seconds);
+    w.attribute("/probes", "mpi_ranks", double(mpi::size()));
+  }
+  w.attribute("/", "n_grains", double(sample.n_grains));
+  w.attribute("/", "grain_diameter", sample.grain_diameter);
+  w.attribute("/", "ball_diameter", sample.ball_diameter);
+  w.attribute("/", "n_balls", double(s.balls.size()));
+  w.attribute("/", "n_bonds", double(s.bonds.size()));
+  w.attribute("/", "sample_seed", double(sample.seed));
+  w.attribute("/", "sample_source", setup.sample_file.empty() ? "grid" : setup.sample_file);
+}
+
+} // namespace clastic::dem
