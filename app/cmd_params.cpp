@@ -6,6 +6,7 @@
 #include "clastic/core/files.hpp"
 #include "clastic/core/glossary.hpp"
 #include "clastic/dem/crush.hpp"
+#include "clastic/dem/sample_prepare.hpp"
 #include "clastic/dem/grain.hpp"
 #include "clastic/dem/grain_strength.hpp"
 #include "clastic/dem/lab_input.hpp"
@@ -27,6 +28,7 @@ std::vector<const ParamTable*> all_param_tables() {
       &dem::bond_strength_param_table(),
       &dem::scene_particles_param_table(), &dem::scene_generate_param_table(), &dem::scene_contact_param_table(), &dem::scene_bonds_param_table(), &dem::scene_wall_param_table(), &dem::scene_periodic_param_table(), &dem::scene_damping_param_table(), &dem::scene_gravity_param_table(), &dem::scene_time_param_table(), &dem::scene_run_param_table(), // scene.hpp
       &dem::crush_param_table(),
+      &dem::sample_param_table(), // sample_prepare.hpp: clastic prepare
   };
   for (const auto* t : constitutive::stage_param_tables()) tables.push_back(t); // element-test
   for (const auto* t : dem::lab_param_tables()) tables.push_back(t); // clastic lab

@@ -32,6 +32,7 @@ int main(int argc, char** argv) {
   app::add_crush_command(cli);
   app::add_dem_command(cli);
   app::add_lab_command(cli);
+  app::add_prepare_command(cli);
   app::add_bench_command(cli);
 #ifdef CLASTIC_HAVE_FEM
   app::add_fem_command(cli);

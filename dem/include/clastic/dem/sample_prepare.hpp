@@ -1,0 +1,135 @@
+// Preparing a soil sample of crushable grains as the seed paper does (section 3 of the paper,
+// "An aggregate of agglomerates"; paper-notes.md 4; docs/soil-samples.md):
+//
+//   1. placement: n "exo-spheres" of diameter D_exo = exo_ratio D put at random, without overlap,
+//      in a cubic box of six walls whose volume gives the target macro void ratio e0 with the
+//      grains counted as spheres of D: L^3 = (1 + e0) n pi D^3 / 6. Random sequential placement
+//      jams near a solid fraction of 0.38 (Widom 1966; Feder 1980), so where D_exo spheres would
+//      fill more than `placement_fraction` of the box they are placed smaller, at that fraction;
+//   2. expansion: their diameter grows linearly to D_exo (PFC radius expansion) with the
+//      contact law of the paper's preparation (shear stiffness and friction zero, normal
+//      stiffness x stiffness_factor), then the assembly is cycled to equilibrium under local
+//      damping; the centres are kept;
+//   3. replacement: each exo-sphere becomes an agglomerate (grain.hpp), randomly rotated, with
+//      its bond strengths (grain_strength.hpp), grain i from seed population_seed(seed, i), the
+//      same grain as grain i of a `clastic crush` population with that seed; the assembly is
+//      cycled with the walls fixed and bond strengths x bond_factor, so that the overlaps left
+//      by the exo-spheres relax without breaking bonds;
+//   4. initial stress: the strengths are set to their values, the contact law to the grains'
+//      own (kn, ks, friction), and the six walls follow servos to the isotropic
+//      initial_stress until every wall is within stress_tolerance of it and the unbalanced force
+//      ratio is below `tolerance`.
+// Equilibrium everywhere is Itasca's unbalanced force ratio (measures.hpp): mean resultant ball
+// force over mean contact force.
+//
+// Deterministic: every random draw comes from a seeded sub-stream (random.hpp) and the engine's
+// steps do not depend on the thread count, so the same input gives the same sample bit for bit.
+#pragma once
+
+#include "clastic/core/input.hpp"
+#include "clastic/core/params.hpp"
+#include "clastic/dem/grain.hpp"
+#include "clastic/dem/grain_strength.hpp"
+#include "clastic/dem/sample.hpp"
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace clastic {
+class RecordWriter;
+}
+
+namespace clastic::dem {
+
+/// The `sample` section (sample_params.cpp).
+struct SampleSpec {
+  std::int32_t n_grains = 159;
+  double e0 = 0.5;                   ///< target macro void ratio [-]
+  double exo_ratio = 0.95;           ///< D_exo / D [-]
+  double placement_fraction = 0.3;   ///< largest solid fraction of random placement [-]
+  long placement_attempts = 1000;    ///< random tries per exo-sphere before giving up
+  double stiffness_factor = 100;     ///< exo-sphere kn / grain kn [-]
+  long expansion_steps = 5000;       ///< steps over which D grows to D_exo
+  double bond_factor = 1e6;          ///< strong-bond strengths / final strengths [-]
+  double relax_friction = 0.0;       ///< ball friction while the strong bonds relax [-]
+  double relax_stiffness_start = 1e-3; ///< contact kn / grain kn at the start of the relaxation
+  long relax_steps = 10000;          ///< steps over which the contact kn grows to grain kn
+  double initial_stress = 1e5;       ///< isotropic servo target [Pa]
+  double stress_tolerance = 0.02;    ///< |sigma_wall - target| / target at the end [-]
+  double tolerance = 1e-3;           ///< unbalanced force ratio of equilibrium [-]
+  long check_every = 200;            ///< steps between equilibrium checks
+  long max_steps = 2000000;          ///< per stage; a stage that does not converge is reported
+  double damping = 0.7;              ///< local damping alpha [-]
+  double dt_safety = 0.8;            ///< time step / critical step [-]
+  double wall_friction = 0.0;        ///< wall-ball friction [-]
+  double servo_alpha = 0.5;          ///< servo relaxation factor [-]
+  double servo_velocity = 1.0;       ///< servo velocity cap [m/s]
+};
+
+/// Everything `clastic prepare` reads: sections grain, bond_strength, sample.
+struct PrepareSetup {
+  GrainSpec grain;
+  BondStrengthSpec bonds;
+  SampleSpec sample;
+  std::uint64_t seed = 1;
+  std::string input; ///< the input text (provenance)
+  std::vector<ParamValues> values;
+  /// Engine loops run threaded from this many balls or bonds (0: the engine default); the
+  /// result does not depend on it (tests force threading on small samples with it).
+  std::size_t min_parallel = 0;
+};
+[[nodiscard]] PrepareSetup read_prepare_setup(const InputFile& input);
+const ParamTable& sample_param_table();
+
+/// The cube edge that gives macro void ratio e0 with n grains of bounding diameter D [m].
+[[nodiscard]] double box_edge_for(std::int32_t n_grains, double grain_diameter, double e0);
+
+/// Step 1: centres of n spheres of diameter `diameter`, none closer than `diameter` to another
+/// and none closer than diameter/2 to a face of the cube [0, edge]^3, by random sequential
+/// addition on a cell grid of cells >= diameter (each try looks at 27 cells: linear cost).
+/// NumericalError when a sphere finds no place in `attempts` tries.
+[[nodiscard]] std::vector<Vec3> place_spheres(std::int32_t n, double diameter, double edge,
+                                              std::uint64_t seed, long attempts);
+
+/// One stage of the preparation, for the summary and the record.
+struct StageReport {
+  std::string name;      ///< placement, expansion, strong_bonds, initial_stress
+  long steps = 0;
+  bool converged = false;
+  double unbalanced = 0; ///< at the end
+  double seconds = 0;    ///< wall time
+  long bonds_broken = 0; ///< during the stage
+};
+
+/// One equilibrium check (every check_every steps) of any stage.
+struct PrepareHistory {
+  std::vector<double> stage, step, time, unbalanced, e_macro, pressure, kinetic_energy;
+  std::vector<double> sigma_wall;   ///< six per row, BoxWall order
+  std::vector<double> bonds_broken; ///< since the start of stage 3
+};
+
+struct PreparedSample {
+  Sample sample;
+  std::vector<StageReport> stages;
+  PrepareHistory history;
+  std::vector<Vec3> exo_centres; ///< stored after stage 2
+  double exo_diameter = 0;       ///< D_exo [m]
+  double placement_diameter = 0; ///< diameter at placement [m]
+  double edge0 = 0;              ///< box edge at e0 [m]
+  std::size_t n_bonds = 0;
+  std::vector<double> normal_strength, shear_strength; ///< the scheme's values, bond order
+};
+
+/// Called after every equilibrium check: (stage index 0..3, steps in the stage, unbalanced).
+using PrepareProgress = std::function<void(int, long, double)>;
+
+/// Run the four steps.
+[[nodiscard]] PreparedSample prepare_sample(const PrepareSetup& setup,
+                                            const PrepareProgress& progress = {});
+
+/// Record layout (docs/soil-samples.md): /summary, /stages, /series, /exo, /final.
+void write_prepare_record(RecordWriter& w, const PrepareSetup& setup, const PreparedSample& p);
+
+} // namespace clastic::dem

@@ -1,0 +1,324 @@
+// Steps 2-4 of the preparation (sample_prepare.hpp, docs/soil-samples.md): exo-sphere expansion,
+// replacement by agglomerates under strong bonds, servo walls to the initial stress.
+#include "clastic/dem/sample_prepare.hpp"
+
+#include "clastic/core/error.hpp"
+#include "clastic/dem/crush.hpp"
+#include "clastic/dem/measures.hpp"
+#include "clastic/dem/random.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <numbers>
+
+namespace clastic::dem {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// Seed of the placement draws: a tag far from population_seed's per-grain streams.
+constexpr std::uint64_t kPlacementStream = 0x706C616365000000ULL; // "place"
+
+/// Six walls of the cube [0, edge]^3 in BoxWall order, normals inward.
+std::vector<Wall> cube_walls(double edge, double kn, double kt, double mu) {
+  std::vector<Wall> w(6);
+  for (int a = 0; a < 3; ++a) {
+    Wall& lo = w[std::size_t(2 * a)];
+    Wall& hi = w[std::size_t(2 * a + 1)];
+    lo.point = {};
+    lo.normal = {};
+    lo.normal[a] = 1;
+    hi.point = {};
+    hi.point[a] = edge;
+    hi.normal = {};
+    hi.normal[a] = -1;
+  }
+  for (auto& x : w) {
+    x.kn = kn;
+    x.kt = kt;
+    x.mu = mu;
+    x.area = edge * edge;
+  }
+  return w;
+}
+
+/// Each wall's area is the face of the current box it bounds (the servo divides by it).
+void update_wall_areas(System& s) {
+  const Vec3 L = box_size(s);
+  const double area[3] = {L.y * L.z, L.x * L.z, L.x * L.y};
+  for (int k = 0; k < 6; ++k) s.walls[std::size_t(k)].area = area[k / 2];
+}
+
+double box_volume(const System& s) {
+  const Vec3 L = box_size(s);
+  return L.x * L.y * L.z;
+}
+
+/// Bounding diameter D of the grain type without omission: 2 (max |site| + d / 2), 5 d for
+/// HCP-57 (grain.hpp). Omission changes a grain's own D a little; the sample's D is the type's.
+double nominal_grain_diameter(const GrainSpec& spec) {
+  const auto sites = lattice_sphere(spec.lattice, spec.ball_diameter, spec.cutoff_ratio);
+  double rmax = 0;
+  for (const auto& x : sites) rmax = std::max(rmax, norm(x));
+  return 2.0 * rmax + spec.ball_diameter;
+}
+
+class Stages {
+public:
+  Stages(const PrepareSetup& setup, PreparedSample& out, const PrepareProgress& progress)
+      : su_(setup), sp_(setup.sample), out_(out), progress_(progress) {}
+
+  /// One equilibrium check: measures into the history; returns the unbalanced ratio.
+  Measures check(const System& s, int stage, long steps, long broken_before) {
+    const Measures m = measure(s, box_volume(s));
+    auto& h = out_.history;
+    h.stage.push_back(stage);
+    h.step.push_back(double(steps));
+    h.time.push_back(s.time());
+    h.unbalanced.push_back(m.unbalanced);
+    const double vs =
+        su_.sample.n_grains * std::numbers::pi * std::pow(out_.sample.grain_diameter, 3) / 6.0;
+    h.e_macro.push_back(box_volume(s) / vs - 1.0);
+    h.pressure.push_back(m.pressure);
+    h.kinetic_energy.push_back(m.kinetic_energy);
+    for (std::size_t k = 0; k < 6; ++k) h.sigma_wall.push_back(s.wall_states()[k].stress);
+    h.bonds_broken.push_back(double(s.bonds.size() - s.bonds.n_intact() + broken_before));
+    if (progress_) progress_(stage, steps, m.unbalanced);
+    return m;
+  }
+
+  /// Cycle `s` until `done(measures)` holds at a check or max_steps pass.
+  template <class Done> void cycle(System& s, int stage, StageReport& rep, Done&& done) {
+    for (long k = 1; k <= sp_.max_steps; ++k) {
+      if (stage == 3) update_wall_areas(s);
+      s.step();
+      ++rep.steps;
+      if (k % sp_.check_every != 0) continue;
+      const Measures m = check(s, stage, rep.steps, 0);
+      rep.unbalanced = m.unbalanced;
+      if (!std::isfinite(m.unbalanced) || !std::isfinite(m.kinetic_energy))
+        throw NumericalError(fmt::format("sample preparation, stage {}: the state is not finite "
+                                         "after {} steps (time step too large?)",
+                                         rep.name, rep.steps));
+      if (done(m)) {
+        rep.converged = true;
+        return;
+      }
+    }
+  }
+
+  void run() {
+    const GrainSpec& gs = su_.grain;
+    const GrainMaterial& mat = gs.material;
+    const std::int32_t n = sp_.n_grains;
+    const double D = nominal_grain_diameter(gs);
+    out_.sample.n_grains = n;
+    out_.sample.grain_diameter = D;
+    out_.sample.ball_diameter = gs.ball_diameter;
+    out_.sample.seed = su_.seed;
+    out_.sample.input = su_.input;
+    const double edge = box_edge_for(n, D, sp_.e0);
+    out_.edge0 = edge;
+    const double dexo = sp_.exo_ratio * D;
+    out_.exo_diameter = dexo;
+
+    // 1. Placement, at a diameter whose solid fraction random addition can reach.
+    auto t0 = Clock::now();
+    const double phi_exo = n * std::numbers::pi * std::pow(dexo, 3) / 6.0 / std::pow(edge, 3);
+    double dplace =
+        phi_exo > sp_.placement_fraction ? dexo * std::cbrt(sp_.placement_fraction / phi_exo) : dexo;
+    // In a small box the walls keep the centres out of a layer d/2 thick, and random addition
+    // jams earlier than in bulk: where it does, the spheres are placed smaller still (diameter
+    // x 0.9 per retry, 20 retries at most, each from its own seed stream) and expanded further.
+    std::vector<Vec3> centres;
+    for (int retry = 0;; ++retry) {
+      try {
+        centres = place_spheres(n, dplace, edge,
+                                derive_seed(su_.seed, kPlacementStream + std::uint64_t(retry)),
+                                sp_.placement_attempts);
+        break;
+      } catch (const NumericalError&) {
+        if (retry == 20) throw;
+        dplace *= 0.9;
+      }
+    }
+    out_.placement_diameter = dplace;
+    StageReport place{"placement"};
+    place.converged = true;
+    place.seconds = seconds_since(t0);
+    out_.stages.push_back(place);
+
+    // 2. Expansion of the exo-spheres with the preparation contact law (paper: shear stiffness
+    //    and friction zero, normal stiffness x100), then equilibrium.
+    t0 = Clock::now();
+    StageReport expand{"expansion"};
+    {
+      System s;
+      const double rho = mat.density;
+      const double mass = rho * std::numbers::pi * std::pow(dexo, 3) / 6.0;
+      for (std::int32_t k = 0; k < n; ++k) {
+        s.balls.add(k, centres[std::size_t(k)], 0.5 * dplace, rho, {}, k);
+        s.balls.set_mass(std::size_t(k), mass);
+      }
+      const double kn = sp_.stiffness_factor * mat.kn;
+      s.set_contact_law({kn, 0, 0, 0, 0});
+      s.walls = cube_walls(edge, kn, 0, 0);
+      s.box.lo = {};
+      s.box.hi = {edge, edge, edge};
+      s.set_local_damping(sp_.damping);
+      s.set_time_step_auto(sp_.dt_safety);
+      s.set_skin(0.05 * dexo);
+      if (su_.min_parallel) s.set_min_parallel(su_.min_parallel);
+      s.init();
+      // Linear growth of the diameter; the neighbour list and the time step are rebuilt with
+      // every radius update (init), every `regrow` steps.
+      const long grow = dplace < dexo ? sp_.expansion_steps : 0;
+      const long regrow = 20;
+      for (long k = 1; k <= grow; ++k) {
+        if (k % regrow == 0 || k == grow) {
+          const double r = 0.5 * (dplace + (dexo - dplace) * double(k) / double(grow));
+          for (auto& x : s.balls.r) x = r;
+          s.init();
+        }
+        s.step();
+        ++expand.steps;
+        if (k % sp_.check_every == 0) check(s, 1, expand.steps, 0);
+      }
+      // Equilibrium; with no contact at all nothing is out of balance (loose exo-spheres: their
+      // centres are valid, non-overlapping, and only the centres are kept).
+      cycle(s, 1, expand, [&](const Measures& m) {
+        return m.n_contacts == 0 || m.unbalanced < sp_.tolerance;
+      });
+      centres = s.balls.x;
+    }
+    out_.exo_centres = centres;
+    expand.seconds = seconds_since(t0);
+    out_.stages.push_back(expand);
+
+    // 3. Agglomerates at the centres, randomly rotated, with strong bonds; walls fixed.
+    t0 = Clock::now();
+    StageReport strong{"strong_bonds"};
+    System& g = out_.sample.system;
+    for (std::int32_t i = 0; i < n; ++i) {
+      const std::uint64_t seed_i = population_seed(su_.seed, std::size_t(i));
+      const Grain gr = build_grain(gs, seed_i);
+      const BondStrengths bs = draw_bond_strengths(su_.bonds, gr.bonds.size(), seed_i);
+      const auto base = static_cast<std::uint32_t>(g.balls.size());
+      for (std::size_t j = 0; j < gr.n_balls(); ++j)
+        g.balls.add(std::int64_t(base + j), centres[std::size_t(i)] + gr.centres[j], gr.radius,
+                    mat.density, {}, i);
+      // Bonds at zero force in the built state (reference distance d, the touching distance),
+      // added in (i, j) order: grains in order, each grain's bonds sorted (grain.hpp), so the
+      // engine's sort keeps this order and normal_strength[k] belongs to bond k.
+      for (std::size_t b = 0; b < gr.bonds.size(); ++b) {
+        g.bonds.add(base + std::uint32_t(gr.bonds[b][0]), base + std::uint32_t(gr.bonds[b][1]),
+                    gr.ball_diameter(), mat.bond_kn, mat.bond_ks,
+                    bs.normal[b] * sp_.bond_factor, bs.shear[b] * sp_.bond_factor, i);
+        out_.normal_strength.push_back(bs.normal[b]);
+        out_.shear_strength.push_back(bs.shear[b]);
+      }
+    }
+    out_.n_bonds = g.bonds.size();
+    const bool relax_t = sp_.relax_friction > 0;
+    g.set_contact_law({mat.kn, relax_t ? mat.ks : 0.0, 0, 0, sp_.relax_friction});
+    g.walls = cube_walls(edge, mat.kn, 0, 0);
+    g.box.lo = {};
+    g.box.hi = {edge, edge, edge};
+    g.set_local_damping(sp_.damping);
+    g.set_time_step_auto(sp_.dt_safety);
+    g.set_skin(0.1 * gs.ball_diameter);
+    if (su_.min_parallel) g.set_min_parallel(su_.min_parallel);
+    g.init();
+    for (std::size_t k = 0; k < g.bonds.size(); ++k)
+      if (g.bonds.tensile[k] != out_.normal_strength[k] * sp_.bond_factor)
+        throw NumericalError("sample preparation: the engine reordered the bonds (internal)");
+    // The grains overlap where the exo-spheres (exo_ratio D) were packed tighter than the
+    // grains' extent: up to (1 - exo_ratio) D between balls of neighbours. Released at once
+    // with the full kn, such an overlap throws balls off at about delta sqrt(kn / m) (hundreds of
+    // m/s for 0.1 d); so the contact (and wall) stiffness grows geometrically from
+    // kn x relax_stiffness_start to kn over relax_steps, the time step following it, and the
+    // overlaps relax quasi-statically.
+    const LinearContact relax_law = g.contact_law();
+    const long ramp = sp_.relax_steps;
+    const long ramp_every = 100;
+    for (long k = 0; k < ramp; ++k) {
+      if (k % ramp_every == 0) {
+        const double f = std::pow(sp_.relax_stiffness_start, 1.0 - double(k) / double(ramp));
+        LinearContact law = relax_law;
+        law.kn *= f;
+        g.set_contact_law(law);
+        for (auto& w : g.walls) w.kn = f * mat.kn;
+        g.init();
+      }
+      g.step();
+      ++strong.steps;
+      if ((k + 1) % sp_.check_every == 0) check(g, 2, strong.steps, 0);
+    }
+    g.set_contact_law(relax_law);
+    for (auto& w : g.walls) w.kn = mat.kn;
+    g.init();
+    cycle(g, 2, strong, [&](const Measures& m) { return m.unbalanced < sp_.tolerance; });
+    strong.bonds_broken = long(g.bonds.size() - g.bonds.n_intact());
+    strong.seconds = seconds_since(t0);
+    out_.stages.push_back(strong);
+
+    // 4. Strengths to their values, the grains' own contact law, servo walls to the initial
+    //    stress.
+    t0 = Clock::now();
+    StageReport stress{"initial_stress"};
+    const long broken0 = strong.bonds_broken;
+    for (std::size_t k = 0; k < g.bonds.size(); ++k) {
+      g.bonds.tensile[k] = out_.normal_strength[k];
+      g.bonds.shear[k] = out_.shear_strength[k];
+    }
+    g.set_contact_law({mat.kn, mat.ks, 0, 0, mat.friction});
+    for (auto& w : g.walls) {
+      w.kt = mat.ks;
+      w.mu = sp_.wall_friction;
+      w.servo = true;
+      w.target = sp_.initial_stress;
+      w.alpha = sp_.servo_alpha;
+      w.v_max = sp_.servo_velocity;
+    }
+    update_wall_areas(g);
+    g.init();
+    cycle(g, 3, stress, [&](const Measures& m) {
+      for (const auto& ws : g.wall_states())
+        if (std::abs(ws.stress - sp_.initial_stress) > sp_.stress_tolerance * sp_.initial_stress)
+          return false;
+      return m.unbalanced < sp_.tolerance && m.n_contacts > 0;
+    });
+    stress.bonds_broken = long(g.bonds.size() - g.bonds.n_intact()) - broken0;
+    stress.seconds = seconds_since(t0);
+    out_.stages.push_back(stress);
+    // The box of the open axes follows the walls (informative: snapshots print it).
+    for (int a = 0; a < 3; ++a) {
+      g.box.lo[a] = g.walls[std::size_t(2 * a)].point[a];
+      g.box.hi[a] = g.walls[std::size_t(2 * a + 1)].point[a];
+    }
+  }
+
+private:
+  const PrepareSetup& su_;
+  const SampleSpec& sp_;
+  PreparedSample& out_;
+  const PrepareProgress& progress_;
+
+  static double seconds_since(Clock::time_point t0) {
+    return std::chrono::duration<double>(Clock::now() - t0).count();
+  }
+};
+
+} // namespace
+
+PreparedSample prepare_sample(const PrepareSetup& setup, const PrepareProgress& progress) {
+  PreparedSample out;
+  Stages(setup, out, progress).run();
+  return out;
+}
+
+} // namespace clastic::dem
