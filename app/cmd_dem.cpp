@@ -82,6 +82,10 @@ void add_dem_command(CLI::App& app) {
                          "{} bonds broken, {} rebuilds",
                          secs, double(s.balls.size()) * double(sc.run.n_steps - start) / std::max(secs, 1e-9),
                          r.col[3][last], r.col[5][last], s.break_events().size(), s.n_rebuilds()));
+    for (std::size_t k = 0; k < r.n_walls; ++k)
+      log.info(fmt::format("  wall {}: stress {:.4g} Pa, Love-Weber {:.4g} Pa, difference {:+.2f} %",
+                           k, r.sigma_wall[last * r.n_walls + k], r.sigma_wall_lw[last * r.n_walls + k],
+                           100 * r.sigma_wall_difference[last * r.n_walls + k]));
     log.info("record: " + output);
   });
 }

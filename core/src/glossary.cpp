@@ -82,6 +82,8 @@ const std::vector<GlossaryEntry>& glossary() {
       {"dt", "s", "time step"},
       {"n_rebuilds", "-", "neighbour-list rebuilds so far"},
       {"sigma_wall", "Pa", "normal stress on each wall, per step (rows) x wall (columns)"},
+      {"sigma_wall_lw", "Pa", "Love-Weber normal stress along each wall's normal, wall contacts included, per step x wall"},
+      {"sigma_wall_difference", "-", "(wall stress - Love-Weber stress) / |Love-Weber|, per step x wall"},
       {"bond_alive", "-", "per bond: 1 intact, 0 broken"},
       {"force", "N", "force"},
       {"displacement", "m", "displacement"},

@@ -12,11 +12,12 @@ namespace clastic::dem {
 
 namespace {
 constexpr char kMagic[] = "clastic-dem-checkpoint";
-constexpr std::uint32_t kVersion = 1;
+constexpr std::uint32_t kVersion = 2; // 2: wall stress beside Love-Weber in the series
 
 void put_series(StateWriter& o, const RunState& st) {
   for (const auto& c : st.series.col) o.put(c);
   o.put(st.series.sigma), o.put(st.series.sigma_wall), o.put(std::uint64_t(st.series.n_walls));
+  o.put(st.series.sigma_wall_lw), o.put(st.series.sigma_wall_difference);
   o.put(std::uint64_t(st.snapshots.size()));
   for (const auto& e : st.snapshots) o.put(e.time), o.put(e.file);
 }
@@ -26,6 +27,7 @@ void get_series(StateReader& in, RunState& st) {
   std::uint64_t nw = 0, ns = 0;
   in.get(st.series.sigma), in.get(st.series.sigma_wall), in.get(nw);
   st.series.n_walls = nw;
+  in.get(st.series.sigma_wall_lw), in.get(st.series.sigma_wall_difference);
   in.get(ns);
   st.snapshots.resize(ns);
   for (auto& e : st.snapshots) in.get(e.time), in.get(e.file);

@@ -1,5 +1,6 @@
 #include "clastic/dem/measures.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -59,6 +60,10 @@ Measures measure(const System& s, double volume) {
     m.stress[5] += 0.5 * (d.x * f.y + d.y * f.x);
   }
   for (auto& c : m.stress) c /= m.volume;
+  if (!s.walls.empty()) {
+    m.stress_walls = s.wall_virial();
+    for (auto& c : m.stress_walls) c /= m.volume;
+  }
   m.pressure = (m.stress[0] + m.stress[1] + m.stress[2]) / 3.0;
   double solid = 0, sum_fb = 0;
   for (std::size_t b = 0; b < p.size(); ++b) {
@@ -80,6 +85,39 @@ Measures measure(const System& s, double volume) {
   if (m.n_contacts > 0 && p.size() > 0)
     m.unbalanced = (sum_fb / double(p.size())) / (sum_fc / double(m.n_contacts));
   return m;
+}
+
+Vec3 walled_extent(const System& s) {
+  Vec3 len = s.box.length();
+  for (int a = 0; a < 3; ++a) {
+    // Lower walls face +e_a (the sample on their + side), upper walls face -e_a.
+    double lo = -1e300, hi = 1e300;
+    for (const Wall& w : s.walls) {
+      if (std::abs(std::abs(w.normal[a]) - 1.0) > 1e-12) continue;
+      if (w.normal[a] > 0) lo = std::max(lo, w.point[a]);
+      else hi = std::min(hi, w.point[a]);
+    }
+    if (lo > -1e300 && hi < 1e300 && hi > lo) len[a] = hi - lo;
+  }
+  return len;
+}
+
+double walled_volume(const System& s) {
+  const Vec3 len = walled_extent(s);
+  return len.x * len.y * len.z;
+}
+
+double wall_face_area(const System& s, std::size_t w) {
+  const Vec3 n = s.walls[w].normal;
+  const Vec3 len = walled_extent(s);
+  for (int a = 0; a < 3; ++a)
+    if (std::abs(std::abs(n[a]) - 1.0) <= 1e-12) return len.x * len.y * len.z / len[a];
+  return s.walls[w].area;
+}
+
+double normal_stress(const std::array<double, 6>& g, const Vec3& n) {
+  return g[0] * n.x * n.x + g[1] * n.y * n.y + g[2] * n.z * n.z +
+         2 * (g[3] * n.y * n.z + g[4] * n.x * n.z + g[5] * n.x * n.y);
 }
 
 } // namespace clastic::dem

@@ -13,31 +13,13 @@
 namespace clastic::dem {
 
 void measure_row(const System& s, RunSeries& out) {
-  const Measures m = measure(s);
-  // Love-Weber over bonds too (Potyondy & Cundall 2004, eq. 21): sigma += (1/V) d (x) F,
-  // d = x_i - x_j (nearest image), F the bond force on i; intact bonds only carry force.
-  std::array<double, 6> sig = m.stress;
-  double e_bond = 0;
+  // Love-Weber over contacts and bonds (measure(); Potyondy & Cundall 2004, eq. 21), over the
+  // volume the walls enclose in a walled scene.
+  const Measures m = measure(s, s.walls.empty() ? 0.0 : walled_volume(s));
+  const std::array<double, 6> sig = m.stress;
   long n_intact = 0;
-  const auto& bf = s.bond_forces();
-  const Vec3 len = s.box.length();
-  for (std::size_t k = 0; k < s.bonds.size(); ++k) {
-    if (!s.bonds.alive[k]) continue;
-    ++n_intact;
-    Vec3 d = s.balls.x[s.bonds.i[k]] - s.balls.x[s.bonds.j[k]];
-    for (int a = 0; a < 3; ++a)
-      if (s.box.periodic[a]) d[a] -= len[a] * std::nearbyint(d[a] / len[a]);
-    const Vec3 f = bf[k].f;
-    sig[0] += d.x * f.x / m.volume;
-    sig[1] += d.y * f.y / m.volume;
-    sig[2] += d.z * f.z / m.volume;
-    sig[3] += 0.5 * (d.y * f.z + d.z * f.y) / m.volume;
-    sig[4] += 0.5 * (d.x * f.z + d.z * f.x) / m.volume;
-    sig[5] += 0.5 * (d.x * f.y + d.y * f.x) / m.volume;
-    const double dn = s.bonds.d0[k] - norm(d);
-    const Vec3 u = s.bonds.us[k];
-    e_bond += 0.5 * s.bonds.kn[k] * dn * dn + 0.5 * s.bonds.ks[k] * dot(u, u);
-  }
+  for (std::size_t k = 0; k < s.bonds.size(); ++k) n_intact += s.bonds.alive[k] ? 1 : 0;
+  const double e_bond = m.bond_energy;
   const double p = (sig[0] + sig[1] + sig[2]) / 3.0;
   // q = sqrt(3 J2), J2 = ((sxx-syy)^2 + (syy-szz)^2 + (szz-sxx)^2) / 6 + syz^2 + sxz^2 + sxy^2.
   const double j2 = ((sig[0] - sig[1]) * (sig[0] - sig[1]) + (sig[1] - sig[2]) * (sig[1] - sig[2]) +
@@ -54,8 +36,21 @@ void measure_row(const System& s, RunSeries& out) {
   for (std::size_t c = 0; c < kSeriesNames.size(); ++c) out.col[c].push_back(row[c]);
   out.sigma.insert(out.sigma.end(), sig.begin(), sig.end());
   out.n_walls = s.walls.size();
-  for (std::size_t w = 0; w < s.walls.size(); ++w)
-    out.sigma_wall.push_back(w < s.wall_states().size() ? s.wall_states()[w].stress : 0.0);
+  // Each wall's stress beside the Love-Weber stress along its normal, the wall contacts
+  // included, both on the wall's area: in static equilibrium the two are equal (the average stress of a body is the
+  // sum of x (x) F over its boundary forces, Love 1927), so their difference measures how far
+  // the sample is from equilibrium.
+  std::array<double, 6> full = sig;
+  for (int c = 0; c < 6; ++c) full[std::size_t(c)] += m.stress_walls[std::size_t(c)];
+  for (std::size_t w = 0; w < s.walls.size(); ++w) {
+    const double sw = w < s.wall_states().size() ? s.wall_states()[w].stress : 0.0;
+    // On the wall's own area (sigma_wall = F_n / area): the Love-Weber normal force of the
+    // face, sigma_nn x face area, over that area.
+    const double lw = normal_stress(full, s.walls[w].normal) * wall_face_area(s, w) / s.walls[w].area;
+    out.sigma_wall.push_back(sw);
+    out.sigma_wall_lw.push_back(lw);
+    out.sigma_wall_difference.push_back(lw != 0 ? (sw - lw) / std::abs(lw) : 0.0);
+  }
 }
 
 namespace {

@@ -12,7 +12,11 @@ void write_run_record(RecordWriter& w, const Scene& sc, const RunState& st) {
   for (std::size_t c = 0; c < kSeriesNames.size(); ++c)
     w.write(std::string("series/") + kSeriesNames[c], r.col[c]);
   w.write("series/sigma", r.sigma, r.rows(), 6);
-  if (r.n_walls > 0) w.write("series/sigma_wall", r.sigma_wall, r.rows(), r.n_walls);
+  if (r.n_walls > 0) {
+    w.write("series/sigma_wall", r.sigma_wall, r.rows(), r.n_walls);
+    w.write("series/sigma_wall_lw", r.sigma_wall_lw, r.rows(), r.n_walls);
+    w.write("series/sigma_wall_difference", r.sigma_wall_difference, r.rows(), r.n_walls);
+  }
 
   // Break events, one row each, in the order they happened.
   const auto& ev = s.break_events();

@@ -92,6 +92,34 @@ void System::wall_pass() {
   }
 }
 
+std::array<double, 6> System::wall_virial() const {
+  std::array<double, 6> out{};
+  for (std::size_t k = 0; k < walls.size() && k < wall_cand_.size(); ++k) {
+    const Wall& wl = walls[k];
+    const auto& cand = wall_cand_[k];
+    for (std::size_t c = 0; c < cand.size(); ++c) {
+      const std::uint32_t b = cand[c];
+      const double dist = dot(balls.x[b] - wl.point, wl.normal);
+      const double delta = balls.r[b] - dist;
+      if (delta <= 0) continue;
+      // The force of wall_pass: kn delta n plus the tangential spring, whose stored history is
+      // already limited to mu F_n.
+      Vec3 f = (wl.kn * delta) * wl.normal;
+      if (wl.mu > 0 && wl.kt > 0) f += -wl.kt * wall_shear_[k][c];
+      // Compression positive, as the pair term d (x) F with d = x_i - x_j: each contact of a
+      // ball adds -(x_c - x_b) (x) F, here (dist n) (x) F.
+      const Vec3 d = dist * wl.normal;
+      out[0] += d.x * f.x;
+      out[1] += d.y * f.y;
+      out[2] += d.z * f.z;
+      out[3] += 0.5 * (d.y * f.z + d.z * f.y);
+      out[4] += 0.5 * (d.x * f.z + d.z * f.x);
+      out[5] += 0.5 * (d.x * f.y + d.y * f.x);
+    }
+  }
+  return out;
+}
+
 void System::move_walls() {
   for (std::size_t k = 0; k < walls.size(); ++k) {
     Wall& wl = walls[k];

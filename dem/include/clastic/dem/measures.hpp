@@ -16,6 +16,9 @@ namespace clastic::dem {
 struct Measures {
   std::array<double, 6> stress{}; ///< Love-Weber, contacts and bonds, Voigt xx yy zz yz xz xy [Pa]
   std::array<double, 6> stress_kinetic{}; ///< sum m v v / V [Pa]
+  /// Love-Weber share of the wall contacts (System::wall_virial() / V) [Pa]: stress +
+  /// stress_walls is the average over every contact of a walled sample.
+  std::array<double, 6> stress_walls{};
   double pressure = 0;       ///< trace(stress)/3 (contacts and bonds) [Pa]
   long n_contacts = 0;       ///< touching pairs
   double coordination = 0;   ///< 2 n_contacts / n_balls
@@ -29,5 +32,17 @@ struct Measures {
 
 /// `volume`: the reference volume (0: the periodic box's).
 [[nodiscard]] Measures measure(const System& s, double volume = 0);
+
+/// Extent of a walled sample: per axis the gap between the innermost two opposite walls
+/// normal to it, else the box edge; walled_volume() is their product (the box volume when
+/// there are no walls).
+[[nodiscard]] Vec3 walled_extent(const System& s);
+[[nodiscard]] double walled_volume(const System& s);
+/// Area of the sample's face under wall w: walled_volume / extent along its normal for an
+/// axis-aligned wall, else the wall's own `area`.
+[[nodiscard]] double wall_face_area(const System& s, std::size_t w);
+
+/// Normal stress n . sigma . n of a Voigt stress (xx yy zz yz xz xy) along unit normal n.
+[[nodiscard]] double normal_stress(const std::array<double, 6>& sigma, const Vec3& n);
 
 } // namespace clastic::dem

@@ -22,11 +22,16 @@ inline constexpr std::array<const char*, 19> kSeriesNames = {
     "n_rebuilds"};
 
 /// The time series so far: scalar columns, the Love-Weber stress over contacts and bonds
-/// (6 per row, Voigt xx yy zz yz xz xy, compression positive) and each wall's normal stress.
+/// (6 per row, Voigt xx yy zz yz xz xy, compression positive; over the volume between the
+/// walls in a walled scene) and each wall's normal stress beside the Love-Weber one.
 struct RunSeries {
   std::array<std::vector<double>, kSeriesNames.size()> col;
   std::vector<double> sigma;
   std::vector<double> sigma_wall;
+  /// Per wall: the Love-Weber normal stress along its normal (contacts, bonds and wall
+  /// contacts, over the volume between the walls) times the face area over the wall's `area`
+  /// (so that it compares with sigma_wall = F_n / area), and (sigma_wall - that) / |that|.
+  std::vector<double> sigma_wall_lw, sigma_wall_difference;
   std::size_t n_walls = 0;
   [[nodiscard]] std::size_t rows() const { return col[0].size(); }
 };

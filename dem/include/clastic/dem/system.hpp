@@ -99,6 +99,11 @@ public:
   /// GlobalStiffnessTimeStepper); a ball without contacts counts one contact of stiffness kn.
   [[nodiscard]] double critical_time_step() const;
   [[nodiscard]] const std::vector<WallState>& wall_states() const { return wall_state_; }
+  /// Love-Weber sum of the wall contacts, Voigt xx yy zz yz xz xy [N m], compression positive:
+  /// over touching (wall, ball) pairs of -(x_c - x_b) (x) F, F the wall's force on the ball (its last pass) and x_c
+  /// the contact point on the wall plane. With it the Love-Weber sum over every contact of a
+  /// walled sample equals the boundary's sum x_c (x) F in static equilibrium.
+  [[nodiscard]] std::array<double, 6> wall_virial() const;
 
   /// First neighbour build and force evaluation; call after the balls and the box are set.
   void init();
