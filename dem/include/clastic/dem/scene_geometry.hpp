@@ -1,7 +1,7 @@
 // Geometry of a scene's initial state: random placement without overlap, the overlap check of
-// given balls, and the pairs to bond. Set-up only (run once), by direct pair search: O(n^2),
-// fine to some 10^4 balls (about a second at 2 10^4); larger samples should come as a CSV
-// prepared once (the check then is the only O(n^2) step).
+// given balls, and the pairs to bond. Set-up only (run once); each search goes through a cell
+// grid (cells one contact reach wide), so its cost is linear in the number of balls, and it
+// returns exactly what the all-pairs search would (same pairs, same order, same first error).
 #pragma once
 
 #include "clastic/core/input.hpp"
