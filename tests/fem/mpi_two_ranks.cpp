@@ -1,7 +1,7 @@
 // One rank against two: the same problem solved on MPI_COMM_SELF (each rank alone) and on
 // MPI_COMM_WORLD (distributed over the ranks, run under mpirun -np 2) must agree to the solver
 // tolerance. The problem is a plane-strain footing on MCC (plasticity, cut-backs possible, a
-// distributed AMG-GMRES solve), small enough for seconds.
+// distributed AMG-GMRES solve), small enough for seconds; and a stress-path control.
 #include "fem_test_util.hpp"
 
 #include "clastic/fem/environment.hpp"
@@ -55,4 +55,38 @@ TEST(FemMpi, OneRankEqualsTwoRanks) {
     EXPECT_NEAR(a.pc, b.pc, 1e-7 * a.pc);
   }
   EXPECT_GT(serial.steps.back().yielded_fraction, 0.0) << "the footing should yield the soil";
+}
+
+// The bordered Newton of a stress-path control (its load vector, condition gradient and the
+// reductions of the volume averages) on a distributed axisymmetric cylinder: dq/dp = 1.5 from
+// p0, 4 x 4 Q2 cells split over the ranks.
+TEST(FemMpi, ControlOneRankEqualsTwoRanks) {
+  ASSERT_EQ(MpiSession::size(), 2) << "run under mpirun -np 2";
+  const char* cylinder = R"(
+mesh: {dim: 2, axisymmetric: true, degree: 2, nx: 4, ny: 4}
+material: {model: mcc, M: 1.25, lambda: 0.2, kappa: 0.02, nu: 0.25}
+initial_stress: {kind: isotropic, p0: 1.0e5, ocr: 1.5, e0: 0.6}
+loading: {t_end: 1, dt: 0.1, dt_max: 0.1, growth: 1}
+solver: {tolerance: 1.0e-11}
+output: {monitor_face: y1}
+boundary:
+  - {face: x0, kind: displacement, component: x}
+  - {face: y0, kind: displacement, component: y}
+  - {face: y1, kind: displacement, component: y, rate: -0.05}
+controls:
+  - {faces: [x1], hold: path, slope: 1.5, axial: y, pressure0: 1.0e5}
+)";
+  const auto serial = run_yaml(cylinder, MPI_COMM_SELF);
+  const auto parallel = run_yaml(cylinder, MPI_COMM_WORLD);
+  ASSERT_EQ(serial.status, RunStatus::Completed) << serial.message;
+  ASSERT_EQ(parallel.status, RunStatus::Completed) << parallel.message;
+  ASSERT_EQ(serial.steps.size(), parallel.steps.size());
+  // 1e-7 relative as above (Newton 1e-11).
+  for (std::size_t i = 1; i < serial.steps.size(); ++i) {
+    const auto &a = serial.steps[i], &b = parallel.steps[i];
+    EXPECT_NEAR(a.load, b.load, 1e-7 * std::abs(a.load));
+    EXPECT_NEAR(a.control_pressure.at(0), b.control_pressure.at(0), 1e-7 * a.control_pressure[0]);
+    EXPECT_NEAR(a.pc, b.pc, 1e-7 * a.pc);
+  }
+  EXPECT_GT(serial.steps.back().yielded_fraction, 0.99);
 }
