@@ -7,6 +7,7 @@
 
 #include "clastic/constitutive/element_test.hpp"
 #include "clastic/constitutive/mcc.hpp"
+#include "clastic/core/error.hpp"
 
 #include <gtest/gtest.h>
 #include <fmt/format.h>
@@ -169,4 +170,18 @@ TEST(FemControls, BadInputMessages) {
   m = with("{faces: [y1], hold: p}");
   EXPECT_NE(m.find("pressure0"), std::string::npos) << m;
   EXPECT_NE(m.find("test.yaml:"), std::string::npos) << m;
+}
+
+// A control on a face whose normal displacement is prescribed (here the roller x0) can do no
+// work, so its pressure is undetermined: an input error naming the control, not a failed solve.
+TEST(FemControls, PressureThatDoesNoWorkIsAnInputError) {
+  const auto yaml = specimen(2, 0.01, fmt::format("{{faces: [x0], hold: p, pressure0: {}}}", p0));
+  try {
+    (void)run_yaml(yaml);
+    FAIL() << "expected an InputError";
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("does no work"), std::string::npos) << m;
+    EXPECT_NE(m.find("test.yaml:"), std::string::npos) << m;
+  }
 }

@@ -123,6 +123,13 @@ void Solver<dim>::setup() {
       }
     }
     f.compress(VectorOperation::add);
+    // A pressure on faces whose normal displacement is prescribed does no work: its magnitude
+    // could not be found (h^T W = 0).
+    if (!(f.l2_norm() > 0))
+      throw InputError(c.where, "controls.faces", c.faces.front(),
+                       "the control's pressure does no work: the normal displacement of its "
+                       "faces is prescribed",
+                       "faces whose normal displacement is free");
     control_load_.push_back(f);
     control_grad_.emplace_back(owned_, comm_);
   }

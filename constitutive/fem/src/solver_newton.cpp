@@ -183,7 +183,9 @@ bool Solver<dim>::newton_step(double t, double dt, StepRecord& rec, double& cut_
   ghosted = 0;
   const Evaluation ev_pred = evaluate(ghosted, true, t1, inhom);
   if (!solve_update(ev_pred, inhom, hom, du, dlambda)) {
-    why = "linear solver did not converge (predictor)";
+    why = control_load_.empty() ? "linear solver did not converge (predictor)"
+                                 : "linear solve failed (predictor): the Krylov solver did not "
+                                   "converge or the controls' matrix h^T W is singular";
     return false;
   }
   u_ = u_n_;
@@ -212,7 +214,8 @@ bool Solver<dim>::newton_step(double t, double dt, StepRecord& rec, double& cut_
       return false;
     }
     if (!solve_update(ev, hom, hom, du, dlambda)) {
-      why = fmt::format("linear solver did not converge (Newton iteration {})", solves);
+      why = fmt::format("linear solve failed (Newton iteration {}){}", solves,
+                        control_load_.empty() ? "" : " (Krylov, or the controls' matrix h^T W singular)");
       return false;
     }
     ++solves;
