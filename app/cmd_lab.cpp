@@ -21,13 +21,16 @@ void add_lab_command(CLI::App& app) {
   auto* cmd = app.add_subcommand(
       "lab", "Laboratory tests on a DEM soil sample (1D, isotropic, stress-path probes, probe "
              "fans); writes an HDF5 record");
-  static std::string file, output;
+  static std::string file, output, snapshots;
   static int threads = -1;
   static bool quiet = false;
   cmd->add_option("file", file, "YAML input with sections sample, grain, bond_strength, lab, stages")
       ->required();
   cmd->add_option("-o,--output", output, "HDF5 record (default: <input stem>.h5)");
   cmd->add_option("-t,--threads", threads, "override lab.threads (OpenMP threads of a fan)");
+  cmd->add_option("-s,--snapshots", snapshots,
+                  "folder of ParaView snapshots every lab.snapshot_every rows (default: "
+                  "<output stem>_vtk when snapshot_every > 0)");
   cmd->add_flag("-q,--quiet", quiet, "no progress lines");
   cmd->callback([] {
     const mpi::Session session;
@@ -37,6 +40,10 @@ void add_lab_command(CLI::App& app) {
     dem::LabSetup setup = dem::read_lab_setup(*input);
     if (threads >= 0) setup.threads = threads;
     if (output.empty()) output = std::filesystem::path(file).stem().string() + ".h5";
+    if (setup.control.snapshot_every > 0)
+      setup.control.snapshot_dir =
+          snapshots.empty() ? std::filesystem::path(output).replace_extension().string() + "_vtk"
+                            : snapshots;
     const auto t0 = std::chrono::steady_clock::now();
     dem::Sample sample = dem::lab_sample(setup);
     log.info(fmt::format("lab: {} grains, {} balls, {} bonds ({}), e = {:.4f}; {} stages{}",

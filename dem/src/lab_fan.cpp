@@ -6,10 +6,12 @@
 #include "clastic/core/error.hpp"
 #include "clastic/core/mpi.hpp"
 #include "clastic/dem/lab.hpp"
+#include "clastic/dem/vtk.hpp"
 
 #include <omp.h>
 
 #include <cstring>
+#include <memory>
 #include <limits>
 #include <type_traits>
 
@@ -122,6 +124,12 @@ std::vector<ProbeResult> run_fan(const Sample& start, const std::vector<Stage>& 
       sm.system.set_min_parallel(std::numeric_limits<std::size_t>::max());
       LabReference r = ref;
       r.length0 = box_size(sm.system); // a probe's strains count from its start
+      std::unique_ptr<SnapshotSeries> snaps;
+      if (ctl.snapshot_every > 0 && !ctl.snapshot_dir.empty()) {
+        snaps = std::make_unique<SnapshotSeries>(ctl.snapshot_dir, "probe_" + probes[k].name);
+        snaps->add(sm.system);
+      }
+      r.snapshots = snaps.get();
       ProbeResult res;
       lab_measure(sm, r, int(k), res.series);
       res.stage = run_stage(sm, probes[k], int(k), ctl, r, res.series);

@@ -50,6 +50,8 @@ const ParamTable& lab_table() {
           integer("measure_every", 50, 1, 100000000,
                   "time steps between rows of the record (stop criteria are checked there)"),
           integer("threads", 0, 0, 4096, "OpenMP threads over the probes of a fan (0: default)"),
+          integer("snapshot_every", 0, 0, 100000000,
+                  "rows between ParaView snapshots (0: none); folder: clastic lab --snapshots"),
       });
   return t;
 }
@@ -264,6 +266,7 @@ LabSetup read_lab_setup(const InputFile& input) {
   w.v_max = lv.real("servo_v_max");
   out.control.measure_every = lv.integer("measure_every");
   out.threads = int(lv.integer("threads"));
+  out.control.snapshot_every = lv.integer("snapshot_every");
 
   const Section list = root.child("stages");
   if (!list.is_sequence()) list.fail("stages", "<mapping>", "not a list", "a list of stages");

@@ -3,10 +3,12 @@
 #include "clastic/core/error.hpp"
 #include "clastic/core/mpi.hpp"
 #include "clastic/dem/lab_input.hpp"
+#include "clastic/dem/vtk.hpp"
 
 #include <fmt/format.h>
 
 #include <chrono>
+#include <memory>
 
 namespace clastic::dem {
 
@@ -24,6 +26,12 @@ LabRun run_lab(const LabSetup& setup, Sample& sample, const Log* log) {
   LabRun run;
   LabReference ref;
   ref.length0 = box_size(sample.system);
+  std::unique_ptr<SnapshotSeries> snaps;
+  if (setup.control.snapshot_every > 0 && !setup.control.snapshot_dir.empty()) {
+    snaps = std::make_unique<SnapshotSeries>(setup.control.snapshot_dir, "lab");
+    snaps->add(sample.system);
+    ref.snapshots = snaps.get();
+  }
   for (std::size_t i = 0; i < setup.stages.size(); ++i) {
     const Stage& st = setup.stages[i];
     run.stages.push_back(run_stage(sample, st, int(i), setup.control, ref, run.series));
@@ -37,6 +45,7 @@ LabRun run_lab(const LabSetup& setup, Sample& sample, const Log* log) {
   }
   if (!setup.fan.empty()) {
     const auto t0 = std::chrono::steady_clock::now();
+    ref.snapshots = nullptr; // each probe writes its own series
     run.probes = run_fan(sample, setup.fan, setup.control, ref, setup.threads);
     run.fan_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (log)

@@ -3,6 +3,7 @@
 #include "clastic/dem/lab.hpp"
 
 #include "clastic/core/error.hpp"
+#include "clastic/dem/vtk.hpp"
 
 #include <fmt/format.h>
 
@@ -153,6 +154,8 @@ StageResult run_stage(Sample& sample, const Stage& st, int stage_index, const La
     const bool at_limit = k >= st.stop.max_steps;
     if (k % every != 0 && !at_limit) continue;
     lab_measure(sample, ref, stage_index, out);
+    if (ref.snapshots && ctl.snapshot_every > 0 && (out.rows() - 1) % std::size_t(ctl.snapshot_every) == 0)
+      ref.snapshots->add(s);
     const double p = last("p");
     if (!std::isfinite(p) || !std::isfinite(last("q")))
       throw NumericalError(fmt::format("stage '{}': the wall stresses are not finite at step {}",

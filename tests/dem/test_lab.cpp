@@ -3,10 +3,13 @@
 // without breakage, quasi-static loading.
 #include "test_lab_fixture.hpp"
 
+#include "clastic/dem/vtk.hpp"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 
 namespace clastic::dem {
 namespace {
@@ -204,6 +207,36 @@ TEST(LabOedometer, StaysQuasiStatic) {
     if (s["p"][r] > 1e6) worst = std::max(worst, s["inertial_number"][r]);
   EXPECT_GT(worst, 0.0);
   EXPECT_LT(worst, 1e-3);
+}
+
+} // namespace
+} // namespace clastic::dem
+
+namespace clastic::dem {
+namespace {
+
+TEST(LabSnapshots, OneSnapshotPerRowCadenceWithAnIndex) {
+  const auto& ps = testing::packed_sample();
+  Sample s = ps.sample;
+  LabReference ref = ps.ref;
+  LabControl ctl = testing::small_control();
+  ctl.snapshot_every = 5;
+  const auto dir = std::filesystem::temp_directory_path() / "clastic_lab_snapshots";
+  std::filesystem::remove_all(dir);
+  SnapshotSeries snaps(dir.string(), "lab");
+  ref.snapshots = &snaps;
+  Stage st;
+  st.kind = StageKind::Oedometer;
+  st.stop.max_steps = 400; // 20 rows of 20 steps
+  LabSeries ser;
+  lab_measure(s, ref, 0, ser);
+  (void)run_stage(s, st, 0, ctl, ref, ser);
+  // Rows 0..20; a snapshot at rows 5, 10, 15, 20.
+  EXPECT_EQ(ser.rows(), 21u);
+  ASSERT_EQ(snaps.entries().size(), 4u);
+  EXPECT_TRUE(std::filesystem::exists(snaps.pvd_path()));
+  for (const auto& e : snaps.entries()) EXPECT_TRUE(std::filesystem::exists(dir / e.file));
+  std::filesystem::remove_all(dir);
 }
 
 } // namespace

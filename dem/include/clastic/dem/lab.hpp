@@ -92,10 +92,15 @@ struct LabWalls {
   double v_max = 1.0; ///< servo velocity cap [m/s]
 };
 
+class SnapshotSeries;
+
 /// How the run is stepped and measured.
 struct LabControl {
   long measure_every = 50; ///< steps between rows of the record
   LabWalls walls;
+  long snapshot_every = 0;  ///< rows between ParaView snapshots (0: none)
+  std::string snapshot_dir; ///< folder of the .vtp/.pvd files (the run's `lab.pvd`, a probe's
+                            ///< `probe_<name>.pvd`)
 };
 
 /// Scalar columns of a laboratory record (glossary names), one value per row.
@@ -137,7 +142,7 @@ struct StageResult {
 struct LabReference {
   Vec3 length0;          ///< box edges at the start of the run [m]
   double max_p = 0;      ///< largest wall p so far [Pa] (for ocr)
-  double wall_start = 0; ///< steady-clock seconds at the start of the run
+  SnapshotSeries* snapshots = nullptr; ///< where snapshots go (none: null); not owned
 };
 
 /// Grains on a regular grid inside six walls, not yet touching: a quick, deterministic starting
