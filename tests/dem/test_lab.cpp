@@ -241,3 +241,33 @@ TEST(LabSnapshots, OneSnapshotPerRowCadenceWithAnIndex) {
 
 } // namespace
 } // namespace clastic::dem
+
+namespace clastic::dem {
+namespace {
+
+TEST(LabSample, ASavedSampleLoadsAndStepsAsTheOriginal) {
+  // The laboratory's starting states come from write_sample / read_sample (sample.hpp): a
+  // sample saved and loaded gives the bitwise same 1D record as the one in memory.
+  const auto& ps = testing::packed_sample();
+  const auto path = std::filesystem::temp_directory_path() / "clastic_lab_sample.bin";
+  write_sample(path.string(), ps.sample);
+  Sample loaded = read_sample(path.string());
+  std::filesystem::remove(path);
+  Sample mem = ps.sample;
+  Stage st;
+  st.kind = StageKind::Oedometer;
+  st.stop.max_steps = 600;
+  LabSeries a, b;
+  LabReference ra = ps.ref, rb = ps.ref;
+  (void)run_stage(mem, st, 0, testing::small_control(), ra, a);
+  (void)run_stage(loaded, st, 0, testing::small_control(), rb, b);
+  ASSERT_EQ(a.rows(), b.rows());
+  for (std::size_t c = 0; c < kLabColumns.size(); ++c)
+    EXPECT_EQ(a.col[c], b.col[c]) << kLabColumns[c];
+  EXPECT_EQ(a.sigma, b.sigma);
+  EXPECT_EQ(loaded.n_grains, mem.n_grains);
+  EXPECT_EQ(loaded.grain_diameter, mem.grain_diameter);
+}
+
+} // namespace
+} // namespace clastic::dem
