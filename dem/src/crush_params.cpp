@@ -10,8 +10,8 @@ const ParamTable& crush_param_table() {
       "z, the upper one moving down at constant speed; sigma = F_peak / D^2.",
       {
           positive("platen_speed", "m/s", 0.05,
-                   "speed of the upper platen (slow enough that halving it changes the peak "
-                   "force by < 1 %: docs/grains.md)"),
+                   "speed of the upper platen (halving it moves the median grain's peak force "
+                   "by < 0.3 %; single brittle grains jump by more at any speed: docs/grains.md)"),
           positive("platen_kn", "N/m", 4e6, "platen normal stiffness"),
           positive("platen_ks", "N/m", 4e6, "platen shear stiffness"),
           real("platen_friction", "-", 0.5, 0.0, 10.0, "platen-ball friction coefficient"),
