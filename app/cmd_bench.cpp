@@ -10,6 +10,7 @@ void add_bench_command(CLI::App& app) {
   add_bench_constitutive(*bench);
   add_bench_dem(*bench);
   add_bench_dem_bonded(*bench);
+  add_bench_dem_effects(*bench);
   add_bench_crush(*bench);
 #ifdef CLASTIC_HAVE_FEM
   add_bench_fem(*bench);

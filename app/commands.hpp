@@ -33,6 +33,7 @@ void add_fem_command(CLI::App& app);   // cmd_fem.cpp, only with CLASTIC_HAVE_FE
 void add_bench_constitutive(CLI::App& bench);
 void add_bench_dem(CLI::App& bench);
 void add_bench_dem_bonded(CLI::App& bench); // bench_dem_bonded.cpp
+void add_bench_dem_effects(CLI::App& bench); // bench_dem_effects.cpp
 void add_bench_crush(CLI::App& bench);      // bench_crush.cpp
 void add_bench_fem(CLI::App& bench); // bench_fem.cpp, only with CLASTIC_HAVE_FEM
 

@@ -47,3 +47,17 @@ if(TARGET clastic_dem AND MPIEXEC_EXECUTABLE)
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/crush_mpi.cmake)
   set_tests_properties(app.crush_mpi_one_vs_two_ranks PROPERTIES TIMEOUT 300 PROCESSORS 2)
 endif()
+
+# `clastic dem run` resumed from a checkpoint (on another thread count) ends bitwise where the
+# uninterrupted run ends: every dataset of /series, /breaks and /final.
+if(TARGET clastic_dem)
+  add_executable(dem_compare_records dem_compare_records.cpp)
+  target_link_libraries(dem_compare_records PRIVATE clastic::core)
+  clastic_warnings(dem_compare_records)
+  add_test(NAME app.dem_resume_bitwise
+           COMMAND ${CMAKE_COMMAND} -DEXE=${CLASTIC_EXE} -DCOMPARE=$<TARGET_FILE:dem_compare_records>
+                   -DINPUT=${CMAKE_CURRENT_SOURCE_DIR}/dem_resume.yaml
+                   -DWORK=${CMAKE_CURRENT_BINARY_DIR}/dem_resume
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/dem_resume.cmake)
+  set_tests_properties(app.dem_resume_bitwise PROPERTIES TIMEOUT 300 PROCESSORS 2)
+endif()
