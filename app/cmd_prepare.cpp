@@ -51,12 +51,17 @@ void add_prepare_command(CLI::App& app) {
     const auto t0 = std::chrono::steady_clock::now();
     auto last = t0;
     const dem::PreparedSample p =
-        dem::prepare_sample(setup, [&](int stage, long steps, double unbalanced) {
+        dem::prepare_sample(setup, [&](const dem::PrepareHistory& h) {
           const auto now = std::chrono::steady_clock::now();
           if (std::chrono::duration<double>(now - last).count() < 5.0) return;
           last = now;
-          log.info(fmt::format("  {:>14}: {:>9} steps, unbalanced {:.3e} (target {:.1e}), {:.0f} s",
-                               names[stage], steps, unbalanced, sp.tolerance,
+          const std::size_t r = h.stage.size() - 1;
+          double sw = 0;
+          for (std::size_t k = 0; k < 6; ++k) sw += h.sigma_wall[6 * r + k] / 6;
+          log.info(fmt::format("  {:>14}: {:>9} steps, unbalanced {:.3e} (target {:.1e}), e {:.4f}, "
+                               "mean wall stress {:.4g} kPa, {} bonds broken, {:.0f} s",
+                               names[int(h.stage[r])], h.step[r], h.unbalanced[r], sp.tolerance,
+                               h.e_macro[r], 1e-3 * sw, h.bonds_broken[r],
                                std::chrono::duration<double>(now - t0).count()));
         });
     const double secs =

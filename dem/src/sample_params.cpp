@@ -50,7 +50,7 @@ const ParamTable& sample_param_table() {
                "isotropic stress the six servo walls bring the sample to", true, false),
           real("stress_tolerance", "-", 0.02, 0.0, 1.0,
                "end: every wall stress within this fraction of initial_stress", true, false),
-          real("tolerance", "-", 1e-3, 0.0, 1.0,
+          real("tolerance", "-", 5e-3, 0.0, 1.0,
                "equilibrium: unbalanced force ratio (mean ball force / mean contact force) "
                "below this",
                true, false),

@@ -87,7 +87,7 @@ public:
     h.kinetic_energy.push_back(m.kinetic_energy);
     for (std::size_t k = 0; k < 6; ++k) h.sigma_wall.push_back(s.wall_states()[k].stress);
     h.bonds_broken.push_back(double(s.bonds.size() - s.bonds.n_intact() + broken_before));
-    if (progress_) progress_(stage, steps, m.unbalanced);
+    if (progress_) progress_(h);
     return m;
   }
 

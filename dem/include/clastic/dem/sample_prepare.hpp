@@ -58,7 +58,7 @@ struct SampleSpec {
   long relax_steps = 10000;          ///< steps over which the contact kn grows to grain kn
   double initial_stress = 1e5;       ///< isotropic servo target [Pa]
   double stress_tolerance = 0.02;    ///< |sigma_wall - target| / target at the end [-]
-  double tolerance = 1e-3;           ///< unbalanced force ratio of equilibrium [-]
+  double tolerance = 5e-3;           ///< unbalanced force ratio of equilibrium [-]
   long check_every = 200;            ///< steps between equilibrium checks
   long max_steps = 2000000;          ///< per stage; a stage that does not converge is reported
   double damping = 0.7;              ///< local damping alpha [-]
@@ -122,8 +122,8 @@ struct PreparedSample {
   std::vector<double> normal_strength, shear_strength; ///< the scheme's values, bond order
 };
 
-/// Called after every equilibrium check: (stage index 0..3, steps in the stage, unbalanced).
-using PrepareProgress = std::function<void(int, long, double)>;
+/// Called after every equilibrium check with the history so far (its last row is the check).
+using PrepareProgress = std::function<void(const PrepareHistory&)>;
 
 /// Run the four steps.
 [[nodiscard]] PreparedSample prepare_sample(const PrepareSetup& setup,
