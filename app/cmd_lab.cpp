@@ -21,7 +21,7 @@ void add_lab_command(CLI::App& app) {
   auto* cmd = app.add_subcommand(
       "lab", "Laboratory tests on a DEM soil sample (1D, isotropic, stress-path probes, probe "
              "fans); writes an HDF5 record");
-  static std::string file, output, snapshots;
+  static std::string file, output, snapshots, save_sample;
   static int threads = -1;
   static bool quiet = false;
   cmd->add_option("file", file, "YAML input with sections sample, grain, bond_strength, lab, stages")
@@ -31,6 +31,9 @@ void add_lab_command(CLI::App& app) {
   cmd->add_option("-s,--snapshots", snapshots,
                   "folder of ParaView snapshots every lab.snapshot_every rows (default: "
                   "<output stem>_vtk when snapshot_every > 0)");
+  cmd->add_option("--save-sample", save_sample,
+                  "write the state at the end of the stages (the fan's branch point) as a sample "
+                  "file for later runs (sample.file)");
   cmd->add_flag("-q,--quiet", quiet, "no progress lines");
   cmd->callback([] {
     const mpi::Session session;
@@ -62,6 +65,10 @@ void add_lab_command(CLI::App& app) {
       dem::write_lab_record(w, setup, sample, run);
       w.attribute("/", "run_seconds", secs);
       w.commit();
+      if (!save_sample.empty()) {
+        dem::write_sample(save_sample, sample);
+        log.info("  sample after the stages: " + save_sample);
+      }
     }
     log.info(fmt::format("  {:.3g} s; record: {}", secs, output));
   });
