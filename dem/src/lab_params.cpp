@@ -63,13 +63,13 @@ const ParamTable& stop_table() {
       "Stop criteria of a stage, first met wins (strains and breakage counted from the stage's "
       "start; stresses from the walls). Checked at every row of the record.",
       {
-          real("axial_strain", "-", inf, 0.0, inf, "|change of eps_1| (natural strain)", true),
-          real("volumetric_strain", "-", inf, 0.0, inf, "|change of eps_v|", true),
-          real("shear_strain", "-", inf, 0.0, inf, "|change of eps_q|", true),
+          real("axial_strain", "-", inf, 0.0, inf, "absolute change of eps_1 (natural strain)", true),
+          real("volumetric_strain", "-", inf, 0.0, inf, "absolute change of eps_v", true),
+          real("shear_strain", "-", inf, 0.0, inf, "absolute change of eps_q", true),
           real("sigma_1", "Pa", inf, 0.0, inf, "axial wall stress reaches", true),
           real("p_max", "Pa", inf, 0.0, inf, "mean wall stress reaches", true),
           real("p_min", "Pa", -inf, -inf, inf, "mean wall stress falls to"),
-          real("q_max", "Pa", inf, 0.0, inf, "|q| reaches", true),
+          real("q_max", "Pa", inf, 0.0, inf, "absolute q reaches", true),
           real("breakage_increment", "-", inf, 0.0, inf,
                "further breakage, counted as breakage_count says", true),
           choice("breakage_count", {"points", "intact"}, "points",
@@ -104,7 +104,7 @@ const ParamTable& isotropic_table() {
        positive("pressure", "Pa", 0.0, "target pressure (or give ocr)"),
        real("ocr", "-", 0.0, 1.0, 1e6, "target = largest p so far / ocr (unloading)"),
        positive("rate", "Pa/s", 1e10, "ramp rate of the targets"),
-       real("tolerance", "-", 0.01, 0.0, 1.0, "hold: |sigma_axis / target - 1| below", true),
+       real("tolerance", "-", 0.01, 0.0, 1.0, "hold: relative error of every axis stress below", true),
        real("unbalanced", "-", 0.01, 0.0, 1e3, "hold: unbalanced force ratio below", true)});
   return t;
 }
