@@ -13,7 +13,8 @@
 // An effect configured to zero is not enabled (its flag derives from its value), so the first
 // five run the same instantiated passes; their rates differ by the machine's noise only. The
 // variants run interleaved, --repeats rounds, and the best round of each is printed with its
-// ratio to the reference of the same run.
+// ratio to the reference of the same run, by wall clock and by the process's CPU time (on a
+// machine shared with other jobs the CPU-time rate of one thread is the steadier figure).
 #include "commands.hpp"
 
 #include "clastic/core/error.hpp"
@@ -25,6 +26,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <filesystem>
 #include <functional>
 
@@ -94,7 +96,7 @@ void run_effects(const Opts& o) {
            s.bonds.add(i, j, norm(d), g::kn, g::kt, 1e3, 1e3);
          }
        }}};
-  std::vector<double> best(variants.size(), 0.0);
+  std::vector<double> best(variants.size(), 0.0), best_cpu(variants.size(), 0.0);
   std::vector<std::size_t> n_bonds(variants.size(), 0);
   for (int round = 0; round < o.repeats; ++round)
     for (std::size_t v = 0; v < variants.size(); ++v) {
@@ -102,15 +104,19 @@ void run_effects(const Opts& o) {
       variants[v].configure(s);
       s.init();
       n_bonds[v] = s.bonds.size();
+      const std::clock_t c0 = std::clock();
       const auto t0 = std::chrono::steady_clock::now();
       s.run(o.steps);
       const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      const double cpu = double(std::clock() - c0) / CLOCKS_PER_SEC;
       best[v] = std::max(best[v], n * double(o.steps) / sec);
+      best_cpu[v] = std::max(best_cpu[v], n * double(o.steps) / std::max(cpu, 1e-9));
     }
-  fmt::print("{:<20} {:>14} {:>14} {:>8}\n", "variant", "ball-steps/s", "vs reference", "bonds");
+  fmt::print("{:<20} {:>14} {:>9} {:>16} {:>9} {:>8}\n", "variant", "ball-steps/s", "vs ref",
+             "per CPU second", "vs ref", "bonds");
   for (std::size_t v = 0; v < variants.size(); ++v)
-    fmt::print("{:<20} {:>14.4g} {:>13.3f}x {:>8}\n", variants[v].name, best[v], best[v] / best[0],
-               n_bonds[v]);
+    fmt::print("{:<20} {:>14.4g} {:>8.3f}x {:>16.4g} {:>8.3f}x {:>8}\n", variants[v].name, best[v],
+               best[v] / best[0], best_cpu[v], best_cpu[v] / best_cpu[0], n_bonds[v]);
 }
 
 } // namespace
