@@ -1,5 +1,5 @@
-# A small soil sample of the paper's 1D test: 159 HCP-57 grains at macro void ratio 0.5 with the
-# seed paper's flaw scheme, brought to 100 kPa. `clastic prepare prepare_159.yaml`
+# The soil sample of the paper's 1D compression test: 159 HCP-57 grains at macro void ratio 0.5 with
+# the seed paper's flaw scheme, brought to 100 kPa. `clastic prepare prepare_159.yaml`
 # (docs/soil-samples.md).
 grain:
   lattice: hcp

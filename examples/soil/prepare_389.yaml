@@ -1,5 +1,5 @@
-# A small soil sample of the paper's isotropic test and probes: 389 HCP-57 grains at macro void ratio 0.5 with the
-# seed paper's flaw scheme, brought to 100 kPa. `clastic prepare prepare_389.yaml`
+# The soil sample of the paper's isotropic test and probes: 389 HCP-57 grains at macro void ratio 0.5 with
+# the seed paper's flaw scheme, brought to 100 kPa. `clastic prepare prepare_389.yaml`
 # (docs/soil-samples.md).
 grain:
   lattice: hcp
