@@ -38,6 +38,9 @@ RUNS += [(f"rate {r:.3g}", "rate", r, 0.7, 0.8)
          for r in (2.5e10, 5e10, 1e11, 2e11, 4e11, 8e11, 1.6e12)]
 RUNS += [(f"alpha {a}", "damping", 2e11, a, 0.8) for a in (0.3, 0.5, 0.9)]
 RUNS += [(f"dt {d}", "dt_safety", 2e11, 0.7, d) for d in (0.2, 0.4, 0.6, 0.9)]
+# A 1 % change of the rate changes nothing physical: the spread of these runs against
+# "rate 2e11" is the chaotic scatter of this 27-grain sample (breaks are discrete events).
+RUNS += [(f"scatter {r:.4g}", "scatter", r, 0.7, 0.8) for r in (1.98e11, 2.02e11)]
 PRESSURES = (10e6, 20e6, 40e6)
 
 
@@ -91,7 +94,8 @@ def run_all(exe, work, jobs):
 
 def measures(h5):
     with h5py.File(h5, "r") as f:
-        s = {k: f["series"][k][()] for k in ("p", "eps_v", "breakage", "inertial_number", "step")}
+        s = {k: f["series"][k][()] for k in ("p", "eps_v", "breakage", "inertial_number", "step",
+                                              "e_macro")}
         st = f["stages"]
         names = [n.decode() for n in st["stage_name"][()]]
         first, last = st["first_row"][()].astype(int), st["last_row"][()].astype(int)
@@ -116,7 +120,10 @@ def measures(h5):
     out["B40"] = s["breakage"][last[il]]
     out["ev_unload"] = s["eps_v"][last[iu]] - e0
     I = s["inertial_number"][lo]
-    out["I_max"] = np.max(I[(p > 2.5e6) & np.isfinite(I)])
+    ok = (p > 2.5e6) & np.isfinite(I)
+    out["I_max"] = np.max(I[ok])  # bursts: grains breaking, walls chasing them
+    out["I_med"] = np.median(I[ok])  # the ramp itself
+    out["e_pack"] = s["e_macro"][last[ip]]  # the packed state (differs with damping, dt)
     out["steps_lu"] = steps[il] + steps[iu]
     out["steps_all"] = steps.sum()
     out["wall_lu"] = wall[il] + wall[iu]
@@ -141,7 +148,7 @@ def main():
     m = [measures(a.work / f"run{i:02d}.h5") for i in range(len(RUNS))]
     ref = m[0]
     rows = []
-    hdr = ("| run | rate [Pa/s] | alpha | dt_safety | I max | steps (load+unload) | wall l+u [s] "
+    hdr = ("| run | rate [Pa/s] | alpha | dt_safety | e packed | I median | I max | steps (load+unload) | wall l+u [s] "
            "| wall total [s] | CPU total [s] | CPU l+u est. [s] | eps_v 40 MPa | err eps_v 40 "
            "| err eps_v max(10,20,40) | B 40 MPa | err B | eps_v OCR 2 | err eps_v OCR 2 |")
     rows.append(hdr)
@@ -156,7 +163,7 @@ def main():
         eu = rel(x["ev_unload"], ref["ev_unload"])
         cpu_lu = cpu * x["steps_lu"] / x["steps_all"]
         errs.append((label, group, x["wall_lu"], cpu_lu, e40, emax, eB, eu))
-        rows.append(f"| {label} | {rate:.3g} | {al} | {dt} | {x['I_max']:.2g} | {x['steps_lu']:.0f} "
+        rows.append(f"| {label} | {rate:.3g} | {al} | {dt} | {x['e_pack']:.4f} | {x['I_med']:.2g} | {x['I_max']:.2g} | {x['steps_lu']:.0f} "
                     f"| {x['wall_lu']:.1f} | {wall:.1f} | {cpu:.1f} | {cpu_lu:.1f} "
                     f"| {x[40e6]:.4f} | {100 * e40:.2f} % | {100 * emax:.2f} % "
                     f"| {100 * x['B40']:.2f} % | {100 * eB:.1f} % | {x['ev_unload']:.4f} "
@@ -173,11 +180,11 @@ def main():
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     fig, axs = plt.subplots(1, 3, figsize=(13, 4.2))
-    marks = {"rate": "o-", "damping": "s", "dt_safety": "^"}
+    marks = {"rate": "o-", "damping": "s", "dt_safety": "^", "scatter": "x"}
     floor = 1e-5  # the reference itself (error 0) drawn at the floor of the axis
     for ax, k, title in zip(axs, (4, 6, 7), ("eps_v at 40 MPa", "breakage at 40 MPa",
                                               "eps_v after unloading to OCR 2")):
-        for g in ("rate", "damping", "dt_safety"):
+        for g in ("rate", "damping", "dt_safety", "scatter"):
             pts = [(e[3], max(e[k], floor), e[0]) for e in errs if e[1] == g and e[0] != "ref"]
             if g == "rate":
                 pts.sort()
