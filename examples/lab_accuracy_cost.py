@@ -30,6 +30,8 @@ import numpy as np
 
 HERE = Path(__file__).resolve().parent
 BASE = HERE / "soil" / "accuracy_base.yaml"
+PACK = HERE / "soil" / "accuracy_pack.yaml"  # the pack alone, saved as a sample
+FROM_PACK = HERE / "soil" / "accuracy_from_pack.yaml"  # load + unload from that sample
 
 # (label, group, rate [Pa/s] of load and unload, damping, dt_safety); pack stays at 2e11 Pa/s.
 DEFAULT = (2.0e11, 0.7, 0.8)
@@ -41,11 +43,19 @@ RUNS += [(f"dt {d}", "dt_safety", 2e11, 0.7, d) for d in (0.2, 0.4, 0.6, 0.9)]
 # A 1 % change of the rate changes nothing physical: the spread of these runs against
 # "rate 2e11" is the chaotic scatter of this 27-grain sample (breaks are discrete events).
 RUNS += [(f"scatter {r:.4g}", "scatter", r, 0.7, 0.8) for r in (1.98e11, 2.02e11)]
+# The same two settings from one packed state (accuracy_pack.yaml, default alpha and dt_safety):
+# the runs above change the pack too. A run from the saved sample at the defaults is bitwise
+# the run in one process (same steps per stage; tests/dem/test_lab.cpp "saved sample").
+RUNS += [(f"alpha {a} same pack", "damping, same pack", 2e11, a, 0.8) for a in (0.3, 0.5, 0.9)]
+RUNS += [(f"dt {d} same pack", "dt_safety, same pack", 2e11, 0.7, d)
+         for d in (0.2, 0.4, 0.6, 0.9)]
 PRESSURES = (10e6, 20e6, 40e6)
 
 
-def make_input(rate, damping, dt, path):
-    text = BASE.read_text()
+def make_input(rate, damping, dt, path, packed=None):
+    text = (FROM_PACK if packed else BASE).read_text()
+    if packed:
+        text = text.replace("file: accuracy_packed.h5", f"file: {packed}")
     text = re.sub(r"damping: [0-9.]+", f"damping: {damping}", text)
     text = re.sub(r"dt_safety: [0-9.]+", f"dt_safety: {dt}", text)
     text = re.sub(r"(name: (load|unload),.*rate: )[0-9.e+]+", rf"\g<1>{rate:.6g}", text)
@@ -67,13 +77,21 @@ def run_all(exe, work, jobs):
     timing = {}
     while pending or running:
         while pending and len(running) < jobs:
-            i, (label, _, rate, a, d) = pending.pop(0)
+            i, (label, group, rate, a, d) = pending.pop(0)
             yaml = work / f"run{i:02d}.yaml"
             h5 = work / f"run{i:02d}.h5"
             if h5.exists() and (work / f"run{i:02d}.time").exists():
                 timing[i] = tuple(float(x) for x in (work / f"run{i:02d}.time").read_text().split())
                 continue
-            make_input(rate, a, d, yaml)
+            packed = None
+            if "same pack" in group:
+                packed = work / "accuracy_packed.h5"
+                if not packed.exists():
+                    env = dict(os.environ, OMP_NUM_THREADS="1")
+                    subprocess.run([exe, "lab", str(PACK), "-o", str(work / "pack.h5"),
+                                    "--save-sample", str(packed)], check=True, env=env,
+                                   stdout=subprocess.DEVNULL)
+            make_input(rate, a, d, yaml, packed)
             p, t0, log = launch(exe, yaml, h5)
             running[p.pid] = (i, p, t0, log)
         if not running:
@@ -101,9 +119,11 @@ def measures(h5):
         first, last = st["first_row"][()].astype(int), st["last_row"][()].astype(int)
         steps, wall = st["steps"][()], st["wall_time"][()]
         reasons = [r.decode() for r in st["stop_reason"][()]]
-    ip, il, iu = names.index("pack"), names.index("load"), names.index("unload")
+    il, iu = names.index("load"), names.index("unload")
     assert all(r == "target" for r in reasons), reasons
-    e0 = s["eps_v"][last[ip]]
+    # From the saved pack the strains count from it already (natural strains add up).
+    ip = names.index("pack") if "pack" in names else None
+    e0 = s["eps_v"][last[ip]] if ip is not None else 0.0
     lo = slice(first[il], last[il] + 1)
     p, ev = s["p"][lo], s["eps_v"][lo] - e0
     # p rises along the ramp; rows where it dips (grains breaking) are skipped by taking the
@@ -123,9 +143,9 @@ def measures(h5):
     ok = (p > 2.5e6) & np.isfinite(I)
     out["I_max"] = np.max(I[ok])  # bursts: grains breaking, walls chasing them
     out["I_med"] = np.median(I[ok])  # the ramp itself
-    out["e_pack"] = s["e_macro"][last[ip]]  # the packed state (differs with damping, dt)
+    out["e_pack"] = s["e_macro"][last[ip] if ip is not None else 0]  # the packed state (differs with damping, dt)
     out["steps_lu"] = steps[il] + steps[iu]
-    out["steps_all"] = steps.sum()
+    out["steps_all"] = steps.sum()  # what the process ran (from a saved pack: no pack)
     out["wall_lu"] = wall[il] + wall[iu]
     return out
 
@@ -180,11 +200,12 @@ def main():
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     fig, axs = plt.subplots(1, 3, figsize=(13, 4.2))
-    marks = {"rate": "o-", "damping": "s", "dt_safety": "^", "scatter": "x"}
+    marks = {"rate": "o-", "damping": "s", "dt_safety": "^", "scatter": "x",
+             "damping, same pack": "D", "dt_safety, same pack": "v"}
     floor = 1e-5  # the reference itself (error 0) drawn at the floor of the axis
     for ax, k, title in zip(axs, (4, 6, 7), ("eps_v at 40 MPa", "breakage at 40 MPa",
                                               "eps_v after unloading to OCR 2")):
-        for g in ("rate", "damping", "dt_safety", "scatter"):
+        for g in marks:
             pts = [(e[3], max(e[k], floor), e[0]) for e in errs if e[1] == g and e[0] != "ref"]
             if g == "rate":
                 pts.sort()

@@ -27,9 +27,11 @@ const ParamTable& sample_table() {
           integer("ny", 3, 1, 100, "grid sample: grains along y"),
           integer("nz", 3, 1, 100, "grid sample: grains along z"),
           real("spacing", "-", 1.05, 1.0, 10.0, "grid sample: centre spacing / grain diameter D"),
-          real("damping", "-", 0.7, 0.0, 1.0, "grid sample: local damping alpha (PFC)", false,
+          real("damping", "-", 0.7, 0.0, 1.0,
+               "local damping alpha (PFC); with `file`: replaces the sample's if given", false,
                true),
-          real("dt_safety", "-", 0.8, 0.0, 1.0, "grid sample: time step / critical time step",
+          real("dt_safety", "-", 0.8, 0.0, 1.0,
+               "time step / critical time step; with `file`: replaces the sample's if given",
                true, false),
       });
   return t;
@@ -225,7 +227,9 @@ LabSetup read_lab_setup(const InputFile& input) {
   out.values.push_back(sv);
   out.sample_file = sv.text("file");
   if (!out.sample_file.empty()) {
-    for (const char* k : {"nx", "ny", "nz", "spacing", "damping", "dt_safety"})
+    // damping and dt_safety may stand beside a file: they then replace the sample's (so that
+    // one packed state can be run with other integration settings; lab_sample()).
+    for (const char* k : {"nx", "ny", "nz", "spacing"})
       sv.require(!sv.given(k), k, "a grid key beside a sample file", "file or the grid keys");
     for (const char* k : {"grain", "bond_strength"})
       if (root.has(k))

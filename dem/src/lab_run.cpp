@@ -19,6 +19,18 @@ Sample lab_sample(const LabSetup& setup) {
     throw IoError(fmt::format("{}: {} walls, not the six of a sample box", setup.sample_file,
                               s.system.walls.size()));
   configure_lab_walls(s.system, setup.control.walls);
+  // sample.damping / sample.dt_safety given beside the file replace the saved settings
+  // (values.front() is the `sample` table: read_lab_setup pushes it first).
+  if (!setup.values.empty()) {
+    const ParamValues& sv = setup.values.front();
+    if (sv.given("damping")) s.system.set_local_damping(sv.real("damping"));
+    if (sv.given("dt_safety")) {
+      sv.require(!s.system.effects().density_scaling, "dt_safety",
+                 "the sample file runs with density scaling (a fixed step)",
+                 "no dt_safety beside a density-scaled sample");
+      s.system.set_time_step_auto(sv.real("dt_safety"));
+    }
+  }
   return s;
 }
 
