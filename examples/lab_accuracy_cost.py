@@ -211,7 +211,7 @@ def main():
                 pts.sort()
             ax.loglog([p[0] for p in pts], [p[1] for p in pts], marks[g], label=g)
             for c, y, lab in pts:
-                ax.annotate(lab.split()[-1], (c, y), fontsize=6, xytext=(2, 2),
+                ax.annotate(lab.split()[1] if lab != "ref" else lab, (c, y), fontsize=6, xytext=(2, 2),
                             textcoords="offset points")
         ax.axhline(0.01, color="0.6", lw=0.8, ls="--")
         ax.set_xlabel("CPU time of load + unload [s] (estimated)")
