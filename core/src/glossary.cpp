@@ -1,4 +1,5 @@
 #include "clastic/core/glossary.hpp"
+#include "clastic/core/params.hpp"
 
 #include <fmt/format.h>
 
@@ -138,7 +139,8 @@ const GlossaryEntry* glossary_find(const std::string& name) {
 std::string glossary_markdown() {
   std::string out = "| name | unit | meaning |\n|---|---|---|\n";
   for (const auto& e : glossary())
-    out += fmt::format("| `{}` | {} | {} |\n", e.name, e.unit, e.description);
+    out += fmt::format("| `{}` | {} | {} |\n", e.name, markdown_cell(e.unit),
+                       markdown_cell(e.description));
   return out;
 }
 

@@ -291,12 +291,23 @@ ParamValues ParamTable::read(const Section& sec, const std::vector<std::string>&
   return v;
 }
 
+// A '|' inside a cell (|f|, ||R||) would split the Markdown table row: escape it.
+std::string markdown_cell(const std::string& text) {
+  std::string out;
+  for (char c : text) {
+    if (c == '|') out += '\\';
+    out += c;
+  }
+  return out;
+}
+
 std::string ParamTable::markdown() const {
   std::string out = fmt::format("### `{}`\n\n{}\n\n", section_, doc_);
   out += "| name | unit | default | allowed | meaning |\n|---|---|---|---|---|\n";
   for (const auto& s : specs_)
-    out += fmt::format("| `{}` | {} | {} | {} | {} |\n", s.name, s.unit, s.default_str(),
-                       s.allowed(), s.doc);
+    out += fmt::format("| `{}` | {} | {} | {} | {} |\n", s.name, markdown_cell(s.unit),
+                       markdown_cell(s.default_str()), markdown_cell(s.allowed()),
+                       markdown_cell(s.doc));
   return out + "\n";
 }
 

@@ -110,4 +110,7 @@ private:
   std::vector<ParamSpec> specs_;
 };
 
+/// Text for one Markdown table cell: '|' escaped so it cannot split the row.
+[[nodiscard]] std::string markdown_cell(const std::string& text);
+
 } // namespace clastic
