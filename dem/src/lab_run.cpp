@@ -3,6 +3,7 @@
 #include "clastic/core/error.hpp"
 #include "clastic/core/mpi.hpp"
 #include "clastic/dem/lab_input.hpp"
+#include "clastic/dem/run.hpp"
 #include "clastic/dem/vtk.hpp"
 
 #include <fmt/format.h>
@@ -85,30 +86,6 @@ void write_series(RecordWriter& w, const std::string& group, const LabSeries& s)
               "stresses (force / current face area)");
 }
 
-void write_breaks(RecordWriter& w, const std::string& group, const std::vector<BreakEvent>& ev) {
-  std::vector<double> step, time, pos, force;
-  std::vector<std::int64_t> ids, grain, mode;
-  for (const auto& e : ev) {
-    step.push_back(double(e.step));
-    time.push_back(e.time);
-    ids.push_back(e.ball_i);
-    ids.push_back(e.ball_j);
-    grain.push_back(e.grain);
-    mode.push_back(std::int64_t(e.mode));
-    pos.insert(pos.end(), {e.position.x, e.position.y, e.position.z});
-    force.insert(force.end(), {e.fn, e.fs});
-  }
-  w.write(group + "/step", step);
-  w.write(group + "/time", time);
-  w.write(group + "/ball_id", ids);
-  w.write(group + "/grain_id", grain);
-  w.write(group + "/mode", mode);
-  w.write(group + "/position", pos, ev.size(), 3);
-  w.write(group + "/force", force, ev.size(), 2);
-  w.attribute("/" + group, "ball_id_shape", "n x 2 (ball i, ball j), row-major");
-  w.attribute("/" + group, "mode_codes", "0 tensile, 1 shear");
-}
-
 } // namespace
 
 void write_lab_record(RecordWriter& w, const LabSetup& setup, const Sample& sample,
@@ -135,13 +112,13 @@ void write_lab_record(RecordWriter& w, const LabSetup& setup, const Sample& samp
   w.write("stages/steps", steps);
   w.write("stages/wall_time", secs);
   // Breaks of the stages before the fan (the probes' own are under /probes/<name>/breaks).
-  write_breaks(w, "breaks", s.break_events());
+  write_break_events(w, "breaks", s.break_events());
   for (std::size_t k = 0; k < run.probes.size(); ++k) {
     const ProbeResult& pr = run.probes[k];
     const Stage& st = setup.fan[k];
     const std::string g = "probes/" + pr.stage.name;
     write_series(w, g + "/series", pr.series);
-    write_breaks(w, g + "/breaks", pr.breaks);
+    write_break_events(w, g + "/breaks", pr.breaks);
     w.attribute("/" + g, "dp", st.dp);
     w.attribute("/" + g, "dq", st.dq);
     const double a1 = st.dp + 2.0 / 3.0 * st.dq;

@@ -5,6 +5,32 @@
 
 namespace clastic::dem {
 
+void write_break_events(RecordWriter& w, const std::string& group,
+                        const std::vector<BreakEvent>& ev) {
+  std::vector<double> step, time, pos, force;
+  std::vector<std::int64_t> ids, grain, mode;
+  for (const auto& e : ev) {
+    step.push_back(double(e.step));
+    time.push_back(e.time);
+    ids.push_back(e.ball_i);
+    ids.push_back(e.ball_j);
+    grain.push_back(e.grain);
+    mode.push_back(std::int64_t(e.mode));
+    pos.insert(pos.end(), {e.position.x, e.position.y, e.position.z});
+    force.insert(force.end(), {e.fn, e.fs});
+  }
+  w.write(group + "/step", step);
+  w.write(group + "/time", time);
+  w.write(group + "/ball_id", ids); // pairs (i, j), row-major n x 2
+  w.write(group + "/grain_id", grain);
+  w.write(group + "/mode", mode); // 0 tensile, 1 shear
+  w.write(group + "/position", pos, ev.size(), 3);
+  w.write(group + "/force", force, ev.size(), 2); // (F_n at break, |F_s| at break)
+  w.attribute("/" + group, "ball_id_shape", "n x 2 (ball i, ball j), row-major");
+  w.attribute("/" + group, "mode_codes", "0 tensile, 1 shear");
+  w.attribute("/" + group, "force_columns", "normal force (compression positive), shear force");
+}
+
 void write_run_record(RecordWriter& w, const Scene& sc, const RunState& st) {
   const System& s = sc.system;
   for (const auto& v : sc.values) w.parameters(v);
@@ -19,31 +45,7 @@ void write_run_record(RecordWriter& w, const Scene& sc, const RunState& st) {
   }
 
   // Break events, one row each, in the order they happened.
-  const auto& ev = s.break_events();
-  std::vector<double> step, time, pos, force;
-  std::vector<std::int64_t> ids, grain, mode;
-  for (const auto& e : ev) {
-    step.push_back(double(e.step));
-    time.push_back(e.time);
-    ids.push_back(e.ball_i);
-    ids.push_back(e.ball_j);
-    grain.push_back(e.grain);
-    mode.push_back(std::int64_t(e.mode));
-    pos.insert(pos.end(), {e.position.x, e.position.y, e.position.z});
-    force.insert(force.end(), {e.fn, e.fs});
-  }
-  if (s.effects().bonds) {
-    w.write("breaks/step", step);
-    w.write("breaks/time", time);
-    w.write("breaks/ball_id", ids); // pairs (i, j), row-major n x 2
-    w.write("breaks/grain_id", grain);
-    w.write("breaks/mode", mode); // 0 tensile, 1 shear
-    w.write("breaks/position", pos, ev.size(), 3);
-    w.write("breaks/force", force, ev.size(), 2); // (F_n at break, |F_s| at break)
-    w.attribute("/breaks", "ball_id_shape", "n x 2 (ball i, ball j), row-major");
-    w.attribute("/breaks", "mode_codes", "0 tensile, 1 shear");
-    w.attribute("/breaks", "force_columns", "normal force (compression positive), shear force");
-  }
+  if (s.effects().bonds) write_break_events(w, "breaks", s.break_events());
 
   // Final state of every ball.
   const std::size_t n = s.balls.size();
