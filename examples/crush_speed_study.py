@@ -5,7 +5,9 @@ Crushes the same N grains (same seeds, so the same orientations and bonds) at ea
 then compares each speed with the next slower one: the relative change of every grain's peak
 force, (F(v/2) - F(v)) / F(v/2), its maximum and median over the grains, how many grains move
 by more than 1 %, and the change of the population's mean and median peak force. The issue's
-criterion is a speed at which halving it changes the peak force by under 1 %.
+criterion is a speed at which halving it changes the peak force by under 1 %; the population's
+Weibull modulus and scale (maximum likelihood, with the 95 % interval of the scale) are printed
+per speed as well, with the change of the scale against the speed before.
 
 Usage: /usr/bin/python3 examples/crush_speed_study.py CLASTIC INPUT.yaml [--speeds 0.05,0.025]
        [-n 16] [-t 2] [--out DIR] [--extra ARG ...]
@@ -40,6 +42,10 @@ def main():
             assert abs(f.attrs["platen_speed"] - v) <= 1e-12 * v, path
             runs.append({"v": v, "F": f["grains/peak_force"][()],
                          "failed": f["grains/failed"][()],
+                         "m_rank": float(f["weibull/rank/weibull_modulus"][0]),
+                         "m_ml": float(f["weibull/mle/weibull_modulus"][0]),
+                         "s0_ml": float(f["weibull/mle/weibull_scale"][0]),
+                         "s0_ci": f["weibull/mle/weibull_scale_ci"][()],
                          "sec": float(f.attrs["run_seconds"]), "n": len(f["grains/peak_force"])})
     print(f"{args.n} grains of {args.input}; wall time on {args.t} thread(s)")
     print("| speed [m/s] | wall per grain [s] | mean F [N] | median F [N] | vs the speed before: "
@@ -60,6 +66,14 @@ def main():
                       f"{int((np.abs(ch) > 0.01).sum())} of {len(F)}",
                       f"{100 * (F.mean() - prev.mean()) / F.mean():+.2f} %"]
         print("| " + " | ".join(cells) + " |")
+    # The population's statistics, what the Weibull analysis (and the soil) uses: the criterion
+    # read for the population.
+    print("\n| speed [m/s] | rank m | ML m | ML sigma0 [MPa] (95 %) | sigma0 change vs the speed before |")
+    print("|---|---|---|---|---|")
+    for k, r in enumerate(runs):
+        ch = "" if k == 0 else f"{100 * (r['s0_ml'] - runs[k - 1]['s0_ml']) / r['s0_ml']:+.2f} %"
+        print(f"| {r['v']:g} | {r['m_rank']:.3f} | {r['m_ml']:.3f} | {r['s0_ml'] * 1e-6:.2f} "
+              f"[{r['s0_ci'][0] * 1e-6:.2f}, {r['s0_ci'][1] * 1e-6:.2f}] | {ch} |")
     # Every grain's force at every speed, for the record.
     print("\npeak force [N] per grain:")
     print("grain " + " ".join(f"{r['v']:>10g}" for r in runs))
