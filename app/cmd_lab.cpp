@@ -1,13 +1,15 @@
 // `clastic lab FILE`: laboratory protocols on a soil sample in a box of six walls: 1D
 // compression, isotropic loading and unloading, stress-path probes and fans of probes from one
 // state (docs/lab-tests.md). Under mpirun the probes of a fan are shared among the ranks; rank 0
-// writes the record.
+// writes the record. Checkpoints on lab.checkpoint_every / checkpoint_minutes; --resume continues
+// from one (lab_checkpoint.hpp).
 #include "commands.hpp"
 
 #include "clastic/core/input.hpp"
 #include "clastic/core/log.hpp"
 #include "clastic/core/mpi.hpp"
 #include "clastic/core/record.hpp"
+#include "clastic/dem/lab_checkpoint.hpp"
 #include "clastic/dem/lab_input.hpp"
 
 #include <fmt/format.h>
@@ -21,8 +23,9 @@ void add_lab_command(CLI::App& app) {
   auto* cmd = app.add_subcommand(
       "lab", "Laboratory tests on a DEM soil sample (1D, isotropic, stress-path probes, probe "
              "fans); writes an HDF5 record");
-  static std::string file, output, snapshots, save_sample;
+  static std::string file, output, snapshots, save_sample, resume, checkpoint;
   static int threads = -1;
+  static long stop_at_step = -1;
   static bool quiet = false;
   cmd->add_option("file", file, "YAML input with sections sample, grain, bond_strength, lab, stages")
       ->required();
@@ -34,6 +37,15 @@ void add_lab_command(CLI::App& app) {
   cmd->add_option("--save-sample", save_sample,
                   "write the state at the end of the stages (the fan's branch point) as a sample "
                   "file for later runs (sample.file)");
+  cmd->add_option("--resume", resume,
+                  "continue from this checkpoint of the same input (the record is bitwise that "
+                  "of an uninterrupted run)");
+  cmd->add_option("--checkpoint", checkpoint,
+                  "checkpoint file written on lab.checkpoint_every / checkpoint_minutes "
+                  "(default: <record>.ckpt; the probes of a fan beside it, <file>.probe_<name>)");
+  cmd->add_option("--stop-at-step", stop_at_step,
+                  "testing: end after this time step as if killed (no record; the checkpoints "
+                  "written so far stay)");
   cmd->add_flag("-q,--quiet", quiet, "no progress lines");
   cmd->callback([] {
     const mpi::Session session;
@@ -56,14 +68,34 @@ void add_lab_command(CLI::App& app) {
                          setup.fan.empty() ? std::string()
                                            : fmt::format(", then a fan of {} probes on {} rank(s)",
                                                          setup.fan.size(), mpi::size())));
-    const dem::LabRun run = dem::run_lab(setup, sample, &log);
+    dem::LabCheckpoints ck;
+    ck.path = checkpoint.empty() ? output + ".ckpt" : checkpoint;
+    ck.every = setup.checkpoint_every;
+    ck.minutes = setup.checkpoint_minutes;
+    ck.stop_at_step = stop_at_step;
+    ck.input_name = input->name();
+    ck.input_text = input->text();
+    if (ck.writes() && root)
+      log.info(fmt::format("  checkpoints: {}{}{}", ck.path,
+                           ck.every > 0 ? fmt::format(", every {} steps", ck.every) : "",
+                           ck.minutes > 0 ? fmt::format(", every {} min", ck.minutes) : ""));
+    const dem::LabRun run = dem::run_lab(setup, sample, &log, &ck, resume);
     const double secs =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (!run.complete) {
+      log.info(fmt::format("lab: stopped after step {} (--stop-at-step), no record written; "
+                           "continue with --resume {}", stop_at_step, ck.path));
+      return;
+    }
     if (root) {
       RecordWriter w(output, "lab");
       w.provenance(input.get(), command_line());
       dem::write_lab_record(w, setup, sample, run);
       w.attribute("/", "run_seconds", secs);
+      if (!resume.empty()) {
+        w.attribute("/", "resumed_from", resume);
+        w.attribute("/", "resumed_at_step", double(run.resumed_at));
+      }
       w.commit();
       if (!save_sample.empty()) {
         dem::write_sample(save_sample, sample);

@@ -6,11 +6,15 @@
 #include "clastic/core/error.hpp"
 #include "clastic/core/mpi.hpp"
 #include "clastic/dem/lab.hpp"
+#include "clastic/dem/lab_checkpoint.hpp"
 #include "clastic/dem/vtk.hpp"
 
+#include <fmt/format.h>
 #include <omp.h>
 
+#include <chrono>
 #include <cstring>
+#include <filesystem>
 #include <memory>
 #include <limits>
 #include <type_traits>
@@ -108,48 +112,142 @@ ProbeResult probe_from_bytes(const std::string& bytes) {
 
 std::vector<ProbeResult> run_fan(const Sample& start, const std::vector<Stage>& probes,
                                  const LabControl& ctl, const LabReference& ref, int threads) {
+  return run_fan(start, probes, ctl, ref, threads, nullptr, {}, nullptr).probes;
+}
+
+namespace {
+
+/// One probe from the branch point `start` (or from its checkpoint beside `resume`, the run's
+/// checkpoint a resumed run read): its result as
+/// bytes, '\0' + to_bytes(result), or '\2' when ck.stop_at_step ended it (a test's kill).
+std::string run_probe(const Sample& start, const Stage& probe, std::size_t k,
+                      const LabControl& ctl, const LabReference& ref, const LabCheckpoints* ck,
+                      const std::string& resume, const Log* log) {
+  const std::size_t n_events0 = start.system.break_events().size();
+  const long branch_step = start.system.step_count();
+  const bool keep = ck && ck->writes();
+  const std::string path = ck ? probe_checkpoint_path(ck->path, probe.name) : std::string();
+  const std::string from = resume.empty() ? std::string() : probe_checkpoint_path(resume, probe.name);
+  Sample sm = start; // the branch: a copy of the complete state
+  ProbeProgress pp;
+  pp.branch_step = branch_step;
+  const bool restored =
+      ck && !from.empty() && read_probe_checkpoint(from, *ck, probe.name, branch_step, sm, pp);
+  if (restored && pp.finished) {
+    if (log) {
+#pragma omp critical(clastic_lab_log)
+      log->info(fmt::format("  probe {}: finished in the checkpoint {}", probe.name, from));
+    }
+    // Kept beside the checkpoint this session writes too, so that a further resume finds it.
+    if (keep && from != path) write_probe_checkpoint(path, *ck, probe.name, sm, pp);
+    return '\0' + to_bytes(pp.result);
+  }
+  if (!restored && keep) std::filesystem::remove(path); // a stale one of an earlier run
+  // One probe per thread: the probe's own loops stay serial (results do not depend on it).
+  sm.system.set_min_parallel(std::numeric_limits<std::size_t>::max());
+  LabReference r = ref;
+  ProbeResult res;
+  StageCursor cursor;
+  if (restored) {
+    r.length0 = pp.length0;
+    r.max_p = pp.max_p;
+    res.series = std::move(pp.series);
+    cursor = pp.cursor;
+    if (log) {
+#pragma omp critical(clastic_lab_log)
+      log->info(fmt::format("  probe {}: resumed {} at step {}", probe.name, from,
+                            sm.system.step_count()));
+    }
+  } else {
+    r.length0 = box_size(sm.system); // a probe's strains count from its start
+  }
+  std::unique_ptr<LabSnapshots> snaps;
+  if (ctl.snapshot_every > 0 && !ctl.snapshot_dir.empty()) {
+    snaps = std::make_unique<LabSnapshots>(ctl.snapshot_dir, "probe_" + probe.name,
+                                           restored ? pp.snapshots : std::vector<PvdEntry>{});
+    if (!restored) snaps->add(sm.system);
+  }
+  r.snapshots = snaps.get();
+  if (!restored) lab_measure(sm, r, int(k), res.series);
+
+  StageHooks hooks;
+  auto last_write = std::chrono::steady_clock::now();
+  if (ck)
+    hooks.after_step = [&](const StageCursor& c) {
+      const long step = sm.system.step_count();
+      const bool by_step = ck->every > 0 && step % ck->every == 0;
+      const bool by_time = ck->minutes > 0 && std::chrono::duration<double>(
+                                                  std::chrono::steady_clock::now() - last_write)
+                                                      .count() >= 60 * ck->minutes;
+      if (keep && (by_step || by_time)) {
+        ProbeProgress now;
+        now.branch_step = branch_step;
+        now.cursor = c;
+        now.length0 = r.length0;
+        now.max_p = r.max_p;
+        now.series = res.series;
+        if (snaps) now.snapshots = snaps->entries();
+        write_probe_checkpoint(path, *ck, probe.name, sm, now);
+        last_write = std::chrono::steady_clock::now();
+        if (log) {
+#pragma omp critical(clastic_lab_log)
+          log->info(fmt::format("  probe {}: checkpoint at step {}: {}", probe.name, step, path));
+        }
+      }
+      return !(ck->stop_at_step >= 0 && step >= ck->stop_at_step);
+    };
+  if (!run_stage(sm, probe, int(k), ctl, r, res.series, cursor, hooks, res.stage))
+    return std::string(1, '\2');
+  const auto& ev = sm.system.break_events();
+  res.breaks.assign(ev.begin() + std::ptrdiff_t(n_events0), ev.end());
+  if (keep) {
+    // Finished: the result replaces the state, so that a resumed fan does not run it again.
+    ProbeProgress done;
+    done.branch_step = branch_step;
+    done.finished = true;
+    done.result = res;
+    write_probe_checkpoint(path, *ck, probe.name, sm, done);
+  }
+  if (log) {
+#pragma omp critical(clastic_lab_log)
+    log->info(fmt::format("  probe {}: {} after {} steps ({:.3g} s)", probe.name,
+                          res.stage.stop_reason, res.stage.steps, res.stage.wall_seconds));
+  }
+  return '\0' + to_bytes(res);
+}
+
+} // namespace
+
+FanOutcome run_fan(const Sample& start, const std::vector<Stage>& probes, const LabControl& ctl,
+                   const LabReference& ref, int threads, const LabCheckpoints* ck,
+                   const std::string& resume, const Log* log) {
   const std::size_t n = probes.size();
   std::vector<std::size_t> own;
   for (std::size_t k = 0; k < n; ++k)
     if (mpi::mine(k)) own.push_back(k);
   std::vector<std::string> bytes(n);
-  const std::size_t n_events0 = start.system.break_events().size();
   const int nt = threads > 0 ? threads : omp_get_max_threads();
 #pragma omp parallel for schedule(dynamic, 1) num_threads(nt)
   for (std::size_t i = 0; i < own.size(); ++i) {
     const std::size_t k = own[i];
     try {
-      Sample sm = start; // the branch: a copy of the complete state
-      // One probe per thread: the probe's own loops stay serial (results do not depend on it).
-      sm.system.set_min_parallel(std::numeric_limits<std::size_t>::max());
-      LabReference r = ref;
-      r.length0 = box_size(sm.system); // a probe's strains count from its start
-      std::unique_ptr<SnapshotSeries> snaps;
-      if (ctl.snapshot_every > 0 && !ctl.snapshot_dir.empty()) {
-        snaps = std::make_unique<SnapshotSeries>(ctl.snapshot_dir, "probe_" + probes[k].name);
-        snaps->add(sm.system);
-      }
-      r.snapshots = snaps.get();
-      ProbeResult res;
-      lab_measure(sm, r, int(k), res.series);
-      res.stage = run_stage(sm, probes[k], int(k), ctl, r, res.series);
-      const auto& ev = sm.system.break_events();
-      res.breaks.assign(ev.begin() + std::ptrdiff_t(n_events0), ev.end());
-      bytes[k] = '\0' + to_bytes(res);
+      bytes[k] = run_probe(start, probes[k], k, ctl, ref, ck, resume, log);
     } catch (const std::exception& e) {
       // Sent as a message, so that every rank learns of it and none waits forever.
       bytes[k] = std::string(1, '\1') + e.what();
     }
   }
   const std::vector<std::string> all = mpi::combine_bytes(bytes);
-  std::vector<ProbeResult> out;
-  out.reserve(n);
+  FanOutcome out;
   for (std::size_t k = 0; k < n; ++k) {
     const std::string& b = all[k];
-    if (b.empty() || b[0] != '\0')
+    if (b.empty() || b[0] == '\1')
       throw NumericalError("probe '" + probes[k].name + "' failed: " + (b.empty() ? "no result" : b.substr(1)));
-    out.push_back(probe_from_bytes(b.substr(1)));
+    if (b[0] == '\2') out.complete = false;
   }
+  if (!out.complete) return out;
+  out.probes.reserve(n);
+  for (std::size_t k = 0; k < n; ++k) out.probes.push_back(probe_from_bytes(all[k].substr(1)));
   return out;
 }
 

@@ -54,6 +54,11 @@ const ParamTable& lab_table() {
           integer("threads", 0, 0, 4096, "OpenMP threads over the probes of a fan (0: default)"),
           integer("snapshot_every", 0, 0, 100000000,
                   "rows between ParaView snapshots (0: none); folder: clastic lab --snapshots"),
+          integer("checkpoint_every", 0, 0, 1000000000000L,
+                  "checkpoint at time steps that are multiples of this (0: off); file: clastic "
+                  "lab --checkpoint, default <record>.ckpt; continue with --resume"),
+          real("checkpoint_minutes", "min", 0.0, 0.0, 1e6,
+               "checkpoint after this many wall-clock minutes since the last one (0: off)"),
       });
   return t;
 }
@@ -271,6 +276,8 @@ LabSetup read_lab_setup(const InputFile& input) {
   out.control.measure_every = lv.integer("measure_every");
   out.threads = int(lv.integer("threads"));
   out.control.snapshot_every = lv.integer("snapshot_every");
+  out.checkpoint_every = lv.integer("checkpoint_every");
+  out.checkpoint_minutes = lv.real("checkpoint_minutes");
 
   const Section list = root.child("stages");
   if (!list.is_sequence()) list.fail("stages", "<mapping>", "not a list", "a list of stages");

@@ -2,13 +2,17 @@
 // docs/lab-tests.md "Records").
 #include "clastic/core/error.hpp"
 #include "clastic/core/mpi.hpp"
+#include "clastic/dem/lab_checkpoint.hpp"
 #include "clastic/dem/lab_input.hpp"
 #include "clastic/dem/run.hpp"
 #include "clastic/dem/vtk.hpp"
 
 #include <fmt/format.h>
 
+#include <unistd.h>
+
 #include <chrono>
+#include <cstdio>
 #include <memory>
 
 namespace clastic::dem {
@@ -35,20 +39,90 @@ Sample lab_sample(const LabSetup& setup) {
   return s;
 }
 
-LabRun run_lab(const LabSetup& setup, Sample& sample, const Log* log) {
+LabRun run_lab(const LabSetup& setup, Sample& sample, const Log* log, const LabCheckpoints* ck,
+               const std::string& resume) {
   LabRun run;
   LabReference ref;
-  ref.length0 = box_size(sample.system);
-  std::unique_ptr<SnapshotSeries> snaps;
+  LabProgress at; // where the run stands: restored from the checkpoint, or the start
+  if (!resume.empty()) {
+    if (!ck) throw IoError("run_lab: --resume needs the checkpoint settings");
+    read_lab_checkpoint(resume, *ck, sample, at);
+    if (at.stage > setup.stages.size())
+      throw IoError(fmt::format("{}: checkpoint corrupt (stage {} of {})", resume, at.stage,
+                                setup.stages.size()));
+    ref.length0 = at.length0;
+    ref.max_p = at.max_p;
+    run.series = std::move(at.series);
+    run.stages = std::move(at.stages);
+    run.resumed_at = sample.system.step_count();
+    if (log)
+      log->info(fmt::format("lab: resumed {} at step {} ({})", resume, run.resumed_at,
+                            at.stage < setup.stages.size()
+                                ? fmt::format("stage {}", setup.stages[at.stage].name)
+                                : std::string("the fan's branch point")));
+  } else {
+    ref.length0 = box_size(sample.system);
+  }
+  const bool root = mpi::rank() == 0;
+  // Before the fan every rank runs the same stages; rank 0 writes their checkpoints.
+  const bool keep = ck && ck->writes() && root;
+  std::unique_ptr<LabSnapshots> snaps;
   if (setup.control.snapshot_every > 0 && !setup.control.snapshot_dir.empty()) {
-    snaps = std::make_unique<SnapshotSeries>(setup.control.snapshot_dir, "lab");
-    snaps->add(sample.system);
+    snaps = std::make_unique<LabSnapshots>(setup.control.snapshot_dir, "lab", at.snapshots);
+    if (resume.empty()) snaps->add(sample.system);
     ref.snapshots = snaps.get();
   }
-  for (std::size_t i = 0; i < setup.stages.size(); ++i) {
+  auto progress_of = [&](std::size_t i) {
+    LabProgress p;
+    p.stage = i;
+    p.length0 = ref.length0;
+    p.max_p = ref.max_p;
+    p.series = run.series;
+    p.stages = run.stages;
+    if (snaps) p.snapshots = snaps->entries();
+    return p;
+  };
+  using Clock = std::chrono::steady_clock;
+  auto last_write = Clock::now();
+  const bool tty = log && isatty(fileno(log->stream())) != 0;
+  for (std::size_t i = at.stage; i < setup.stages.size(); ++i) {
     const Stage& st = setup.stages[i];
-    run.stages.push_back(run_stage(sample, st, int(i), setup.control, ref, run.series));
-    const StageResult& r = run.stages.back();
+    StageCursor cursor = i == at.stage ? at.cursor : StageCursor{};
+    StageHooks hooks;
+    std::unique_ptr<Progress> bar;
+    double f0 = -1;
+    if (log) {
+      bar = std::make_unique<Progress>(*log, fmt::format("  stage {}", st.name), 1.0);
+      // ETA from the fraction done in this session (a resumed stage starts part-way).
+      hooks.progress = [&](double f) {
+        if (f0 < 0) f0 = f;
+        bar->update(f0 < 1 ? (f - f0) / (1 - f0) : 1.0);
+      };
+    }
+    if (ck)
+      hooks.after_step = [&](const StageCursor& c) {
+        const long step = sample.system.step_count();
+        const bool by_step = ck->every > 0 && step % ck->every == 0;
+        const bool by_time =
+            ck->minutes > 0 &&
+            std::chrono::duration<double>(Clock::now() - last_write).count() >= 60 * ck->minutes;
+        if (keep && (by_step || by_time)) {
+          LabProgress p = progress_of(i);
+          p.cursor = c;
+          write_lab_checkpoint(*ck, sample, p);
+          last_write = Clock::now();
+          // On a terminal the progress line is open: end it first.
+          if (log) log->info(fmt::format("{}  checkpoint at step {}: {}", tty ? "\n" : "", step, ck->path));
+        }
+        return !(ck->stop_at_step >= 0 && step >= ck->stop_at_step);
+      };
+    StageResult r;
+    if (!run_stage(sample, st, int(i), setup.control, ref, run.series, cursor, hooks, r)) {
+      run.complete = false;
+      return run;
+    }
+    if (bar) bar->finish();
+    run.stages.push_back(r);
     if (log)
       log->info(fmt::format("  stage {} ({}): {} after {} steps, p = {:.4g} MPa, q = {:.4g} MPa, "
                             "breakage {:.4g} %, {:.3g} s",
@@ -57,9 +131,24 @@ LabRun run_lab(const LabSetup& setup, Sample& sample, const Log* log) {
                             100 * run.series["breakage"].back(), r.wall_seconds));
   }
   if (!setup.fan.empty()) {
+    // The branch point: kept, so that a resumed run starts the fan here without the stages.
+    const bool at_branch = !resume.empty() && at.stage == setup.stages.size();
+    if (keep && !at_branch) {
+      write_lab_checkpoint(*ck, sample, progress_of(setup.stages.size()));
+      if (log) log->info(fmt::format("  checkpoint at the fan's branch point (step {}): {}",
+                                     sample.system.step_count(), ck->path));
+    }
     const auto t0 = std::chrono::steady_clock::now();
     ref.snapshots = nullptr; // each probe writes its own series
-    run.probes = run_fan(sample, setup.fan, setup.control, ref, setup.threads);
+    // Probe checkpoints count only when the fan itself was resumed: a fan started in this
+    // session removes stale ones of an earlier run.
+    FanOutcome fan = run_fan(sample, setup.fan, setup.control, ref, setup.threads, ck,
+                             at_branch ? resume : std::string(), log);
+    if (!fan.complete) {
+      run.complete = false;
+      return run;
+    }
+    run.probes = std::move(fan.probes);
     run.fan_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (log)
       for (const auto& pr : run.probes)

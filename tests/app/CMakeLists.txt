@@ -61,3 +61,18 @@ if(TARGET clastic_dem)
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/dem_resume.cmake)
   set_tests_properties(app.dem_resume_bitwise PROPERTIES TIMEOUT 300 PROCESSORS 2)
 endif()
+
+# `clastic lab` ended at a step (in a stage; in a fan after one probe finished) and resumed from
+# its checkpoints writes bitwise the record of the uninterrupted run; a changed input, a
+# truncated and a foreign checkpoint are refused with their messages (lab_resume.cmake).
+if(TARGET clastic_dem)
+  add_executable(lab_compare_records lab_compare_records.cpp)
+  target_link_libraries(lab_compare_records PRIVATE clastic::hdf5)
+  clastic_warnings(lab_compare_records)
+  add_test(NAME app.lab_resume_bitwise
+           COMMAND ${CMAKE_COMMAND} -DEXE=${CLASTIC_EXE} -DCOMPARE=$<TARGET_FILE:lab_compare_records>
+                   -DINPUT=${CMAKE_CURRENT_SOURCE_DIR}/lab_resume.yaml -DEVERY=500
+                   -DWORK=${CMAKE_CURRENT_BINARY_DIR}/lab_resume
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/lab_resume.cmake)
+  set_tests_properties(app.lab_resume_bitwise PROPERTIES TIMEOUT 600 PROCESSORS 2)
+endif()

@@ -223,7 +223,7 @@ TEST(LabSnapshots, OneSnapshotPerRowCadenceWithAnIndex) {
   ctl.snapshot_every = 5;
   const auto dir = std::filesystem::temp_directory_path() / "clastic_lab_snapshots";
   std::filesystem::remove_all(dir);
-  SnapshotSeries snaps(dir.string(), "lab");
+  LabSnapshots snaps(dir.string(), "lab");
   ref.snapshots = &snaps;
   Stage st;
   st.kind = StageKind::Oedometer;

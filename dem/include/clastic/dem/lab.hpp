@@ -25,13 +25,16 @@
 // Every stage stops at the first of its criteria (Stop), and records which.
 #pragma once
 
+#include "clastic/core/log.hpp"
 #include "clastic/dem/bonds.hpp"
 #include "clastic/dem/grain.hpp"
 #include "clastic/dem/grain_strength.hpp"
 #include "clastic/dem/sample.hpp"
+#include "clastic/dem/vtk.hpp"
 
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <limits>
 #include <string>
 #include <string_view>
@@ -92,7 +95,23 @@ struct LabWalls {
   double v_max = 1.0; ///< servo velocity cap [m/s]
 };
 
-class SnapshotSeries;
+/// ParaView snapshots of a laboratory series: `<stem>_<step>.vtp` in `dir` and the index
+/// `<stem>.pvd`, rewritten atomically after each snapshot (write_vtp, pvd_text: vtk.hpp). Unlike
+/// SnapshotSeries it can start from the entries a checkpoint kept, so that a resumed run extends
+/// the index of the interrupted one (lab_snapshots.cpp).
+class LabSnapshots {
+public:
+  /// Creates `dir` if missing (IoError if it cannot).
+  LabSnapshots(std::string dir, std::string stem, std::vector<PvdEntry> before = {});
+  /// Snapshot of `s` at its current step; the same step twice replaces its entry.
+  void add(const System& s);
+  [[nodiscard]] const std::vector<PvdEntry>& entries() const { return entries_; }
+  [[nodiscard]] std::string pvd_path() const;
+
+private:
+  std::string dir_, stem_;
+  std::vector<PvdEntry> entries_;
+};
 
 /// How the run is stepped and measured.
 struct LabControl {
@@ -142,7 +161,34 @@ struct StageResult {
 struct LabReference {
   Vec3 length0;          ///< box edges at the start of the run [m]
   double max_p = 0;      ///< largest wall p so far [Pa] (for ocr)
-  SnapshotSeries* snapshots = nullptr; ///< where snapshots go (none: null); not owned
+  LabSnapshots* snapshots = nullptr; ///< where snapshots go (none: null); not owned
+};
+
+/// Where a stage stands: everything its step loop carries from one step to the next besides the
+/// System, the series and LabReference. Trivially copyable, so that a checkpoint holds it as
+/// bytes and a stage resumed from it continues bitwise (lab_checkpoint.cpp).
+struct StageCursor {
+  bool begun = false;       ///< false: the stage starts from the current state
+  long k = 0;               ///< steps taken in the stage
+  double sx0 = 0, sy0 = 0, sz0 = 0;            ///< axis wall stresses at its start [Pa]
+  double ez0 = 0, ev0 = 0, eq0 = 0, broken0 = 0; ///< eps_1, eps_v, eps_q, bonds broken there
+  std::uint64_t row0 = 0;   ///< its first row of the series
+  Vec3 length0;             ///< box edges at its start (the strain-driven wall speeds) [m]
+  double time0 = 0;         ///< simulated time at its start [s]
+  double target_p = 0;      ///< isotropic target P [Pa] (fixed at the start: max_p moves)
+  std::array<double, 3> target{}; ///< ramped axis targets of an isotropic stage [Pa]
+  double seconds = 0;       ///< wall time spent in the stage (all sessions) [s]
+};
+
+/// Calls from inside a stage's step loop (both may be empty).
+struct StageHooks {
+  /// After every step that did not end the stage, the state complete and consistent (a
+  /// checkpoint taken here resumes bitwise). Returning false ends the run there, as a kill
+  /// would: run_stage then returns no result.
+  std::function<bool(const StageCursor&)> after_step;
+  /// At every row: the estimated fraction of the stage done, the largest over its stop
+  /// criteria of how far each has come (for the ETA).
+  std::function<void(double)> progress;
 };
 
 /// Grains on a regular grid inside six walls, not yet touching: a quick, deterministic starting
@@ -170,6 +216,13 @@ void lab_measure(const Sample& sample, const LabReference& ref, int stage, LabSe
 StageResult run_stage(Sample& sample, const Stage& stage, int stage_index,
                       const LabControl& ctl, LabReference& ref, LabSeries& series);
 
+/// The same, resumable: starts the stage unless `cursor.begun`, else continues it from the
+/// cursor (restored with the System from a checkpoint). Returns no result when
+/// hooks.after_step ended the run.
+[[nodiscard]] bool run_stage(Sample& sample, const Stage& stage, int stage_index,
+                             const LabControl& ctl, LabReference& ref, LabSeries& series,
+                             StageCursor& cursor, const StageHooks& hooks, StageResult& result);
+
 /// One probe of a fan: its stage, its series from its own start and its new break events.
 struct ProbeResult {
   StageResult stage;
@@ -183,6 +236,22 @@ struct ProbeResult {
 /// each probe is a function of the copied state only, and results travel as bytes.
 std::vector<ProbeResult> run_fan(const Sample& start, const std::vector<Stage>& probes,
                                  const LabControl& ctl, const LabReference& ref, int threads);
+
+struct LabCheckpoints;
+
+/// run_fan with checkpoints (lab_checkpoint.hpp): each probe keeps its own checkpoint beside
+/// the run's, written by the thread that runs it; with `resume` (the run's checkpoint that a
+/// resumed run read; "" : none), a finished probe is taken from the probe checkpoint beside it
+/// and a running one continues from it. `complete` is false when
+/// ck.stop_at_step ended a probe (a test's kill): `probes` is then empty.
+struct FanOutcome {
+  std::vector<ProbeResult> probes;
+  bool complete = true;
+};
+[[nodiscard]] FanOutcome run_fan(const Sample& start, const std::vector<Stage>& probes,
+                                 const LabControl& ctl, const LabReference& ref, int threads,
+                                 const LabCheckpoints* ck, const std::string& resume,
+                                 const Log* log);
 
 /// Serialisation of a probe result for the MPI exchange (lab_fan.cpp).
 [[nodiscard]] std::string to_bytes(const ProbeResult& r);

@@ -23,6 +23,8 @@ struct LabSetup {
   GridSampleSpec grid;
   LabControl control;
   int threads = 0;          ///< OpenMP threads of the fan (0: the default)
+  long checkpoint_every = 0;     ///< steps between checkpoints (0: off; lab_checkpoint.hpp)
+  double checkpoint_minutes = 0; ///< wall minutes between checkpoints (0: off)
   std::vector<Stage> stages; ///< before the fan
   std::string fan_name;      ///< "" : no fan
   std::vector<Stage> fan;    ///< the fan's probes, each a Probe stage
@@ -38,14 +40,22 @@ struct LabRun {
   LabSeries series;                 ///< every stage before the fan, one series
   std::vector<StageResult> stages;
   std::vector<ProbeResult> probes;  ///< the fan, in input order
-  double fan_seconds = 0;           ///< wall time of the whole fan
+  double fan_seconds = 0;           ///< wall time of the whole fan (this session)
+  bool complete = true;             ///< false: ended by LabCheckpoints::stop_at_step (no record)
+  long resumed_at = -1;             ///< the step a resumed run continued from (-1: not resumed)
 };
+
+struct LabCheckpoints;
 
 /// The sample the setup names (read or built), with the laboratory walls configured.
 [[nodiscard]] Sample lab_sample(const LabSetup& setup);
 
-/// Run the stages, then the fan. `log` reports each stage's end (may be null).
-[[nodiscard]] LabRun run_lab(const LabSetup& setup, Sample& sample, const Log* log);
+/// Run the stages, then the fan. `log` (may be null) reports each stage's end, its progress with
+/// ETA, and each checkpoint written. With `ck`, checkpoints are written on its cadence (on MPI
+/// rank 0 before the fan; by each probe's own thread in the fan); with `resume` (a checkpoint
+/// path) the run continues from that checkpoint (lab_checkpoint.hpp).
+[[nodiscard]] LabRun run_lab(const LabSetup& setup, Sample& sample, const Log* log,
+                             const LabCheckpoints* ck = nullptr, const std::string& resume = {});
 
 /// Record layout (docs/lab-tests.md): /series/*, /stages/*, /breaks/*, and per probe of the fan
 /// /probes/<name>/series/* and /probes/<name>/breaks/* with the probe's attributes.
