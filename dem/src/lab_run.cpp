@@ -111,8 +111,11 @@ LabRun run_lab(const LabSetup& setup, Sample& sample, const Log* log, const LabC
           p.cursor = c;
           write_lab_checkpoint(*ck, sample, p);
           last_write = Clock::now();
-          // On a terminal the progress line is open: end it first.
-          if (log) log->info(fmt::format("{}  checkpoint at step {}: {}", tty ? "\n" : "", step, ck->path));
+          // On a terminal the line may hold the progress bar: write over it (it is redrawn).
+          if (log) {
+            const std::string line = fmt::format("  checkpoint at step {}: {}", step, ck->path);
+            log->info(tty ? fmt::format("\r{:<72}", line) : line);
+          }
         }
         return !(ck->stop_at_step >= 0 && step >= ck->stop_at_step);
       };

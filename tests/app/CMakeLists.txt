@@ -72,6 +72,7 @@ if(TARGET clastic_dem)
   add_test(NAME app.lab_resume_bitwise
            COMMAND ${CMAKE_COMMAND} -DEXE=${CLASTIC_EXE} -DCOMPARE=$<TARGET_FILE:lab_compare_records>
                    -DINPUT=${CMAKE_CURRENT_SOURCE_DIR}/lab_resume.yaml -DEVERY=500
+                   -DMPIEXEC=${MPIEXEC_EXECUTABLE} -DNPFLAG=${MPIEXEC_NUMPROC_FLAG}
                    -DWORK=${CMAKE_CURRENT_BINARY_DIR}/lab_resume
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/lab_resume.cmake)
   set_tests_properties(app.lab_resume_bitwise PROPERTIES TIMEOUT 600 PROCESSORS 2)

@@ -3,7 +3,7 @@
 // the same attributes, everywhere in the file. Left out, because they are wall-clock or
 // invocation facts rather than results: datasets named wall_time, and the attributes
 // created_utc, command_line, run_seconds, wall_time, fan_wall_time, resumed_from,
-// resumed_at_step. With --split, bonds must have broken both up to and after STEP in A's break
+// resumed_at_step, mpi_ranks. With --split, bonds must have broken both up to and after STEP in A's break
 // events GROUP (e.g. /breaks, /probes/g/breaks), so that the histories crossed the resume point.
 //
 // lab_compare_records --steps A.h5: prints the step at which each stage and probe ends
@@ -23,7 +23,7 @@ namespace {
 
 const std::set<std::string> kSkipAttributes{"created_utc",   "command_line", "run_seconds",
                                             "wall_time",     "fan_wall_time", "resumed_from",
-                                            "resumed_at_step"};
+                                            "resumed_at_step", "mpi_ranks"};
 
 struct Item {
   std::string type;  // class and size, or "string"

@@ -8,9 +8,12 @@
 #      bitwise A, with bonds broken on both sides of the checkpoint;
 #   3. a run ended in the fan after probe a finished and before probe g did, resumed: probe a
 #      comes from its checkpoint, g continues from its own; bitwise A, g's breaks on both sides;
+#      with MPIEXEC, the same kill on two MPI ranks resumed on one process: bitwise A;
+#   the ParaView snapshots (every 50 rows) of the resumed runs equal the uninterrupted run's;
 #   4. resuming with a changed input is an InputError (exit 2) naming the line that differs; a
 #      truncated or foreign checkpoint is an IoError (exit 1).
-# Variables: EXE (clastic), COMPARE (lab_compare_records), INPUT, WORK, EVERY.
+# Variables: EXE (clastic), COMPARE (lab_compare_records), INPUT, WORK, EVERY; MPIEXEC and
+# NPFLAG (optional).
 file(REMOVE_RECURSE ${WORK})
 file(MAKE_DIRECTORY ${WORK})
 
@@ -36,6 +39,23 @@ function(compare a b)
   if(NOT rc EQUAL 0)
     message(FATAL_ERROR "${b} differs from the uninterrupted ${a}:\n${err}")
   endif()
+endfunction()
+
+# The snapshot folders of two runs hold the same .pvd indexes and .vtp files, byte for byte.
+function(compare_snapshots a b)
+  file(GLOB fa RELATIVE ${a} ${a}/*)
+  file(GLOB fb RELATIVE ${b} ${b}/*)
+  if(NOT fa STREQUAL fb OR NOT fa MATCHES "lab.pvd")
+    message(FATAL_ERROR "snapshot folders ${a} and ${b} list different files:\n${fa}\n${fb}")
+  endif()
+  foreach(f ${fa})
+    execute_process(COMMAND ${CMAKE_COMMAND} -E compare_files ${a}/${f} ${b}/${f} RESULT_VARIABLE rc)
+    if(NOT rc EQUAL 0)
+      message(FATAL_ERROR "snapshot ${b}/${f} differs from ${a}/${f}")
+    endif()
+  endforeach()
+  list(LENGTH fa n)
+  message(STATUS "${b}: ${n} snapshot files equal")
 endfunction()
 
 # A step off the checkpoint cadence, and the last checkpoint at or before it.
@@ -83,6 +103,7 @@ endif()
 lab(0 log ${INPUT} -o ${WORK}/b.h5 --checkpoint ${WORK}/b.ckpt --resume ${WORK}/b.ckpt -t 2)
 expect_match("${log}" "resumed .*b.ckpt at step ${c1} " "stage resume")
 compare(${WORK}/a.h5 ${WORK}/b.h5 --split ${c1} /breaks)
+compare_snapshots(${WORK}/a_vtk ${WORK}/b_vtk)
 
 # 3. Ended in the fan (a finished, g running), resumed.
 math(EXPR mid "(${ea} + ${eg}) / 2")
@@ -97,6 +118,23 @@ expect_match("${log}" "resumed .*c.ckpt at step ${s1} \\(the fan's branch point\
 expect_match("${log}" "probe a: finished in the checkpoint" "fan resume")
 expect_match("${log}" "probe g: resumed .*c.ckpt.probe_g at step ${c2}" "fan resume")
 compare(${WORK}/a.h5 ${WORK}/c.h5 --split ${c2} /probes/g/breaks)
+compare_snapshots(${WORK}/a_vtk ${WORK}/c_vtk)
+
+# 3b. With MPI: the same fan kill on two ranks (each rank writes its own probe's checkpoint),
+#     resumed on one process.
+if(MPIEXEC)
+  execute_process(COMMAND ${MPIEXEC} --allow-run-as-root --oversubscribe ${NPFLAG} 2 ${EXE} lab
+                          ${INPUT} -o ${WORK}/m.h5 --checkpoint ${WORK}/m.ckpt --stop-at-step ${k2}
+                          -t 1
+                  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "fan kill on two ranks: exit ${rc}\n${out}\n${err}")
+  endif()
+  lab(0 log ${INPUT} -o ${WORK}/m.h5 --checkpoint ${WORK}/m.ckpt --resume ${WORK}/m.ckpt -t 2)
+  expect_match("${log}" "probe a: finished in the checkpoint" "two-rank fan resume")
+  expect_match("${log}" "probe g: resumed .*m.ckpt.probe_g at step ${c2}" "two-rank fan resume")
+  compare(${WORK}/a.h5 ${WORK}/m.h5)
+endif()
 
 # 4. Another input, a truncated and a foreign checkpoint.
 file(READ ${INPUT} text)
