@@ -57,6 +57,10 @@ const std::vector<GlossaryEntry>& glossary() {
       {"bonds_broken", "-", "number of broken bonds"},
       {"coordination", "-", "mean contacts per ball"},
       {"n_contacts", "-", "number of contacts"},
+      {"n_grain_contacts", "-", "number of touching ball pairs of two different grains"},
+      {"n_wall_contacts", "-", "number of ball-wall contacts, all walls"},
+      {"residual_force", "-", "preparation equilibrium measure: mean ball force / max(mean contact force, kn kinetic_tolerance d)"},
+      {"kinetic_energy_limit", "J", "equilibrium bound on the kinetic energy: ball mass x (kinetic_tolerance d / dt)^2 / 2"},
       {"porosity", "-", "porosity of the sample"},
       {"e_macro", "-", "macro void ratio with grains as solid spheres of diameter D"},
       {"e_ball", "-", "ball-level void ratio"},
@@ -122,6 +126,7 @@ const std::vector<GlossaryEntry>& glossary() {
       {"dofs", "-", "number of degrees of freedom"},
       {"yielded_fraction", "-", "volume fraction of quadrature points on the yield surface"},
       {"cutbacks", "-", "load-step cut-backs before the step converged"},
+      {"control_pressure", "Pa", "pressure of each FE stress-path control on its faces (compression positive), per step (rows) x control (columns)"},
       // --- calibration
       {"objective", "-", "objective function value"},
       {"theta", "-", "fitted parameter vector"},

@@ -4,6 +4,10 @@
 #include "clastic/core/input.hpp"
 #include "clastic/fem/fem_params.hpp"
 
+#include <fmt/format.h>
+
+#include <unistd.h>
+
 namespace clastic::fem::test {
 
 FemConfig config_from(const std::string& yaml) {
@@ -28,6 +32,25 @@ std::string input_error(const std::string& yaml) {
     return e.what();
   }
   return "";
+}
+
+ScratchDir::ScratchDir(const std::string& name)
+    : path_(std::filesystem::temp_directory_path() /
+            fmt::format("clastic_fem_{}_{}", name, static_cast<long>(::getpid()))) {
+  std::filesystem::remove_all(path_);
+  std::filesystem::create_directories(path_);
+}
+
+ScratchDir::~ScratchDir() {
+  std::error_code ec;
+  std::filesystem::remove_all(path_, ec);
+}
+
+std::string ScratchDir::record() const { return (path_ / "run.h5").string(); }
+
+std::string ScratchDir::output(const std::string& more) const {
+  return fmt::format("output: {{directory: '{}', basename: run, vtu: false{}{}}}\n",
+                     path_.string(), more.empty() ? "" : ", ", more);
 }
 
 } // namespace clastic::fem::test

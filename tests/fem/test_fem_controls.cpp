@@ -8,11 +8,14 @@
 #include "clastic/constitutive/element_test.hpp"
 #include "clastic/constitutive/mcc.hpp"
 #include "clastic/core/error.hpp"
+#include "clastic/core/record.hpp"
 
 #include <gtest/gtest.h>
 #include <fmt/format.h>
 
 #include <cmath>
+#include <string>
+#include <vector>
 
 using namespace clastic;
 using namespace clastic::fem;
@@ -32,8 +35,9 @@ constitutive::MccParameters mcc_params() {
 double rel(const Vec6& a, const Vec6& b) { return (a - b).norm() / b.norm(); }
 
 /// The 3-D specimen (axial x, as the driver), rollers on x0 y0 z0, x1 displaced by -ea over
-/// the run, the lateral faces y1 z1 under the control `control` (a YAML flow map).
-std::string specimen(int n, double ea, const std::string& control) {
+/// the run, the lateral faces y1 z1 under the control `control` (a YAML flow map); `extra`
+/// (whole lines) follows the control: further control items or top-level keys.
+std::string specimen(int n, double ea, const std::string& control, const std::string& extra = "") {
   return fmt::format(
       "mesh: {{dim: 3, degree: 1, nx: 2, ny: 2, nz: 2}}\n"
       "material: {{model: mcc, M: 1.25, lambda: 0.2, kappa: 0.02, nu: 0.25}}\n"
@@ -46,8 +50,9 @@ std::string specimen(int n, double ea, const std::string& control) {
       "  - {{face: z0, kind: displacement, component: z}}\n"
       "  - {{face: x1, kind: displacement, component: x, rate: {}}}\n"
       "controls:\n"
-      "  - {}\n",
-      p0, ocr, e0, 1.0 / n, 1.0 / n, -ea, control);
+      "  - {}\n"
+      "{}",
+      p0, ocr, e0, 1.0 / n, 1.0 / n, -ea, control, extra);
 }
 
 constitutive::ElementTestResult driver(const constitutive::Stage& stage) {
@@ -184,4 +189,88 @@ TEST(FemControls, PressureThatDoesNoWorkIsAnInputError) {
     EXPECT_NE(m.find("does no work"), std::string::npos) << m;
     EXPECT_NE(m.find("test.yaml:"), std::string::npos) << m;
   }
+}
+
+// The record carries each control's pressure (series/control_pressure, rows = steps, one column
+// per control; one control is a 1-D series). Read back from the file, on the smooth specimen it is the driver's lateral
+// stress sigma_3 at every step and for every kind of hold (1e-8 relative, as expect_equal:
+// the file keeps the doubles unchanged, the difference is the two Newtons' tolerances), and
+// it equals the recorded lateral stress of the specimen itself (series/sigma yy and zz).
+TEST(FemControls, RecordHoldsControlPressureOfEachHold) {
+  using constitutive::Target;
+  const int n = 20;
+  const double ea = 0.05, k = 1.5;
+  struct Case {
+    std::string name, control, columns;
+    constitutive::Stage stage;
+  };
+  const std::vector<Case> cases{
+      {"p", fmt::format("{{faces: [y1, z1], hold: p, pressure0: {}}}", p0), "hold p on y1 z1",
+       constitutive::constant_p_stage(Target::EpsA, ea, n)},
+      {"path",
+       fmt::format("{{faces: [y1, z1], hold: path, slope: {}, pressure0: {}}}", k, p0),
+       "hold path (slope 1.5) on y1 z1", constitutive::stress_path_stage(k, Target::EpsA, ea, n)},
+      {"eps_v", fmt::format("{{faces: [y1, z1], hold: eps_v, pressure0: {}}}", p0),
+       "hold eps_v on y1 z1", constitutive::undrained_triaxial_stage(Target::EpsA, ea, n)},
+  };
+  for (const auto& c : cases) {
+    SCOPED_TRACE("hold " + c.name);
+    const ScratchDir dir("control_record_" + c.name);
+    const auto rep = run_yaml(specimen(n, ea, c.control, dir.output()), MPI_COMM_WORLD, true);
+    ASSERT_EQ(rep.status, RunStatus::Completed) << rep.message;
+    const auto ref = driver(c.stage);
+    ASSERT_TRUE(ref.completed());
+    const RecordReader r(dir.record());
+    ASSERT_TRUE(r.has("series/control_pressure"));
+    // One control: one column, stored as a 1-D series (the record's layout for n x 1).
+    ASSERT_EQ(r.shape("series/control_pressure"), (std::vector<std::size_t>{n + 1u}));
+    EXPECT_EQ(r.attribute("series/control_pressure", "columns"), c.columns);
+    EXPECT_EQ(r.attribute("series/control_pressure", "unit"), "Pa");
+    const auto cp = r.reals("series/control_pressure");
+    const auto sigma = r.reals("series/sigma");
+    const auto p = r.reals("series/p");
+    ASSERT_EQ(ref.steps.size(), cp.size());
+    EXPECT_DOUBLE_EQ(cp[0], p0) << "step 0 is the initial state: pressure0";
+    for (std::size_t i = 0; i < cp.size(); ++i) {
+      const double scale = ref.steps[i].sigma.norm();
+      EXPECT_NEAR(cp[i], ref.steps[i].sigma[1], 1e-8 * scale) << "step " << i;
+      EXPECT_NEAR(cp[i], sigma[6 * i + 1], 1e-8 * scale) << "step " << i;
+      EXPECT_NEAR(cp[i], sigma[6 * i + 2], 1e-8 * scale) << "step " << i;
+      if (c.name == "p") {
+        EXPECT_NEAR(p[i], p0, 1e-9 * p0) << "step " << i;
+      }
+    }
+    // The path must move the lateral stress, or the comparison above proves little.
+    EXPECT_GT(std::abs(cp.back() - p0), 0.05 * p0);
+  }
+}
+
+// Two controls, one column each: y1 holds p = p0 and z1 holds q about z, s_z - (s_x + s_y) / 2,
+// at its initial 0, while x is compressed. Together they give, in closed form,
+// s_z = p0 and s_y = 2 p0 - s_x (constant p with b = (s_2 - s_3) / (s_1 - s_3) = 1/2), so the
+// z1 column stays at p0 and the y1 column falls as the axial stress rises. 1e-9 p0: the
+// conditions are met to the Newton tolerance 1e-12 on the merit (as the tests above).
+TEST(FemControls, RecordHasOneColumnPerControl) {
+  const int n = 10;
+  const ScratchDir dir("control_record_two");
+  const auto rep = run_yaml(
+      specimen(n, 0.05, fmt::format("{{faces: [y1], hold: p, pressure0: {}}}", p0),
+               fmt::format("  - {{faces: [z1], hold: q, axial: z, pressure0: {}}}\n", p0) +
+                   dir.output()),
+      MPI_COMM_WORLD, true);
+  ASSERT_EQ(rep.status, RunStatus::Completed) << rep.message;
+  const RecordReader r(dir.record());
+  ASSERT_EQ(r.shape("series/control_pressure"), (std::vector<std::size_t>{n + 1u, 2u}));
+  EXPECT_EQ(r.attribute("series/control_pressure", "columns"),
+            "hold p on y1; hold q (axial z) on z1");
+  const auto cp = r.reals("series/control_pressure");
+  const auto sigma = r.reals("series/sigma");
+  for (std::size_t i = 0; i <= static_cast<std::size_t>(n); ++i) {
+    const double sx = sigma[6 * i];
+    EXPECT_NEAR(cp[2 * i], 2 * p0 - sx, 1e-9 * p0) << "step " << i;
+    EXPECT_NEAR(cp[2 * i + 1], p0, 1e-9 * p0) << "step " << i;
+    EXPECT_NEAR(cp[2 * i], sigma[6 * i + 1], 1e-9 * p0) << "step " << i;
+    EXPECT_NEAR(cp[2 * i + 1], sigma[6 * i + 2], 1e-9 * p0) << "step " << i;
+  }
+  EXPECT_GT(sigma[6 * n] - p0, 0.1 * p0) << "the axial stress must rise";
 }

@@ -5,11 +5,13 @@
 
 #include "clastic/constitutive/element_test.hpp"
 #include "clastic/constitutive/mcc.hpp"
+#include "clastic/core/record.hpp"
 
 #include <gtest/gtest.h>
 #include <fmt/format.h>
 
 #include <cmath>
+#include <filesystem>
 
 using namespace clastic;
 using namespace clastic::fem;
@@ -160,8 +162,10 @@ TEST(FemMcc, NewtonConvergesQuadratically) {
 // Heavily overconsolidated clay (dry side) under a rising axial *stress*: past the peak the
 // soil softens and no equilibrium exists, so the run must stop with status Failed and a
 // message after cutting the step below dt_min, all recorded states finite and below the peak.
-TEST(FemMcc, SofteningUnderStressControlEndsWithClearStatus) {
-  const std::string yaml = fmt::format(
+namespace {
+
+std::string softening_specimen() {
+  return fmt::format(
       "mesh: {{dim: 3, degree: 1, nx: 2, ny: 2, nz: 2}}\n{}"
       "initial_stress: {{kind: isotropic, p0: {}, ocr: 10, e0: {}}}\n"
       "loading: {{t_end: 1, dt: 0.1, dt_max: 0.1, dt_min: 1.0e-3}}\n"
@@ -173,7 +177,12 @@ TEST(FemMcc, SofteningUnderStressControlEndsWithClearStatus) {
       "  - {{face: y1, kind: pressure, value: {}}}\n"
       "  - {{face: z1, kind: pressure, value: {}}}\n",
       material, p0, e0, p0, p0, p0);
-  const auto rep = run_yaml(yaml);
+}
+
+} // namespace
+
+TEST(FemMcc, SofteningUnderStressControlEndsWithClearStatus) {
+  const auto rep = run_yaml(softening_specimen());
   EXPECT_EQ(rep.status, RunStatus::Failed);
   EXPECT_NE(rep.message.find("dt_min"), std::string::npos) << rep.message;
   // Peak of the drained path dq/dp = 3 on the ellipse pc = 10 p0 (M = 1.25): q = 5.65e5 Pa
@@ -185,4 +194,28 @@ TEST(FemMcc, SofteningUnderStressControlEndsWithClearStatus) {
   }
   EXPECT_GT(rep.steps.size(), 3u);
   EXPECT_GT(rep.steps.back().time, 0.5) << "it should get close to the peak before stopping";
+}
+
+// The run that cannot go on leaves its last converged state behind for inspection: the record
+// (status failed, the message, every converged step) and the VTU of that state with its PVD.
+TEST(FemMcc, FailedRunSavesLastConvergedState) {
+  const ScratchDir dir("failed_state");
+  auto yaml = softening_specimen() + dir.output();
+  yaml.replace(yaml.find("vtu: false"), 10, "vtu: true");
+  const auto rep = run_yaml(yaml, MPI_COMM_WORLD, true);
+  ASSERT_EQ(rep.status, RunStatus::Failed);
+  const RecordReader r(dir.record());
+  EXPECT_EQ(r.attribute("/", "status"), "failed");
+  EXPECT_EQ(r.attribute("/", "message"), rep.message);
+  const auto t = r.reals("series/time");
+  ASSERT_EQ(t.size(), rep.steps.size());
+  EXPECT_DOUBLE_EQ(t.back(), rep.steps.back().time);
+  const auto q = r.reals("series/q");
+  EXPECT_DOUBLE_EQ(q.back(), constitutive::deviator_q(rep.steps.back().stress));
+  const auto base = std::filesystem::path(dir.record()).parent_path();
+  EXPECT_TRUE(std::filesystem::exists(base / "run.pvd"));
+  bool vtu = false;
+  for (const auto& e : std::filesystem::directory_iterator(base))
+    vtu = vtu || e.path().extension() == ".pvtu";
+  EXPECT_TRUE(vtu) << "no PVTU of the last converged state in " << base;
 }

@@ -161,6 +161,7 @@ private:
   dealii::TrilinosWrappers::SparseMatrix matrix_;
   Vector rhs_;        ///< condensed residual f_ext - f_int (owned)
   Vector f_int_;      ///< internal force incl. reactions, unconstrained (owned)
+  Vector f_body_;     ///< consistent nodal body force (gravity), unconstrained (owned)
   Vector u_n_;        ///< committed displacement (owned)
   Vector u_;          ///< current iterate (owned)
   dealii::CellDataStorage<CellIt, PointData> history_;

@@ -137,6 +137,7 @@ void Solver<dim>::setup() {
   g0_.assign(cfg_.controls.size(), 0.0);
 
   f_int_.reinit(owned_, comm_);
+  f_body_.reinit(owned_, comm_);
   u_n_.reinit(owned_, comm_);
   u_.reinit(owned_, comm_);
   initialise_history();
@@ -204,6 +205,7 @@ Evaluation Solver<dim>::evaluate(const Vector& du, bool predictor, double t,
   matrix_ = 0;
   rhs_ = 0;
   f_int_ = 0;
+  f_body_ = 0;
   Vector f_ext(owned_, comm_);
 
   const bool axi = cfg_.mesh.axisymmetric;
@@ -216,7 +218,7 @@ Evaluation Solver<dim>::evaluate(const Vector& du, bool predictor, double t,
   const FEValuesExtractors::Vector disp(0);
   const unsigned n_dofs = fe_.n_dofs_per_cell(), n_q = quadrature_.size();
   FullMatrix<double> k_cell(n_dofs, n_dofs);
-  dealii::Vector<double> r_cell(n_dofs), fint_cell(n_dofs), fext_cell(n_dofs);
+  dealii::Vector<double> r_cell(n_dofs), fint_cell(n_dofs), fext_cell(n_dofs), fbody_cell(n_dofs);
   std::vector<types::global_dof_index> dofs(n_dofs);
   std::vector<SymmetricTensor<2, dim>> grad_du(n_q);
   std::vector<Tensor<1, dim>> du_q(n_q);
@@ -239,6 +241,7 @@ Evaluation Solver<dim>::evaluate(const Vector& du, bool predictor, double t,
     k_cell = 0;
     fint_cell = 0;
     fext_cell = 0;
+    fbody_cell = 0;
     for (auto& h : h_cell) h = 0;
     if (!predictor) {
       fv[disp].get_function_symmetric_gradients(du, grad_du);
@@ -286,8 +289,9 @@ Evaluation Solver<dim>::evaluate(const Vector& du, bool predictor, double t,
       for (unsigned i = 0; i < n_dofs; ++i)
         for (unsigned j = 0; j < n_dofs; ++j) k_cell(i, j) += B[i].dot(CB[j]) * jxw;
       if (has_body)
-        for (unsigned i = 0; i < n_dofs; ++i) fext_cell(i) += fv[disp].value(i, q) * body * jxw;
+        for (unsigned i = 0; i < n_dofs; ++i) fbody_cell(i) += fv[disp].value(i, q) * body * jxw;
     }
+    fext_cell += fbody_cell;
     // Tractions: pressure acts against the outward normal (compression positive); a control's
     // faces carry its current pressure lambda_k.
     for (const auto f : cell->face_indices()) {
@@ -318,12 +322,14 @@ Evaluation Solver<dim>::evaluate(const Vector& du, bool predictor, double t,
     constraints.distribute_local_to_global(k_cell, r_cell, dofs, matrix_, rhs_);
     f_int_.add(dofs, fint_cell);
     f_ext.add(dofs, fext_cell);
+    if (has_body) f_body_.add(dofs, fbody_cell);
     for (std::size_t k = 0; k < n_c; ++k) control_grad_[k].add(dofs, h_cell[k]);
   }
   matrix_.compress(VectorOperation::add);
   rhs_.compress(VectorOperation::add);
   f_int_.compress(VectorOperation::add);
   f_ext.compress(VectorOperation::add);
+  f_body_.compress(VectorOperation::add);
   matrix_fresh_ = true;
 
   // Volume averages and the control conditions c_k = g_k(avg sigma, avg eps) - g_k(0) - target.

@@ -23,6 +23,27 @@ namespace clastic::fem {
 using namespace dealii;
 using constitutive::Vec6;
 
+namespace {
+
+/// "hold p on y1 z1; hold path (slope 1.5) on x1": what each column of control_pressure is.
+std::string control_columns(const std::vector<ControlConfig>& controls) {
+  std::string out;
+  for (const auto& c : controls) {
+    if (!out.empty()) out += "; ";
+    switch (c.hold) {
+    case ControlHold::P: out += "hold p"; break;
+    case ControlHold::Q: out += fmt::format("hold q (axial {})", "xyz"[c.axial]); break;
+    case ControlHold::EpsV: out += "hold eps_v"; break;
+    case ControlHold::Path: out += fmt::format("hold path (slope {})", c.slope); break;
+    }
+    out += " on";
+    for (const auto& f : c.faces) out += " " + f;
+  }
+  return out;
+}
+
+} // namespace
+
 template <int dim>
 StepRecord Solver<dim>::measure(double t) const {
   StepRecord r;
@@ -87,9 +108,13 @@ StepRecord Solver<dim>::measure(double t) const {
     r.stress_spread = std::max(r.stress_spread, Utilities::MPI::max(s_max[k], comm_) -
                                                     Utilities::MPI::min(s_min[k], comm_));
 
-  // Curve: resultant force of the body's internal forces (the reactions, or the applied load on
-  // a traction face) on the monitor face, and its mean displacement, both along d; positive
+  // Curve: resultant force on the monitor face (the reaction of a displaced face, or the
+  // applied load of a traction face) and the face's mean displacement, both along d; positive
   // when they point into the body (-d): d is the face's outward normal or the chosen axis.
+  // At equilibrium f_int = f_body + f_face on the face's nodes, so the face force is
+  // f_int - f_body: the share of the weight lumped on the face's nodes (a layer of cells
+  // gamma h / 6 per unit area with Q2) belongs to the body, not to the face, and would bias
+  // the load by O(h).
   if (!cfg_.output.monitor_face.empty()) {
     const auto& info = faces_.at(cfg_.output.monitor_face);
     int axis = cfg_.output.monitor_component;
@@ -107,7 +132,7 @@ StepRecord Solver<dim>::measure(double t) const {
     const IndexSet on_face = DoFTools::extract_boundary_dofs(dof_handler_, mask, {info.id});
     double force = 0;
     for (const auto i : on_face)
-      if (owned_.is_element(i)) force += f_int_[i];
+      if (owned_.is_element(i)) force += f_int_[i] - f_body_[i];
     FEFaceValues<dim> ffv(mapping_, fe_, face_quadrature_,
                           update_values | update_JxW_values | update_quadrature_points);
     std::vector<Tensor<1, dim>> uf(face_quadrature_.size());
@@ -248,6 +273,16 @@ void Solver<dim>::write_record(const FemReport& rep, const InputFile* input,
   w.write("series/cutbacks", cuts);
   w.write("series/sigma", sigma, n, 6);
   w.write("series/eps", eps, n, 6);
+  // The pressure of each stress-path control, the unknown the bordered Newton solves for beside
+  // the displacements (one column per control, in input order); on the smooth specimen it is
+  // the lateral stress of the driver. Written only when the run has controls.
+  if (const std::size_t nk = cfg_.controls.size(); nk > 0) {
+    std::vector<double> cp(n * nk);
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::size_t k = 0; k < nk; ++k) cp[nk * i + k] = rep.steps[i].control_pressure.at(k);
+    w.write("series/control_pressure", cp, n, nk);
+    w.attribute("series/control_pressure", "columns", control_columns(cfg_.controls));
+  }
   // The last converged state per cell (centre, yielded fraction, p, q, plastic shear strain),
   // for plots of the yielded zone without a VTU reader.
   const auto& f = final_cells;
