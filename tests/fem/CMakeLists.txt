@@ -21,12 +21,12 @@ if(TARGET clastic_fem AND TARGET clastic)
   add_test(NAME fem.cli_bad_input_exit_code
            COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:clastic> -DEXPECT_RC=2
                    "-DEXPECT=bad_face.yaml:6: boundary[0].face = 'z1': no such face"
-                   "-DARGS=fem\;${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_face.yaml"
+                   -DARGS=fem\;${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_face.yaml
                    -P ${PROJECT_SOURCE_DIR}/tests/app/expect_failure.cmake)
   add_test(NAME fem.cli_failure_exit_code
            COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:clastic> -DEXPECT_RC=1
                    "-DEXPECT=(last converged state written)"
-                   "-DARGS=fem\;-q\;${CMAKE_CURRENT_SOURCE_DIR}/cli/softening.yaml"
+                   -DARGS=fem\;-q\;${CMAKE_CURRENT_SOURCE_DIR}/cli/softening.yaml
                    -P ${PROJECT_SOURCE_DIR}/tests/app/expect_failure.cmake
            WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 endif()
