@@ -14,6 +14,7 @@
 #include <omp.h>
 
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 
 namespace clastic::app {
@@ -79,8 +80,10 @@ void add_prepare_command(CLI::App& app) {
     const dem::Vec3 L = dem::box_size(s);
     const dem::Measures m = dem::measure(s, L.x * L.y * L.z);
     for (const auto& st : p.stages) {
-      log.info(fmt::format("  {:>14}: {:>9} steps, {:.3g} s, unbalanced {:.3e}{}{}", st.name,
-                           st.steps, st.seconds, st.unbalanced,
+      log.info(fmt::format("  {:>14}: {:>9} steps, {:.3g} s, residual force {:.3e}, kinetic "
+                           "energy {:.3g} J (bound {:.3g}){}{}",
+                           st.name, st.steps, st.seconds, st.residual, st.kinetic_energy,
+                           st.kinetic_limit,
                            st.bonds_broken ? fmt::format(", {} bonds broken", st.bonds_broken)
                                            : std::string(),
                            st.converged ? "" : "  NOT CONVERGED"));
@@ -93,8 +96,18 @@ void add_prepare_command(CLI::App& app) {
                          "{:.4g} mm",
                          p.sample.n_grains, s.balls.size(), s.bonds.size(),
                          s.bonds.size() - s.bonds.n_intact(), 1e3 * L.x, 1e3 * L.y, 1e3 * L.z));
-    log.info(fmt::format("  e macro {:.4f} (target {}), e ball-level {:.4f}",
-                         dem::macro_void_ratio(p.sample), sp.e0, dem::ball_void_ratio(s)));
+    const double e = dem::macro_void_ratio(p.sample);
+    log.info(fmt::format("  e macro {:.4f} (target {}), e ball-level {:.4f}", e, sp.e0,
+                         dem::ball_void_ratio(s)));
+    // The servo moves the walls from the e0 box (docs/soil-samples.md, "What e0 is reachable");
+    // only initial_stress 0 keeps e = e0 exactly.
+    if (sp.initial_stress > 0 && std::abs(e - sp.e0) > 1e-3)
+      log.warn(fmt::format("the servo walls moved the box from e0 = {} to e = {:.4f} to reach "
+                           "{:g} Pa (sample.initial_stress: 0 keeps the e0 box)",
+                           sp.e0, e, sp.initial_stress));
+    log.info(fmt::format("  contacts: {} between grains, {} within grains (broken bonds), {} "
+                         "on the walls",
+                         p.contacts.grain_grain, p.contacts.within_grain, p.contacts.wall));
     log.info(fmt::format("  wall stresses [kPa] x {:.2f} {:.2f}, y {:.2f} {:.2f}, z {:.2f} "
                          "{:.2f}; Love-Weber p {:.2f} kPa; coordination {:.2f}",
                          1e-3 * ws[0].stress, 1e-3 * ws[1].stress, 1e-3 * ws[2].stress,

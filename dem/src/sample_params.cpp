@@ -47,12 +47,18 @@ const ParamTable& sample_param_table() {
           integer("relax_steps", 10000, 1, 100000000,
                   "time steps over which the contact stiffness grows to grain.kn"),
           real("initial_stress", "Pa", 1e5, 0.0, 1e10,
-               "isotropic stress the six servo walls bring the sample to", true, false),
+               "isotropic stress the six servo walls bring the sample to; 0: the walls stay "
+               "fixed at the box of e0 (the paper's sample, e = e0 with no initial stress)"),
           real("stress_tolerance", "-", 0.02, 0.0, 1.0,
                "end: every wall stress within this fraction of initial_stress", true, false),
           real("tolerance", "-", 5e-3, 0.0, 1.0,
-               "equilibrium: unbalanced force ratio (mean ball force / mean contact force) "
-               "below this",
+               "equilibrium: mean ball force / max(mean contact force, kn kinetic_tolerance "
+               "d) below this (the unbalanced ratio where contacts carry load)",
+               true, false),
+          real("kinetic_tolerance", "-", 1e-7, 0.0, 1.0,
+               "rest scale: equilibrium needs the kinetic energy below M v_ref^2 / 2 (M the "
+               "balls' mass, v_ref = kinetic_tolerance d / time step, d the ball diameter) and "
+               "forces below those of an overlap kinetic_tolerance d where contacts carry less",
                true, false),
           integer("check_every", 200, 1, 100000000, "time steps between equilibrium checks"),
           integer("max_steps", 2000000, 1, 1000000000000L,
@@ -84,6 +90,7 @@ SampleSpec sample_spec_from(const ParamValues& v) {
   s.initial_stress = v.real("initial_stress");
   s.stress_tolerance = v.real("stress_tolerance");
   s.tolerance = v.real("tolerance");
+  s.kinetic_tolerance = v.real("kinetic_tolerance");
   s.check_every = v.integer("check_every");
   s.max_steps = v.integer("max_steps");
   s.damping = v.real("damping");

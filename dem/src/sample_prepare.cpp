@@ -67,6 +67,17 @@ double nominal_grain_diameter(const GrainSpec& spec) {
   return 2.0 * rmax + spec.ball_diameter;
 }
 
+} // namespace
+
+double kinetic_energy_limit(const System& s, double d, double kinetic_tolerance) {
+  double mass = 0;
+  for (double m : s.balls.m) mass += m;
+  const double v_ref = kinetic_tolerance * d / s.dt();
+  return 0.5 * mass * v_ref * v_ref;
+}
+
+namespace {
+
 class Stages {
 public:
   Stages(const PrepareSetup& setup, PreparedSample& out, const PrepareProgress& progress)
@@ -91,8 +102,26 @@ public:
     return m;
   }
 
-  /// Cycle `s` until `done(measures)` holds at a check or max_steps pass.
-  template <class Done> void cycle(System& s, int stage, StageReport& rep, Done&& done) {
+  /// Equilibrium (sample_prepare.hpp): the residual force measure below `tolerance` and the
+  /// kinetic energy below its bound, both set in the stage's report by cycle() at the check.
+  bool at_rest(const Measures& m, const StageReport& rep) const {
+    return rep.residual < sp_.tolerance && m.kinetic_energy <= rep.kinetic_limit;
+  }
+
+  /// Mean resultant ball force over max(mean contact force, kn kinetic_tolerance d): the
+  /// unbalanced ratio where the contacts carry more than an overlap of kinetic_tolerance d would.
+  double residual(const System& s, const Measures& m, double kn, double d) const {
+    double fb = 0;
+    for (const Vec3& f : s.balls.f) fb += norm(f);
+    fb /= double(std::max<std::size_t>(1, s.balls.size()));
+    const double fc = m.unbalanced > 0 ? fb / m.unbalanced : 0.0; // mean contact force
+    return fb / std::max(fc, kn * sp_.kinetic_tolerance * d);
+  }
+
+  /// Cycle `s` until `done(measures)` holds at a check or max_steps pass; d and kn are the
+  /// diameter and contact stiffness of the rest criterion (the exo-spheres' or the balls').
+  template <class Done>
+  void cycle(System& s, int stage, double d, double kn, StageReport& rep, Done&& done) {
     for (long k = 1; k <= sp_.max_steps; ++k) {
       if (stage == 3) update_wall_areas(s);
       s.step();
@@ -100,6 +129,9 @@ public:
       if (k % sp_.check_every != 0) continue;
       const Measures m = check(s, stage, rep.steps, 0);
       rep.unbalanced = m.unbalanced;
+      rep.kinetic_energy = m.kinetic_energy;
+      rep.kinetic_limit = kinetic_energy_limit(s, d, sp_.kinetic_tolerance);
+      rep.residual = residual(s, m, kn, d);
       if (!std::isfinite(m.unbalanced) || !std::isfinite(m.kinetic_energy))
         throw NumericalError(fmt::format("sample preparation, stage {}: the state is not finite "
                                          "after {} steps (time step too large?)",
@@ -188,11 +220,9 @@ public:
         ++expand.steps;
         if (k % sp_.check_every == 0) check(s, 1, expand.steps, 0);
       }
-      // Equilibrium; with no contact at all nothing is out of balance (loose exo-spheres: their
-      // centres are valid, non-overlapping, and only the centres are kept).
-      cycle(s, 1, expand, [&](const Measures& m) {
-        return m.n_contacts == 0 || m.unbalanced < sp_.tolerance;
-      });
+      // Equilibrium: at rest, also where the exo-spheres are loose (no contact), so that the
+      // centres kept are those of spheres that have stopped moving.
+      cycle(s, 1, dexo, kn, expand, [&](const Measures& m) { return at_rest(m, expand); });
       centres = s.balls.x;
     }
     out_.exo_centres = centres;
@@ -261,13 +291,15 @@ public:
     g.set_contact_law(relax_law);
     for (auto& w : g.walls) w.kn = mat.kn;
     g.init();
-    cycle(g, 2, strong, [&](const Measures& m) { return m.unbalanced < sp_.tolerance; });
+    const double d = gs.ball_diameter;
+    cycle(g, 2, d, mat.kn, strong, [&](const Measures& m) { return at_rest(m, strong); });
     strong.bonds_broken = long(g.bonds.size() - g.bonds.n_intact());
     strong.seconds = seconds_since(t0);
     out_.stages.push_back(strong);
 
-    // 4. Strengths to their values, the grains' own contact law, servo walls to the initial
-    //    stress.
+    // 4. Strengths to their values, the grains' own contact law; servo walls to the initial
+    //    stress, or with initial_stress 0 the walls left fixed at the e0 box (the paper's
+    //    sample: e = e0, no initial stress; it may be loose in its box, paper-notes 5).
     t0 = Clock::now();
     StageReport stress{"initial_stress"};
     const long broken0 = strong.bonds_broken;
@@ -276,25 +308,32 @@ public:
       g.bonds.shear[k] = out_.shear_strength[k];
     }
     g.set_contact_law({mat.kn, mat.ks, 0, 0, mat.friction});
+    const bool servo = sp_.initial_stress > 0;
     for (auto& w : g.walls) {
       w.kt = mat.ks;
       w.mu = sp_.wall_friction;
-      w.servo = true;
+      w.servo = servo;
       w.target = sp_.initial_stress;
       w.alpha = sp_.servo_alpha;
       w.v_max = sp_.servo_velocity;
+      w.velocity = {};
     }
     update_wall_areas(g);
     g.init();
-    cycle(g, 3, stress, [&](const Measures& m) {
-      for (const auto& ws : g.wall_states())
-        if (std::abs(ws.stress - sp_.initial_stress) > sp_.stress_tolerance * sp_.initial_stress)
-          return false;
-      return m.unbalanced < sp_.tolerance && m.n_contacts > 0;
+    cycle(g, 3, d, mat.kn, stress, [&](const Measures& m) {
+      if (servo) {
+        for (const auto& ws : g.wall_states())
+          if (std::abs(ws.stress - sp_.initial_stress) >
+              sp_.stress_tolerance * sp_.initial_stress)
+            return false;
+        if (m.n_contacts == 0) return false;
+      }
+      return at_rest(m, stress);
     });
     stress.bonds_broken = long(g.bonds.size() - g.bonds.n_intact()) - broken0;
     stress.seconds = seconds_since(t0);
     out_.stages.push_back(stress);
+    out_.contacts = count_contacts(g);
     // The box of the open axes follows the walls (informative: snapshots print it).
     for (int a = 0; a < 3; ++a) {
       g.box.lo[a] = g.walls[std::size_t(2 * a)].point[a];

@@ -1,8 +1,10 @@
 // The HDF5 record of a preparation (kind "sample"; docs/soil-samples.md, "Record"):
 //   /summary/*   the state reached: e_macro, e_ball, sigma_wall (6, BoxWall order), p,
-//                unbalanced, box_size (3), coordination, n_contacts, bonds_broken
-//   /stages/*    one entry per stage: stage_name, steps, converged, unbalanced, wall_time,
-//                bonds_broken
+//                unbalanced, kinetic_energy, box_size (3), coordination, n_contacts,
+//                n_grain_contacts, n_wall_contacts, bonds_broken
+//   /stages/*    one entry per stage: stage_name, steps, converged, unbalanced, residual_force
+//                (the equilibrium force measure: sample_prepare.hpp), kinetic_energy,
+//                kinetic_energy_limit, wall_time, bonds_broken
 //   /series/*    one row per equilibrium check of any stage: stage (0..3), step (within the
 //                stage), time, unbalanced, e_macro, p, kinetic_energy, sigma_wall (rows x 6),
 //                bonds_broken
@@ -36,9 +38,12 @@ void write_prepare_record(RecordWriter& w, const PrepareSetup& setup, const Prep
   w.write("summary/sigma_wall", sw);
   w.write("summary/p", std::vector<double>{m.pressure});
   w.write("summary/unbalanced", std::vector<double>{m.unbalanced});
+  w.write("summary/kinetic_energy", std::vector<double>{m.kinetic_energy});
   w.write("summary/box_size", std::vector<double>{L.x, L.y, L.z});
   w.write("summary/coordination", std::vector<double>{m.coordination});
   w.write("summary/n_contacts", std::vector<double>{double(m.n_contacts)});
+  w.write("summary/n_grain_contacts", std::vector<double>{double(p.contacts.grain_grain)});
+  w.write("summary/n_wall_contacts", std::vector<double>{double(p.contacts.wall)});
   w.write("summary/bonds_broken", std::vector<double>{double(s.bonds.size() - s.bonds.n_intact())});
   w.attribute("/", "n_grains", double(p.sample.n_grains));
   w.attribute("/", "n_balls", double(s.balls.size()));
@@ -51,19 +56,25 @@ void write_prepare_record(RecordWriter& w, const PrepareSetup& setup, const Prep
   w.attribute("/", "seed", std::to_string(p.sample.seed));
 
   std::vector<std::string> names;
-  std::vector<double> steps, conv, unb, secs, broken;
+  std::vector<double> steps, conv, unb, secs, broken, ke, ke_limit, res;
   for (const auto& st : p.stages) {
     names.push_back(st.name);
     steps.push_back(double(st.steps));
     conv.push_back(st.converged ? 1 : 0);
     unb.push_back(st.unbalanced);
+    res.push_back(st.residual);
     secs.push_back(st.seconds);
     broken.push_back(double(st.bonds_broken));
+    ke.push_back(st.kinetic_energy);
+    ke_limit.push_back(st.kinetic_limit);
   }
   w.write("stages/stage_name", names);
   w.write("stages/steps", steps);
   w.write("stages/converged", conv);
   w.write("stages/unbalanced", unb);
+  w.write("stages/residual_force", res);
+  w.write("stages/kinetic_energy", ke);
+  w.write("stages/kinetic_energy_limit", ke_limit);
   w.write("stages/wall_time", secs);
   w.write("stages/bonds_broken", broken);
 

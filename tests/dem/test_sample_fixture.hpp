@@ -1,7 +1,9 @@
-// A small prepared sample for the sample tests, prepared once per test process (ctest runs each
-// test in its own process: one test case holds every check on it), 20 grains
-// of HCP-57 with the paper's flaw scheme at e0 = 0.5 and 100 kPa; shorter expansion and
-// stiffness ramp than the defaults (2000 and 4000 steps), the same equilibrium criteria.
+// Small prepared samples for the sample tests: grains of 13 balls (HCP lattice, cutoff d: a
+// ball and its 12 neighbours, 36 bonds, D = 3 d), so that the whole preparation of 20 grains
+// (260 balls) runs in seconds; the paper's flaw scheme, e0 = 0.5, shorter expansion and
+// stiffness ramp than the defaults (the overlaps of 13-ball grains are small), the default
+// equilibrium criteria. ctest runs each test case in its own process, so each sample is
+// prepared once in the test case that checks it.
 #pragma once
 
 #include "clastic/core/input.hpp"
@@ -11,27 +13,32 @@
 
 namespace clastic::dem::sample_test {
 
-inline std::string small_sample_yaml(int n_grains, std::uint64_t seed) {
+inline constexpr int kSmallGrainBalls = 13;
+inline constexpr int kSmallGrainBonds = 36;
+
+inline std::string small_sample_yaml(int n_grains, std::uint64_t seed, double initial_stress,
+                                     double e0 = 0.5) {
   return "grain:\n  seed: " + std::to_string(seed) +
-         "\nbond_strength:\n  scheme: flaws\nsample:\n  n_grains: " + std::to_string(n_grains) +
-         "\n  e0: 0.5\n  initial_stress: 1.0e5\n  expansion_steps: 2000\n  relax_steps: 4000\n";
+         "\n  cutoff_ratio: 1.0\nbond_strength:\n  scheme: flaws\n  normal_strength: 5\n"
+         "  shear_strength: 5\nsample:\n  n_grains: " +
+         std::to_string(n_grains) + "\n  e0: " + std::to_string(e0) +
+         "\n  initial_stress: " + std::to_string(initial_stress) +
+         "\n  expansion_steps: 1000\n  relax_steps: 2000\n";
 }
 
-inline PrepareSetup small_setup(int n_grains = 20, std::uint64_t seed = 5) {
-  auto f = InputFile::parse(small_sample_yaml(n_grains, seed), "small_sample.yaml");
+inline PrepareSetup small_setup(int n_grains, std::uint64_t seed, double initial_stress,
+                                double e0 = 0.5) {
+  auto f = InputFile::parse(small_sample_yaml(n_grains, seed, initial_stress, e0),
+                            "small_sample.yaml");
   return read_prepare_setup(*f);
 }
 
-inline const PreparedSample& small_sample() {
-  static const PreparedSample p = prepare_sample(small_setup());
-  return p;
-}
-
-/// A quick sample: 12 grains with every stage cut short at 600 steps (not in equilibrium), for
-/// what needs a sample of the right make-up but not its equilibrium (file round trip,
-/// determinism). `min_parallel` forces the engine's threaded loops on its 684 balls.
+/// A quick sample: 12 small grains with every stage cut short at 600 steps (not in
+/// equilibrium), for what needs a sample of the right make-up but not its equilibrium (file
+/// round trip, determinism over thread counts). `min_parallel` forces the engine's threaded
+/// loops on its 156 balls.
 inline PreparedSample quick_sample(std::uint64_t seed, std::size_t min_parallel = 0) {
-  PrepareSetup su = small_setup(12, seed);
+  PrepareSetup su = small_setup(12, seed, 1e5);
   su.sample.max_steps = 600;
   su.sample.expansion_steps = 400;
   su.sample.relax_steps = 600;

@@ -69,8 +69,15 @@ TEST(SampleInput, OutOfRangeParametersAreErrors) {
   expect_has(error_of("  e0: -0.2\n"), "sample.e0");
   expect_has(error_of("  placement_fraction: 0.5\n"), "sample.placement_fraction");
   expect_has(error_of("  initial_stress: -1\n"), "sample.initial_stress");
+  expect_has(error_of("  kinetic_tolerance: 0\n"), "sample.kinetic_tolerance");
   // A section the preparation does not read.
   auto f = InputFile::parse(std::string(kHead) + "  n_grains: 3\ncrush:\n  n_grains: 3\n",
                             "prep.yaml");
   EXPECT_THROW((void)read_prepare_setup(*f), InputError);
+}
+
+TEST(SampleInput, ZeroInitialStressIsThePapersE0Box) {
+  // initial_stress 0: the walls stay at the box of e0 (paper-notes 5: no initial stress).
+  auto f = InputFile::parse(kHead + std::string("  initial_stress: 0\n"), "prep.yaml");
+  EXPECT_EQ(read_prepare_setup(*f).sample.initial_stress, 0.0);
 }

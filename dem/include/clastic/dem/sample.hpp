@@ -48,6 +48,16 @@ struct Sample {
 /// Ball-level void ratio: the solid is the balls themselves, e = V_box / sum(4/3 pi r^3) - 1.
 [[nodiscard]] double ball_void_ratio(const System& s);
 
+/// Contacts of a sample at its last force pass, by kind: touching ball pairs of two grains,
+/// touching pairs within a grain (where a bond broke: intact bonds are not contacts), and
+/// ball-wall contacts summed over the six walls.
+struct SampleContacts {
+  long grain_grain = 0;
+  long within_grain = 0;
+  long wall = 0;
+};
+[[nodiscard]] SampleContacts count_contacts(const System& s);
+
 /// Save / load a prepared sample (one file, written atomically; the configuration of the System
 /// (contact law, effects, walls, time step, damping) and its complete state, so that a loaded
 /// sample steps bitwise as the saved one would). IoError for a missing, truncated or foreign

@@ -16,11 +16,21 @@
 //      cycled with the walls fixed and bond strengths x bond_factor, so that the overlaps left
 //      by the exo-spheres relax without breaking bonds;
 //   4. initial stress: the strengths are set to their values, the contact law to the grains'
-//      own (kn, ks, friction), and the six walls follow servos to the isotropic
-//      initial_stress until every wall is within stress_tolerance of it and the unbalanced force
-//      ratio is below `tolerance`.
-// Equilibrium everywhere is Itasca's unbalanced force ratio (measures.hpp): mean resultant ball
-// force over mean contact force.
+//      own (kn, ks, friction); with initial_stress 0 (the paper's setting: its sample sat in the
+//      e0 box with no initial stress) the walls stay fixed at the e0 box, so e = e0 exactly;
+//      with initial_stress > 0 the six walls follow servos to it until every wall is within
+//      stress_tolerance of it (the walls move, and e is then the e reached, not e0).
+// Equilibrium (every stage) needs both (docs/soil-samples.md, "Equilibrium"):
+//  - forces: the mean resultant ball force over max(mean contact force, kn kinetic_tolerance d)
+//    below `tolerance`: Itasca's unbalanced force ratio (measures.hpp) where the contacts carry
+//    load, and the force of an overlap of kinetic_tolerance d as the scale where they carry
+//    almost none (a loose sample has no force scale of its own: there the plain ratio stays
+//    at 0.05-0.1 while every force decays towards zero, and with no contact it is 0 and says
+//    nothing);
+//  - motion: the kinetic energy below that of the whole mass moving at
+//    v_ref = kinetic_tolerance d / dt (d the ball diameter, dt the time step): local damping
+//    does not slow a ball that feels no force, so this tells a sample at rest from grains
+//    still flying.
 //
 // Deterministic: every random draw comes from a seeded sub-stream (random.hpp) and the engine's
 // steps do not depend on the thread count, so the same input gives the same sample bit for bit.
@@ -59,6 +69,7 @@ struct SampleSpec {
   double initial_stress = 1e5;       ///< isotropic servo target [Pa]
   double stress_tolerance = 0.02;    ///< |sigma_wall - target| / target at the end [-]
   double tolerance = 5e-3;           ///< unbalanced force ratio of equilibrium [-]
+  double kinetic_tolerance = 1e-7;   ///< rest scale: v_ref dt / d, force floor / (kn d) [-]
   long check_every = 200;            ///< steps between equilibrium checks
   long max_steps = 2000000;          ///< per stage; a stage that does not converge is reported
   double damping = 0.7;              ///< local damping alpha [-]
@@ -93,6 +104,10 @@ const ParamTable& sample_param_table();
 [[nodiscard]] std::vector<Vec3> place_spheres(std::int32_t n, double diameter, double edge,
                                               std::uint64_t seed, long attempts);
 
+/// The kinetic-energy bound of the equilibrium criterion: M v_ref^2 / 2 with M the sum of the
+/// balls' (inertial) masses and v_ref = kinetic_tolerance d / dt, d the ball diameter [J].
+[[nodiscard]] double kinetic_energy_limit(const System& s, double d, double kinetic_tolerance);
+
 /// One stage of the preparation, for the summary and the record.
 struct StageReport {
   std::string name;      ///< placement, expansion, strong_bonds, initial_stress
@@ -101,6 +116,9 @@ struct StageReport {
   double unbalanced = 0; ///< at the end
   double seconds = 0;    ///< wall time
   long bonds_broken = 0; ///< during the stage
+  double residual = 0;   ///< the equilibrium force measure at the end (above) [-]
+  double kinetic_energy = 0; ///< at the end [J]
+  double kinetic_limit = 0;  ///< the criterion's bound M v_ref^2 / 2 at the end [J]
 };
 
 /// One equilibrium check (every check_every steps) of any stage.
@@ -120,6 +138,7 @@ struct PreparedSample {
   double edge0 = 0;              ///< box edge at e0 [m]
   std::size_t n_bonds = 0;
   std::vector<double> normal_strength, shear_strength; ///< the scheme's values, bond order
+  SampleContacts contacts; ///< of the prepared sample
 };
 
 /// Called after every equilibrium check with the history so far (its last row is the check).
