@@ -28,8 +28,9 @@ std::string LabSnapshots::pvd_path() const {
 void LabSnapshots::add(const System& s) {
   const std::string file = fmt::format("{}_{:09d}.vtp", stem_, s.step_count());
   write_vtp((std::filesystem::path(dir_) / file).string(), s);
-  // A resumed run retakes the snapshots between its checkpoint and the kill: same step, same
-  // file, one entry.
+  // The same step twice (a snapshot retaken) replaces its entry rather than listing it twice. A
+  // resumed run starts from the entries its checkpoint kept and rewrites the files the killed
+  // run wrote after that checkpoint (same steps, same names, same bytes).
   if (!entries_.empty() && entries_.back().file == file)
     entries_.back().time = s.time();
   else

@@ -217,8 +217,8 @@ StageResult run_stage(Sample& sample, const Stage& stage, int stage_index,
                       const LabControl& ctl, LabReference& ref, LabSeries& series);
 
 /// The same, resumable: starts the stage unless `cursor.begun`, else continues it from the
-/// cursor (restored with the System from a checkpoint). Returns no result when
-/// hooks.after_step ended the run.
+/// cursor (restored with the System from a checkpoint). Returns false, `result` unset, when
+/// hooks.after_step ended the run; true with `result` when a stop criterion ended the stage.
 [[nodiscard]] bool run_stage(Sample& sample, const Stage& stage, int stage_index,
                              const LabControl& ctl, LabReference& ref, LabSeries& series,
                              StageCursor& cursor, const StageHooks& hooks, StageResult& result);
