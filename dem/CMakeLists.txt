@@ -24,6 +24,8 @@ if(TARGET clastic_dem AND CLASTIC_DEM_NATIVE)
     target_compile_options(clastic_dem PRIVATE -march=native)
   endif()
 endif()
+# -fno-math-errno: sqrt need not set errno, so the batched contact law vectorises (results
+# unchanged: sqrt is correctly rounded either way; nothing here reads errno).
 if(TARGET clastic_dem)
-  target_compile_options(clastic_dem PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-ffp-contract=off>)
+  target_compile_options(clastic_dem PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-ffp-contract=off -fno-math-errno>)
 endif()

@@ -1,14 +1,22 @@
 #include "clastic/dem/system.hpp"
 
 #include "clastic/core/error.hpp"
+#include "clastic/dem/contact_linear_batch.hpp"
 #include "clastic/dem/dispatch.hpp"
 
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 
 namespace clastic::dem {
+
+namespace {
+// How many balls ahead finish_pass() prefetches the reaction slots (a few hundred cycles of
+// work ahead of the ~100-cycle latency of a last-level-cache miss).
+constexpr std::size_t kPrefetchAhead = 16;
+} // namespace
 
 void System::set_contact_law(const LinearContact& law) {
   if (!(law.kn > 0)) throw NumericalError(fmt::format("contact kn = {:g}: must be > 0", law.kn));
@@ -285,7 +293,7 @@ template <bool V, bool T, bool E> void System::force_pass() {
     // pairs first, so that the contact law loops over contacts only (no mispredicted branch
     // per listed pair).
     std::uint32_t touching[64];
-#pragma omp for schedule(static, 64)
+#pragma omp for schedule(static)
     for (std::size_t i = 0; i < n; ++i) {
       Vec3 fi{}, ti{};
       double e_fric = 0, e_visc = 0;
@@ -330,6 +338,116 @@ template <bool V, bool T, bool E> void System::force_pass() {
   }
 }
 
+// The force pass without energy terms (every run that does not track the ledger): the same law
+// and the same sums as force_pass(), restructured so that the contact law runs in SIMD lanes.
+// Each thread takes a contiguous range of balls (the partition of the other ball loops, so that
+// the forces, slots and velocities it writes stay in its own cache); its listed pairs are
+// scanned in pair order, the overlap test compacts the touching ones into a ContactBatch
+// (structure of arrays), linear_contact_batch() evaluates the batch, and the results are
+// scattered: the force on i is added to f[i] in pair order from zero, exactly as force_pass()
+// sums it, so the results are bitwise those of force_pass<V, T, false> (test EngineForcePass.*).
+template <bool V, bool T> void System::contact_pass() {
+  const bool par = balls.size() >= min_parallel_;
+  const std::size_t n = balls.size();
+  const Vec3* x = balls.x.data();
+  const Vec3* v = balls.v.data();
+  const Vec3* w = balls.w.data();
+  const double* r = balls.r.data();
+  Vec3* f = balls.f.data();
+  Vec3* t = balls.t.data();
+  const std::uint32_t* first = pairs_.first.data();
+  const std::uint32_t* pi = pairs_.i.data();
+  const std::uint32_t* pj = pairs_.j.data();
+  const std::uint8_t* img = pairs_.image.data();
+  const double* meff = meff_.data();
+  Vec3* shear = shear_.data();
+  Reaction* slot = slot_.data();
+  const Vec3* shift = shifts_.s.data();
+  const LinearContact law = law_;
+  const double dt = dt_;
+#pragma omp parallel if (par)
+  {
+    ContactBatch b;
+    alignas(64) std::uint32_t bq[ContactBatch::kSize];
+    // Evaluate the first m contacts of the batch and scatter the results in batch (= pair)
+    // order. (m is passed by value: a captured counter would live in memory.)
+    auto flush = [&](int m) {
+      linear_contact_batch<V, T>(law, dt, m, b);
+      for (int k = 0; k < m; ++k) {
+        const std::uint32_t q = bq[k], i = pi[q];
+        const Vec3 fk{b.fx[k], b.fy[k], b.fz[k]};
+        f[i] += fk;
+        slot[q].f = -fk;
+        if constexpr (T) {
+          const Vec3 nxft{b.tx[k], b.ty[k], b.tz[k]};
+          t[i] -= r[i] * nxft;
+          slot[q].t = -r[pj[q]] * nxft;
+          shear[q] = {b.ux[k], b.uy[k], b.uz[k]};
+        }
+      }
+    };
+    int m = 0;
+#pragma omp for schedule(static) nowait
+    for (std::size_t i = 0; i < n; ++i) {
+      f[i] = Vec3{};
+      t[i] = Vec3{};
+      const std::uint32_t q0 = first[i], q1 = first[i + 1];
+      // A ball's pairs go into one batch when they fit (a ball with more than kSize listed
+      // pairs is split over several; its sum stays in pair order).
+      if (m + int(q1 - q0) > ContactBatch::kSize) {
+        flush(m);
+        m = 0;
+      }
+      const Vec3 xi = x[i], vi = v[i], wi = w[i];
+      const double ri = r[i];
+      for (std::uint32_t q = q0; q < q1;) {
+        const std::uint32_t qe = std::min(q1, q + std::uint32_t(ContactBatch::kSize - m));
+        const int m0 = m;
+        // Overlap test, compacting the touching pairs without a branch (whether a listed pair
+        // touches is unpredictable): every entry is written, the count advances only for a
+        // contact, and the history of a pair that does not touch is cleared by a selected load.
+        for (; q < qe; ++q) {
+          const std::uint32_t j = pj[q];
+          const Vec3 d = xi - x[j] + shift[img[q]];
+          const double rs = ri + r[j];
+          const std::uint32_t touch = dot(d, d) < rs * rs ? 1u : 0u;
+          slot[q] = Reaction{};
+          if constexpr (T) {
+            // History kept bit for bit, or +0 (integer masks: the compiler keeps them
+            // branch-free, where a select on doubles became a mispredicted branch).
+            const std::uint64_t keep = 0 - std::uint64_t(touch);
+            Vec3& u = shear[q];
+            u.x = std::bit_cast<double>(std::bit_cast<std::uint64_t>(u.x) & keep);
+            u.y = std::bit_cast<double>(std::bit_cast<std::uint64_t>(u.y) & keep);
+            u.z = std::bit_cast<double>(std::bit_cast<std::uint64_t>(u.z) & keep);
+          }
+          b.dx[m] = d.x, b.dy[m] = d.y, b.dz[m] = d.z, b.rs[m] = rs;
+          bq[m] = q;
+          m += int(touch);
+        }
+        // The rest of the inputs, for the contacts only.
+        for (int k = m0; k < m; ++k) {
+          const std::uint32_t qk = bq[k], j = pj[qk];
+          const Vec3 vr = vi - v[j];
+          b.vx[k] = vr.x, b.vy[k] = vr.y, b.vz[k] = vr.z;
+          b.meff[k] = meff[qk];
+          if constexpr (T) {
+            const Vec3 ws = ri * wi + r[j] * w[j];
+            b.wx[k] = ws.x, b.wy[k] = ws.y, b.wz[k] = ws.z;
+            const Vec3 u = shear[qk];
+            b.ux[k] = u.x, b.uy[k] = u.y, b.uz[k] = u.z;
+          }
+        }
+        if (m == ContactBatch::kSize) {
+          flush(m);
+          m = 0;
+        }
+      }
+    }
+    flush(m);
+  }
+}
+
 void System::forces() {
   if (fx_.energy) {
     diss_fric_.resize(balls.size());
@@ -337,8 +455,12 @@ void System::forces() {
     diss_damp_.resize(balls.size());
     work_body_.resize(balls.size());
   }
-  dispatch([this](auto V, auto T, auto E) { force_pass<decltype(V)::value, decltype(T)::value, decltype(E)::value>(); }, fx_.viscous,
-           fx_.tangential, fx_.energy);
+  if (fx_.energy)
+    dispatch([this](auto V, auto T) { force_pass<decltype(V)::value, decltype(T)::value, true>(); },
+             fx_.viscous, fx_.tangential);
+  else
+    dispatch([this](auto V, auto T) { contact_pass<decltype(V)::value, decltype(T)::value>(); },
+             fx_.viscous, fx_.tangential);
   if (fx_.walls) wall_pass();
   if (fx_.bonds)
     dispatch([this](auto V) { bond_pass<decltype(V)::value>(); }, fx_.viscous);
@@ -370,6 +492,13 @@ template <bool G, bool D, bool E, bool B> void System::finish_pass(double kick) 
   double* wbody = E ? work_body_.data() : nullptr;
 #pragma omp parallel for schedule(static) if (par)
   for (std::size_t b = 0; b < n; ++b) {
+    // The slots of a ball's pairs as second member lie far apart in the pair list (one cache
+    // miss each): fetch those of a ball a few places ahead while this one sums.
+    if (b + kPrefetchAhead < n)
+      for (std::uint32_t k = jfirst[b + kPrefetchAhead]; k < jfirst[b + kPrefetchAhead + 1]; ++k) {
+        __builtin_prefetch(&slot[jpairs[k]].f);
+        __builtin_prefetch(&slot[jpairs[k]].t.z);
+      }
     Vec3 fb = f[b], tb = t[b];
     for (std::uint32_t k = jfirst[b]; k < jfirst[b + 1]; ++k) {
       const Reaction& rq = slot[jpairs[k]];
@@ -442,7 +571,7 @@ void System::step() {
   const Vec3 lo = box.lo;
   const Vec3 ratio = ns_.ratio(box.length());
   double dmax2 = 0;
-#pragma omp parallel for schedule(static) reduction(max : dmax2) if (par)
+#pragma omp parallel for simd schedule(static) reduction(max : dmax2) if (par)
   for (std::size_t b = 0; b < n; ++b) {
     v[b] += (h * inv_m[b]) * f[b];
     w[b] += (h * inv_i[b]) * t[b];

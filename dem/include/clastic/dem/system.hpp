@@ -212,6 +212,7 @@ private:
   void rebuild();
   void forces();
   template <bool V, bool T, bool E> void force_pass();
+  template <bool V, bool T> void contact_pass();
   template <bool G, bool D, bool E, bool B> void finish_pass(double kick);
   void finish(double kick);
   void deform();
