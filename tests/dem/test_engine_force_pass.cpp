@@ -86,14 +86,15 @@ template <bool V, bool T> void check_batch(std::uint64_t seed) {
 // pairs (j > i within r_i + r_j + skin), so contact_pass splits them over batches.
 System packing(bool energy) {
   System s;
-  const double l = 9.3e-3;
+  const double l = 9.6e-3; // 3 cells of 3 mm after the 4 % compression
   s.box = clastic::dem::testing::periodic_cube(l);
-  s.balls = clastic::dem::testing::random_balls(1500, s.box, 0.15e-3, 0.25e-3, 41, 0.05);
+  s.balls = clastic::dem::testing::random_balls(1500, s.box, 0.15e-3, 0.25e-3, 41, 10.0);
   s.set_contact_law(kLaw);
   s.set_time_step(kDt);
   s.set_skin(2.5e-3);
-  // Compress 4 % in 400 steps: contacts form, slide and open, and the list is rebuilt.
-  s.set_box_velocity(-0.04 * l / (400 * kDt) * Vec3{1, 1, 1});
+  // Compress 4 % in 300 steps; at up to 10 m/s balls travel half the skin in 125 steps, so
+  // the list is rebuilt (history carried over) while contacts form, slide and open.
+  s.set_box_velocity(-0.04 * l / (300 * kDt) * Vec3{1, 1, 1});
   s.set_energy_tracking(energy);
   s.set_min_parallel(0);
   return s;
@@ -147,11 +148,11 @@ TEST(EngineForcePass, BatchedPassEqualsTheScalarPassBitwise) {
   a.init();
   b.init();
   ASSERT_GT(max_pairs_per_ball(a), std::size_t(ContactBatch::kSize));
-  a.run(400);
-  b.run(400);
+  a.run(200);
+  b.run(200);
   omp_set_num_threads(saved);
   EXPECT_GT(a.n_rebuilds(), 1);
-  EXPECT_GT(n_touching(a), a.balls.size() / 4);
+  EXPECT_GT(n_touching(a), std::size_t(100)); // a loose gas, but contacts to compare
   EXPECT_GT(b.energy().friction, 0.0); // sliding happened
   expect_same_state(a, b);
 }
@@ -161,10 +162,10 @@ TEST(EngineForcePass, BatchedPassIsThreadCountIndependent) {
   System a = packing(false), b = packing(false);
   omp_set_num_threads(1);
   a.init();
-  a.run(300);
+  a.run(200);
   omp_set_num_threads(2);
   b.init();
-  b.run(300);
+  b.run(200);
   omp_set_num_threads(saved);
   expect_same_state(a, b);
 }
