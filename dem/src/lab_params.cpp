@@ -236,10 +236,15 @@ LabSetup read_lab_setup(const InputFile& input) {
     // one packed state can be run with other integration settings; lab_sample()).
     for (const char* k : {"nx", "ny", "nz", "spacing"})
       sv.require(!sv.given(k), k, "a grid key beside a sample file", "file or the grid keys");
-    for (const char* k : {"grain", "bond_strength"})
-      if (root.has(k))
-        root.fail(k, "<mapping>", "a prepared sample carries its grains",
-                  "no grain or bond_strength section with sample.file");
+    if (root.has("grain"))
+      root.fail("grain", "<mapping>", "a prepared sample carries its grains",
+                "no grain section with sample.file");
+    // A bond_strength section beside the file redraws the sample's strengths (lab_sample()).
+    if (root.has("bond_strength")) {
+      const Section bsec = root.child("bond_strength");
+      out.strength_override = bond_strength_spec_from(bsec);
+      out.values.push_back(bsec.read(bond_strength_param_table(), {"factors"}));
+    }
     // A relative path: the working directory first, then beside the input file.
     std::filesystem::path f(out.sample_file);
     if (f.is_relative() && !std::filesystem::exists(f))

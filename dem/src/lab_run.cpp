@@ -2,6 +2,7 @@
 // docs/lab-tests.md "Records").
 #include "clastic/core/error.hpp"
 #include "clastic/core/mpi.hpp"
+#include "clastic/dem/crush.hpp"
 #include "clastic/dem/lab_checkpoint.hpp"
 #include "clastic/dem/lab_input.hpp"
 #include "clastic/dem/run.hpp"
@@ -11,6 +12,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <memory>
@@ -24,6 +26,7 @@ Sample lab_sample(const LabSetup& setup) {
     throw IoError(fmt::format("{}: {} walls, not the six of a sample box", setup.sample_file,
                               s.system.walls.size()));
   configure_lab_walls(s.system, setup.control.walls);
+  if (setup.strength_override) redraw_bond_strengths(s, *setup.strength_override);
   // sample.damping / sample.dt_safety given beside the file replace the saved settings
   // (values.front() is the `sample` table: read_lab_setup pushes it first).
   if (!setup.values.empty()) {
@@ -37,6 +40,35 @@ Sample lab_sample(const LabSetup& setup) {
     }
   }
   return s;
+}
+
+void redraw_bond_strengths(Sample& s, const BondStrengthSpec& spec) {
+  BondList& b = s.system.bonds;
+  // Bond count per grain first (a grain's draw depends on it), then the draws in bond order.
+  std::vector<std::size_t> count(std::size_t(std::max(s.n_grains, 0)), 0);
+  for (std::size_t k = 0; k < b.size(); ++k) {
+    const std::int32_t g = b.grain[k];
+    if (g < 0 || g >= s.n_grains)
+      throw IoError(fmt::format("bond_strength beside a sample file: bond {} belongs to grain {} "
+                                "(the sample has grains 0 .. {})",
+                                k, g, s.n_grains - 1));
+    if (!b.alive[k])
+      throw IoError(fmt::format("bond_strength beside a sample file: bond {} of grain {} is "
+                                "broken; strengths can be redrawn only on an intact sample (a "
+                                "prepared one, not a state saved after loading)",
+                                k, g));
+    ++count[std::size_t(g)];
+  }
+  std::vector<BondStrengths> draw(count.size());
+  for (std::size_t g = 0; g < count.size(); ++g)
+    draw[g] = draw_bond_strengths(spec, count[g], population_seed(s.seed, g));
+  std::vector<std::size_t> next(count.size(), 0);
+  for (std::size_t k = 0; k < b.size(); ++k) {
+    const auto g = std::size_t(b.grain[k]);
+    const std::size_t j = next[g]++;
+    b.tensile[k] = draw[g].normal[j];
+    b.shear[k] = draw[g].shear[j];
+  }
 }
 
 LabRun run_lab(const LabSetup& setup, Sample& sample, const Log* log, const LabCheckpoints* ck,

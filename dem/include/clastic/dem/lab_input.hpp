@@ -13,6 +13,7 @@
 #include "clastic/core/record.hpp"
 #include "clastic/dem/lab.hpp"
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -20,6 +21,9 @@ namespace clastic::dem {
 
 struct LabSetup {
   std::string sample_file; ///< a prepared sample (write_sample); "" : a grid sample
+  /// A `bond_strength` section beside sample.file: the sample's bond strengths are redrawn from
+  /// it (redraw_bond_strengths), so that one packing serves several bond schemes.
+  std::optional<BondStrengthSpec> strength_override;
   GridSampleSpec grid;
   LabControl control;
   int threads = 0;          ///< OpenMP threads of the fan (0: the default)
@@ -32,6 +36,14 @@ struct LabSetup {
 };
 
 [[nodiscard]] LabSetup read_lab_setup(const InputFile& input);
+
+/// Replace every bond strength of `s` by a fresh draw from `spec`, as `clastic prepare` draws
+/// them: grain i's bonds, in their order in the bond list, get
+/// draw_bond_strengths(spec, n_i, population_seed(s.seed, i)), n_i its bond count. The same
+/// sample seed and scheme give the strengths a preparation with that scheme gives (the packing
+/// with initial_stress 0 does not depend on the strengths). IoError when a bond is already
+/// broken or belongs to no grain (a tested state: the redraw would be meaningless).
+void redraw_bond_strengths(Sample& s, const BondStrengthSpec& spec);
 
 /// Tables of the laboratory input, in documentation order (for `clastic params`).
 [[nodiscard]] std::vector<const ParamTable*> lab_param_tables();
