@@ -11,9 +11,21 @@
 using namespace clastic;
 namespace fs = std::filesystem;
 
+namespace {
+// Each test writes in a folder of its own, emptied first: ctest runs these tests as parallel
+// processes, and a shared folder emptied by one test vanished under another's writer (seen once
+// in CI: "cannot create the HDF5 file").
+std::string own_dir() {
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  const fs::path d = fs::path("record_test") / info->name();
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d.string() + "/";
+}
+} // namespace
+
 TEST(Record, WritesReadableLayoutAndRenamesOnCommit) {
-  const std::string path = "record_test/out.h5";
-  fs::remove_all("record_test");
+  const std::string path = own_dir() + "out.h5";
   auto input = InputFile::parse("material:\n  kappa: 0.02\n", "in.yaml");
   {
     RecordWriter w(path, "element_test");
@@ -38,7 +50,7 @@ TEST(Record, WritesReadableLayoutAndRenamesOnCommit) {
 }
 
 TEST(Record, EmptyAndLongTextAttributesRoundTrip) {
-  const std::string path = "record_test/text.h5";
+  const std::string path = own_dir() + "text.h5";
   const std::string long_text(100000, 'x');
   {
     RecordWriter w(path, "element_test");
@@ -52,7 +64,7 @@ TEST(Record, EmptyAndLongTextAttributesRoundTrip) {
 }
 
 TEST(Record, UncommittedWriterLeavesNothing) {
-  const std::string path = "record_test/aborted.h5";
+  const std::string path = own_dir() + "aborted.h5";
   std::string tmp;
   {
     RecordWriter w(path, "element_test");
@@ -65,19 +77,20 @@ TEST(Record, UncommittedWriterLeavesNothing) {
 }
 
 TEST(Record, RejectsNamesOutsideTheGlossary) {
-  RecordWriter w("record_test/bad.h5", "element_test");
+  RecordWriter w(own_dir() + "bad.h5", "element_test");
   const std::vector<double> x = {1.0};
   EXPECT_THROW(w.write("series/pressure_kpa", x), std::logic_error);
 }
 
 TEST(Record, CsvIsAtomicWithUnitsInHeader) {
-  write_csv_atomic("record_test/a.csv", {"p", "eps_v"}, {{1.0, 2.0}, {0.1, 0.2}});
-  std::ifstream in("record_test/a.csv");
+  const std::string path = own_dir() + "a.csv";
+  write_csv_atomic(path, {"p", "eps_v"}, {{1.0, 2.0}, {0.1, 0.2}});
+  std::ifstream in(path);
   std::string header;
   std::getline(in, header);
   EXPECT_EQ(header, "p[Pa],eps_v");
 }
 
 TEST(Record, MissingFileIsAnIoError) {
-  EXPECT_THROW(RecordReader("record_test/none.h5"), IoError);
+  EXPECT_THROW(RecordReader(own_dir() + "none.h5"), IoError);
 }
