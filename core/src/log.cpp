@@ -32,8 +32,10 @@ void Progress::update(double done) {
                100 * frac, elapsed, eta);
     std::fflush(log_.stream());
   } else {
+    // A log file gets one line per new decile: the fraction of a stage can step back (it is
+    // the largest of several stop criteria's estimates), and a line per wobble is noise.
     const int decile = static_cast<int>(frac * 10);
-    if (decile == last_decile_) return;
+    if (decile <= last_decile_) return;
     last_decile_ = decile;
     fmt::print(log_.stream(), "{}: {:3.0f} %  elapsed {:.1f} s  ETA {:.1f} s\n", label_,
                100 * frac, elapsed, eta);
