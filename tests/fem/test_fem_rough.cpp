@@ -10,6 +10,7 @@
 //    to the smooth one;
 //  - into plasticity (drained MCC) the run stays converged and the restrained ends carry more
 //    axial stress than the smooth specimen at the same platen displacement.
+#include "fem_restraint_check.hpp"
 #include "fem_test_util.hpp"
 
 #include <gtest/gtest.h>
@@ -62,25 +63,7 @@ TEST(FemRough, ElasticWithoutPoissonEffectRoughEqualsSmooth) {
 }
 
 TEST(FemRough, ElasticRestraintStiffensAndFadesWithSlenderness) {
-  const double nu = 0.3;
-  const double e_oed = E * (1 - nu) / ((1 + nu) * (1 - 2 * nu));
-  EXPECT_NEAR(apparent_modulus(1, nu, false) / E, 1.0, 1e-9) << "smooth: homogeneous";
-  const std::vector<double> hd{0.5, 1, 2, 4};
-  std::vector<double> excess;
-  for (double s : hd) {
-    const double e = apparent_modulus(s, nu, true);
-    std::printf("rough platens, H/D = %.1f: E_app / E = %.6f (E_oed / E = %.4f)\n", s, e / E,
-                e_oed / E);
-    EXPECT_GT(e, E * (1 + 1e-6)) << "H/D " << s;
-    EXPECT_LT(e, e_oed) << "H/D " << s;
-    excess.push_back(e / E - 1);
-  }
-  for (std::size_t i = 1; i < excess.size(); ++i) EXPECT_LT(excess[i], excess[i - 1]);
-  // End zones of fixed length: doubling H halves the excess once H > D (within 15 %: the two
-  // end zones still interact a little at H = 2D).
-  const double halving = excess[2] / excess[3];
-  EXPECT_GT(halving, 1.7);
-  EXPECT_LT(halving, 2.3);
+  expect_end_restraint_fades(apparent_modulus, E, "cylinder");
 }
 
 namespace {

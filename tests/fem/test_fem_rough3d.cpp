@@ -15,6 +15,7 @@
 //    values, the glued ends carry more axial stress than smooth platens at the same platen
 //    displacement, the state is no longer uniform, and the material glued to the platen (a
 //    "dead zone", Rowe & Barden 1964) strains plastically less than the specimen's centre.
+#include "fem_restraint_check.hpp"
 #include "fem_test_util.hpp"
 
 #include "clastic/core/record.hpp"
@@ -81,27 +82,7 @@ TEST(FemRough3d, ElasticWithoutPoissonEffectRoughEqualsSmooth) {
 }
 
 TEST(FemRough3d, ElasticRestraintStiffensAndFadesWithSlenderness) {
-  const double nu = 0.3;
-  const double e_oed = E * (1 - nu) / ((1 + nu) * (1 - 2 * nu));
-  EXPECT_NEAR(apparent_modulus(1, nu, false) / E, 1.0, 1e-9) << "smooth: homogeneous";
-  const std::vector<double> hd{0.5, 1, 2, 4};
-  std::vector<double> excess;
-  for (double s : hd) {
-    const double e = apparent_modulus(s, nu, true);
-    std::printf("3-D prism, rough platens, H/D = %.1f: E_app / E = %.6f (E_oed / E = %.4f)\n",
-                s, e / E, e_oed / E);
-    EXPECT_GT(e, E * (1 + 1e-6)) << "H/D " << s;
-    EXPECT_LT(e, e_oed) << "H/D " << s;
-    excess.push_back(e / E - 1);
-  }
-  for (std::size_t i = 1; i < excess.size(); ++i) EXPECT_LT(excess[i], excess[i - 1]);
-  // End zones of fixed length: doubling H halves the excess once H > D. [1.7, 2.3] as for
-  // the cylinder: the two end zones still interact a little at H = 2D, and the cells
-  // (0.125 D) resolve the platen corner's singular stress only approximately.
-  const double halving = excess[2] / excess[3];
-  std::printf("excess ratio H/D 2 -> 4: %.3f\n", halving);
-  EXPECT_GT(halving, 1.7);
-  EXPECT_LT(halving, 2.3);
+  expect_end_restraint_fades(apparent_modulus, E, "3-D prism");
 }
 
 namespace {
