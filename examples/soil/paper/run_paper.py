@@ -15,9 +15,13 @@ Each laboratory input redraws the bond strengths on its packing (bond_strength b
 sample.file), so the crushable and unbreakable 1D tests, and Tests 1 and 3, share their grains.
 Up to -j cores are busy at once (a fan takes two). A job whose record exists is not rerun; a
 job whose checkpoint (<record>.ckpt) exists is resumed (`clastic lab --resume`), so the script
-can be stopped and started again at any time. Each job's wall and CPU time (os.wait4) goes to
-<work>/timings.json; the logs to <work>/<job>.log. At the end examples/paper_soil.py writes the
-figures and <work>/table.md from whatever records exist.
+can be stopped and started again at any time. Each job runs with OMP_NUM_THREADS=1: the engine's
+loops serial, a fan's probes spread over its -t threads (one probe each), so that jobs sharing
+the cores never spin at each other's OpenMP barriers. A running job has <work>/<job>.pid: a
+second runner on the same folder (after the first was stopped while its jobs went on) waits for
+a job whose pid is alive instead of starting it again, and counts its cores as busy. Each job's
+wall and CPU time (os.wait4) goes to <work>/timings.json; the logs to <work>/<job>.log. At the
+end examples/paper_soil.py writes the figures and <work>/table.md from whatever records exist.
 """
 import argparse
 import json
@@ -57,6 +61,25 @@ def command(clastic, name, kind, cores):
     return cmd
 
 
+def alive(pid):
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        return True
+    return True
+
+
+def foreign_pid(name):
+    """The pid of `name` started by another runner and still running, else None."""
+    try:
+        pid = int(open(name + ".pid").read().split()[0])
+    except (OSError, ValueError, IndexError):
+        return None
+    return pid if pid != os.getpid() and alive(pid) else None
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
     ap.add_argument("--clastic", required=True)
@@ -77,15 +100,27 @@ def main():
             and not os.path.exists(output_of(j[0], j[1]))]
     running = {}  # pid -> (name, cores, t0, log)
     planned = set()  # --dry-run: the jobs it would have started (their outputs count as made)
-    free = a.j
-    while todo or running:
+    foreign = {}  # jobs of another runner still running: name -> (pid, cores)
+    for job in list(todo):
+        pid = foreign_pid(job[0])
+        if pid is not None:
+            foreign[job[0]] = (pid, min(job[3], a.j))
+            todo.remove(job)
+            print(f"{job[0]}: running already (pid {pid}); waiting for it", flush=True)
+    free = a.j - sum(c for _, c in foreign.values())
+    while todo or running or foreign:
+        for name, (pid, cores) in list(foreign.items()):
+            if not alive(pid):
+                del foreign[name]
+                free += cores
+                print(time.strftime("%H:%M:%S"), f"{name}: the other runner's job ended", flush=True)
         started = False
         for job in list(todo):
             name, kind, deps, cores = job
             if any(not os.path.exists(output_of(d, "prepare")) and d not in planned
                    for d in deps):
                 if not any(d in [j[0] for j in todo] or d in [r[0] for r in running.values()]
-                           for d in deps):
+                           or d in foreign for d in deps):
                     print(f"{name}: its sample is missing and not scheduled; skipped")
                     todo.remove(job)
                 continue
@@ -99,7 +134,10 @@ def main():
                 planned.add(name)
                 continue
             log = open(name + ".log", "a")
-            p = subprocess.Popen(cmd + ["-q"], stdout=log, stderr=subprocess.STDOUT)
+            env = dict(os.environ, OMP_NUM_THREADS="1")
+            p = subprocess.Popen(cmd + ["-q"], stdout=log, stderr=subprocess.STDOUT, env=env)
+            with open(name + ".pid", "w") as f:
+                f.write(f"{p.pid}\n")
             running[p.pid] = (name, need, time.time(), log)
             free -= need
             started = True
@@ -108,13 +146,22 @@ def main():
                 break
             continue
         if not running:
+            if foreign:
+                time.sleep(10)
+                continue
             if todo and not started:
                 print("nothing can start:", [j[0] for j in todo])
                 break
             continue
-        pid, status, usage = os.wait4(-1, 0)
+        # Block for our own children, but look at the other runner's jobs every 10 s.
+        pid, status, usage = os.wait4(-1, os.WNOHANG if foreign else 0)
+        if pid == 0:
+            time.sleep(10)
+            continue
         name, need, t0, log = running.pop(pid)
         log.close()
+        if os.path.exists(name + ".pid"):
+            os.remove(name + ".pid")
         free += need
         rc = os.waitstatus_to_exitcode(status)
         prev = timings.get(name, {"wall": 0.0, "cpu": 0.0, "runs": 0})
