@@ -10,10 +10,10 @@ prepared sample files are found there):
   prepare_159, prepare_389                           (the two packings)
   oedometer_159_flaws, oedometer_159_unbreakable     (1D on the 159-grain packing)
   isotropic_389_identical                            (Test 1 on the 389-grain packing)
-  fan_389_flaws                                      (Test 3 and probes a..h, two threads)
+  fan_389_flaws                                      (Test 3 and probes a..h; the probes on two threads)
 Each laboratory input redraws the bond strengths on its packing (bond_strength beside
 sample.file), so the crushable and unbreakable 1D tests, and Tests 1 and 3, share their grains.
-Up to -j cores are busy at once (a fan takes two). A job whose record exists is not rerun; a
+Up to -j jobs run at once (a fan's probes add a thread). A job whose record exists is not rerun; a
 job whose checkpoint (<record>.ckpt) exists is resumed (`clastic lab --resume`), so the script
 can be stopped and started again at any time. Each job runs with OMP_NUM_THREADS=1: the engine's
 loops serial, a fan's probes spread over its -t threads (one probe each), so that jobs sharing
@@ -35,13 +35,17 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 EXAMPLES = os.path.dirname(os.path.dirname(HERE))
 
 JOBS = [
-    # name, command kind, depends on, cores
-    ("prepare_159", "prepare", [], 1),
-    ("prepare_389", "prepare", [], 1),
-    ("oedometer_159_flaws", "lab", ["prepare_159"], 1),
-    ("oedometer_159_unbreakable", "lab", ["prepare_159"], 1),
-    ("isotropic_389_identical", "lab", ["prepare_389"], 1),
-    ("fan_389_flaws", "lab", ["prepare_389"], 2),
+    # name, command kind, depends on, cores counted against -j, threads (-t). In this order of
+    # priority: the fan is the longest job (Test 3, then eight probes), so it starts first; its
+    # stages run on one thread and only its probes on two, so it counts as one core (while its
+    # probes run, the cores are shared by one thread more than -j: no thread spins, the work
+    # is the same).
+    ("prepare_159", "prepare", [], 1, 1),
+    ("prepare_389", "prepare", [], 1, 1),
+    ("oedometer_159_flaws", "lab", ["prepare_159"], 1, 1),
+    ("fan_389_flaws", "lab", ["prepare_389"], 1, 2),
+    ("isotropic_389_identical", "lab", ["prepare_389"], 1, 1),
+    ("oedometer_159_unbreakable", "lab", ["prepare_159"], 1, 1),
 ]
 GROUPS = {"prep": "prepare_", "1d": "oedometer_", "iso": "isotropic_", "fan": "fan_"}
 
@@ -50,12 +54,12 @@ def output_of(name, kind):
     return name + (".sample" if kind == "prepare" else ".h5")
 
 
-def command(clastic, name, kind, cores):
+def command(clastic, name, kind, threads):
     inp = name + ".yaml"
     if kind == "prepare":
         return [clastic, "prepare", inp, "-o", name + ".sample", "-r", name + ".h5", "-t",
-                str(cores)]
-    cmd = [clastic, "lab", inp, "-o", name + ".h5", "-t", str(cores)]
+                str(threads)]
+    cmd = [clastic, "lab", inp, "-o", name + ".h5", "-t", str(threads)]
     if os.path.exists(name + ".h5.ckpt"):
         cmd += ["--resume", name + ".h5.ckpt"]
     return cmd
@@ -116,7 +120,7 @@ def main():
                 print(time.strftime("%H:%M:%S"), f"{name}: the other runner's job ended", flush=True)
         started = False
         for job in list(todo):
-            name, kind, deps, cores = job
+            name, kind, deps, cores, threads = job
             if any(not os.path.exists(output_of(d, "prepare")) and d not in planned
                    for d in deps):
                 if not any(d in [j[0] for j in todo] or d in [r[0] for r in running.values()]
@@ -127,7 +131,7 @@ def main():
             need = min(cores, a.j)
             if need > free:
                 continue
-            cmd = command(clastic, name, kind, need)
+            cmd = command(clastic, name, kind, threads)
             print(time.strftime("%H:%M:%S"), "start", " ".join(cmd), flush=True)
             todo.remove(job)
             if a.dry_run:
@@ -165,7 +169,7 @@ def main():
         free += need
         rc = os.waitstatus_to_exitcode(status)
         prev = timings.get(name, {"wall": 0.0, "cpu": 0.0, "runs": 0})
-        timings[name] = {"wall": prev["wall"] + time.time() - t0,
+        timings[name] = {**prev, "wall": prev["wall"] + time.time() - t0,
                          "cpu": prev["cpu"] + usage.ru_utime + usage.ru_stime,
                          "runs": prev["runs"] + 1, "rc": rc, "cores": need}
         with open("timings.json.tmp", "w") as f:
