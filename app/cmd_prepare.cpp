@@ -64,6 +64,12 @@ void add_prepare_command(CLI::App& app) {
                                names[int(h.stage[r])], h.step[r], h.unbalanced[r], sp.tolerance,
                                h.e_macro[r], 1e-3 * sw, h.bonds_broken[r],
                                std::chrono::duration<double>(now - t0).count()));
+        },
+        [&](const dem::CompactionEvaluation& ev) {
+          log.info(fmt::format("  e control: compaction friction {:.6g}: e {:.4f} compacted, "
+                               "{:.4f} with friction restored (target {} +- {}), {} steps{}",
+                               ev.friction, ev.e_compaction, ev.e, sp.e0, sp.e_tolerance,
+                               ev.steps, ev.converged ? "" : ", NOT CONVERGED"));
         });
     const double secs =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -99,11 +105,21 @@ void add_prepare_command(CLI::App& app) {
     const double e = dem::macro_void_ratio(p.sample);
     log.info(fmt::format("  e macro {:.4f} (target {}), e ball-level {:.4f}", e, sp.e0,
                          dem::ball_void_ratio(s)));
-    // The servo moves the walls from the e0 box (docs/soil-samples.md, "What e0 is reachable");
-    // only initial_stress 0 keeps e = e0 exactly.
-    if (sp.initial_stress > 0 && std::abs(e - sp.e0) > 1e-3)
+    // e_control friction searches the compaction friction for e = e0 (docs/soil-samples.md,
+    // "e0 under an initial stress"); e_control none leaves e where the servo puts it.
+    if (const auto& c = p.compaction; !c.evaluations.empty()) {
+      log.info(fmt::format("  e control: compaction friction {:.6g} kept ({} of {} "
+                           "evaluations, {} steps in all)",
+                           c.kept().friction, c.best + 1, c.evaluations.size(),
+                           p.stages.back().steps));
+      if (!c.met)
+        log.warn(fmt::format("e0 = {} not met within e_tolerance {} after {} evaluations "
+                             "(sample.compaction_evaluations): the closest, e = {:.4f}, is kept",
+                             sp.e0, sp.e_tolerance, c.evaluations.size(), e));
+    } else if (sp.initial_stress > 0 && std::abs(e - sp.e0) > 1e-3)
       log.warn(fmt::format("the servo walls moved the box from e0 = {} to e = {:.4f} to reach "
-                           "{:g} Pa (sample.initial_stress: 0 keeps the e0 box)",
+                           "{:g} Pa (sample.e_control: friction searches for e0; "
+                           "initial_stress: 0 keeps the e0 box)",
                            sp.e0, e, sp.initial_stress));
     log.info(fmt::format("  contacts: {} between grains, {} within grains (broken bonds), {} "
                          "on the walls",

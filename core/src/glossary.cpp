@@ -63,6 +63,8 @@ const std::vector<GlossaryEntry>& glossary() {
       {"kinetic_energy_limit", "J", "equilibrium bound on the kinetic energy: ball mass x (kinetic_tolerance d / dt)^2 / 2"},
       {"porosity", "-", "porosity of the sample"},
       {"e_macro", "-", "macro void ratio with grains as solid spheres of diameter D"},
+      {"e_compaction", "-", "macro void ratio at the end of a preparation's servo compaction, before the grains' friction is restored"},
+      {"compaction_friction", "-", "ball friction coefficient during a preparation's servo compaction (e0 control)"},
       {"e_ball", "-", "ball-level void ratio"},
       {"box_size", "m", "edge lengths of the walled sample box x y z"},
       {"stage_name", "-", "name of a preparation or protocol stage"},

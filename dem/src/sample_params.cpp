@@ -69,6 +69,26 @@ const ParamTable& sample_param_table() {
           real("wall_friction", "-", 0.0, 0.0, 10.0, "wall-ball friction coefficient"),
           real("servo_alpha", "-", 0.5, 0.0, 1.0, "servo relaxation factor (PFC)", true, false),
           positive("servo_velocity", "m/s", 1.0, "servo wall velocity cap"),
+          choice("e_control", {"friction", "none"}, "friction",
+                 "how e0 is met at initial_stress > 0: friction, the compaction friction is "
+                 "searched so that e = e0 within e_tolerance after the grains' friction is "
+                 "restored; none, the servo walls close the e0 box at the grains' friction and e "
+                 "is wherever that stops"),
+          real("e_tolerance", "-", 0.005, 0.0, 1.0,
+               "e_control friction: the final macro void ratio within this of e0", true, false),
+          real("compaction_dilation", "-", 1.3, 1.0, 100.0,
+               "e_control friction: the compactions start from the stage-3 state with its "
+               "grains moved apart, rigidly, to a box of this x the e0 box volume (1 + e_start "
+               "= this x (1 + e0)): the loosest e reachable is below e_start",
+               true, false),
+          real("compaction_friction_max", "-", 0.5, 0.0, 10.0,
+               "e_control friction: upper end of the compaction friction bracket [0, this] (the "
+               "paper's grain friction 0.5; above the grains' friction, restoring it lets "
+               "contacts slide)",
+               true, false),
+          integer("compaction_evaluations", 12, 2, 1000,
+                  "e_control friction: compactions at most in the search (the two ends of the "
+                  "bracket, then bisection)"),
       });
   return t;
 }
@@ -98,6 +118,12 @@ SampleSpec sample_spec_from(const ParamValues& v) {
   s.wall_friction = v.real("wall_friction");
   s.servo_alpha = v.real("servo_alpha");
   s.servo_velocity = v.real("servo_velocity");
+  s.e_control = v.text("e_control") == "none" ? SampleSpec::EControl::None
+                                              : SampleSpec::EControl::Friction;
+  s.e_tolerance = v.real("e_tolerance");
+  s.compaction_dilation = v.real("compaction_dilation");
+  s.compaction_friction_max = v.real("compaction_friction_max");
+  s.compaction_evaluations = v.integer("compaction_evaluations");
   return s;
 }
 } // namespace

@@ -80,26 +80,33 @@ namespace {
 
 class Stages {
 public:
-  Stages(const PrepareSetup& setup, PreparedSample& out, const PrepareProgress& progress)
-      : su_(setup), sp_(setup.sample), out_(out), progress_(progress) {}
+  Stages(const PrepareSetup& setup, PreparedSample& out, const PrepareProgress& progress,
+         const CompactionProgress& on_evaluation)
+      : su_(setup), sp_(setup.sample), out_(out), progress_(progress),
+        on_evaluation_(on_evaluation), hist_(&out.history) {}
 
   /// One equilibrium check: measures into the history; returns the unbalanced ratio.
   Measures check(const System& s, int stage, long steps, long broken_before) {
     const Measures m = measure(s, box_volume(s));
-    auto& h = out_.history;
+    auto& h = *hist_;
     h.stage.push_back(stage);
     h.step.push_back(double(steps));
     h.time.push_back(s.time());
     h.unbalanced.push_back(m.unbalanced);
-    const double vs =
-        su_.sample.n_grains * std::numbers::pi * std::pow(out_.sample.grain_diameter, 3) / 6.0;
-    h.e_macro.push_back(box_volume(s) / vs - 1.0);
+    h.e_macro.push_back(void_ratio(s));
     h.pressure.push_back(m.pressure);
     h.kinetic_energy.push_back(m.kinetic_energy);
     for (std::size_t k = 0; k < 6; ++k) h.sigma_wall.push_back(s.wall_states()[k].stress);
     h.bonds_broken.push_back(double(s.bonds.size() - s.bonds.n_intact() + broken_before));
     if (progress_) progress_(h);
     return m;
+  }
+
+  /// Macro void ratio of the box of `s` (sample.hpp: grains as spheres of D).
+  double void_ratio(const System& s) const {
+    const double vs =
+        su_.sample.n_grains * std::numbers::pi * std::pow(out_.sample.grain_diameter, 3) / 6.0;
+    return box_volume(s) / vs - 1.0;
   }
 
   /// Equilibrium (sample_prepare.hpp): the residual force measure below `tolerance` and the
@@ -155,6 +162,9 @@ public:
     out_.sample.input = su_.input;
     const double edge = box_edge_for(n, D, sp_.e0);
     out_.edge0 = edge;
+    out_.edge_start = edge;
+    const bool friction_control =
+        sp_.initial_stress > 0 && sp_.e_control == SampleSpec::EControl::Friction;
     const double dexo = sp_.exo_ratio * D;
     out_.exo_diameter = dexo;
 
@@ -307,29 +317,11 @@ public:
       g.bonds.tensile[k] = out_.normal_strength[k];
       g.bonds.shear[k] = out_.shear_strength[k];
     }
-    g.set_contact_law({mat.kn, mat.ks, 0, 0, mat.friction});
-    const bool servo = sp_.initial_stress > 0;
-    for (auto& w : g.walls) {
-      w.kt = mat.ks;
-      w.mu = sp_.wall_friction;
-      w.servo = servo;
-      w.target = sp_.initial_stress;
-      w.alpha = sp_.servo_alpha;
-      w.v_max = sp_.servo_velocity;
-      w.velocity = {};
+    if (!friction_control) {
+      settle(g, mat.friction, stress);
+    } else {
+      stress = compaction_search(g, broken0);
     }
-    update_wall_areas(g);
-    g.init();
-    cycle(g, 3, d, mat.kn, stress, [&](const Measures& m) {
-      if (servo) {
-        for (const auto& ws : g.wall_states())
-          if (std::abs(ws.stress - sp_.initial_stress) >
-              sp_.stress_tolerance * sp_.initial_stress)
-            return false;
-        if (m.n_contacts == 0) return false;
-      }
-      return at_rest(m, stress);
-    });
     stress.bonds_broken = long(g.bonds.size() - g.bonds.n_intact()) - broken0;
     stress.seconds = seconds_since(t0);
     out_.stages.push_back(stress);
@@ -346,6 +338,184 @@ private:
   const SampleSpec& sp_;
   PreparedSample& out_;
   const PrepareProgress& progress_;
+  const CompactionProgress& on_evaluation_;
+  PrepareHistory* hist_; ///< where check() writes: the sample's, or an evaluation's
+
+  /// Stage 4 at ball friction `friction`: the grains' contact law with it, the walls servo-
+  /// controlled to the initial stress (or fixed with initial_stress 0), cycled until every wall
+  /// is within stress_tolerance of the target and the sample is at rest.
+  void settle(System& g, double friction, StageReport& rep) {
+    const GrainMaterial& mat = su_.grain.material;
+    g.set_contact_law({mat.kn, mat.ks, 0, 0, friction});
+    const bool servo = sp_.initial_stress > 0;
+    for (auto& w : g.walls) {
+      w.kt = mat.ks;
+      w.mu = sp_.wall_friction;
+      w.servo = servo;
+      w.target = sp_.initial_stress;
+      w.alpha = sp_.servo_alpha;
+      w.v_max = sp_.servo_velocity;
+      w.velocity = {};
+    }
+    update_wall_areas(g);
+    g.init();
+    cycle_at_stress(g, rep);
+  }
+
+  void cycle_at_stress(System& g, StageReport& rep) {
+    const bool servo = sp_.initial_stress > 0;
+    cycle(g, 3, su_.grain.ball_diameter, su_.grain.material.kn, rep, [&](const Measures& m) {
+      if (servo) {
+        for (const auto& ws : g.wall_states())
+          if (std::abs(ws.stress - sp_.initial_stress) >
+              sp_.stress_tolerance * sp_.initial_stress)
+            return false;
+        if (m.n_contacts == 0) return false;
+      }
+      return at_rest(m, rep);
+    });
+  }
+
+  /// The grains' own friction back on a sample compacted at another: the contact law changed in
+  /// place, so that the contacts keep their shear springs (init() would drop them, and with them
+  /// the tangential forces that hold the packing), and the time step set as the automatic step
+  /// sets it (dt_safety x critical), since the critical step falls where the tangential
+  /// stiffness comes on (mu_c = 0 runs without it); then a new equilibrium at the stress.
+  void restore_friction(System& s, StageReport& rep) {
+    const GrainMaterial& mat = su_.grain.material;
+    s.set_contact_law({mat.kn, mat.ks, 0, 0, mat.friction});
+    s.set_time_step(sp_.dt_safety * s.critical_time_step());
+    rep.converged = false;
+    cycle_at_stress(s, rep);
+  }
+
+  /// The start of every compaction (e_control friction): the stage-3 state with the box scaled
+  /// by `s` about its centre and each grain translated with it, rigidly (its balls by the same
+  /// (s - 1) (c_grain - c_box), c_grain the mean of its ball centres), so that the bonds keep
+  /// their state and every contact between grains and with a wall opens (touching grains move
+  /// apart by about (s - 1) D), at rest (velocities zeroed). From the e0 box a compaction ends
+  /// below e0; from this box the loosest e is below (1 + e0) s^3 - 1 (with s^3 the
+  /// compaction_dilation) instead, so that e0 lies inside the range of e(mu_c). The state of
+  /// the e0 box (stages 1-3) is the one every mode shares.
+  static System dilated(const System& g, double s) {
+    System out = g;
+    Vec3 c;
+    for (int a = 0; a < 3; ++a)
+      c[a] = 0.5 * (g.walls[std::size_t(2 * a)].point[a] + g.walls[std::size_t(2 * a + 1)].point[a]);
+    std::size_t n_grains = 0;
+    for (std::int32_t k : g.balls.grain) n_grains = std::max(n_grains, std::size_t(k) + 1);
+    std::vector<Vec3> centroid(n_grains, Vec3{});
+    std::vector<double> count(n_grains, 0.0);
+    for (std::size_t b = 0; b < g.balls.size(); ++b) {
+      centroid[std::size_t(g.balls.grain[b])] += g.balls.x[b];
+      count[std::size_t(g.balls.grain[b])] += 1;
+    }
+    for (std::size_t k = 0; k < n_grains; ++k) centroid[k] = centroid[k] * (1.0 / count[k]);
+    for (std::size_t b = 0; b < out.balls.size(); ++b) {
+      out.balls.x[b] += (centroid[std::size_t(g.balls.grain[b])] - c) * (s - 1.0);
+      out.balls.v[b] = {};
+      out.balls.w[b] = {};
+    }
+    for (auto& w : out.walls)
+      for (int a = 0; a < 3; ++a)
+        if (w.normal[a] != 0) w.point[a] = c[a] + s * (w.point[a] - c[a]);
+    for (int a = 0; a < 3; ++a) {
+      out.box.lo[a] = c[a] + s * (g.box.lo[a] - c[a]);
+      out.box.hi[a] = c[a] + s * (g.box.hi[a] - c[a]);
+    }
+    return out;
+  }
+
+  /// Stage 4 with e_control friction (sample_e_control.hpp): each evaluation compacts a copy of
+  /// the stage-3 state `g` at mu_c, restores the grains' friction and re-equilibrates; the
+  /// evaluation closest to e0 becomes `g` and its history the sample's. The report is the kept
+  /// evaluation's end state, with the steps of all evaluations (what the stage cost).
+  StageReport compaction_search(System& g, long broken0) {
+    const double s_edge = std::cbrt(sp_.compaction_dilation);
+    const System start = dilated(g, s_edge);
+    out_.edge_start = s_edge * out_.edge0;
+    const PrepareHistory history0 = out_.history;
+    const double mu_grain = su_.grain.material.friction;
+    System kept;
+    PrepareHistory kept_history;
+    StageReport kept_report;
+    double kept_gap = 0;
+    long total_steps = 0;
+    const auto evaluate = [&](double mu) {
+      const auto t0 = Clock::now();
+      System s = start;
+      PrepareHistory h = history0;
+      hist_ = &h;
+      StageReport rep{"initial_stress"};
+      CompactionEvaluation ev;
+      ev.friction = mu;
+      settle(s, mu, rep);
+      ev.e_compaction = void_ratio(s);
+      bool converged = rep.converged;
+      if (mu != mu_grain) {
+        restore_friction(s, rep);
+        converged = converged && rep.converged;
+      }
+      hist_ = &out_.history;
+      rep.converged = converged;
+      ev.e = void_ratio(s);
+      ev.steps = rep.steps;
+      ev.converged = converged;
+      ev.bonds_broken = long(s.bonds.size() - s.bonds.n_intact()) - broken0;
+      ev.seconds = seconds_since(t0);
+      total_steps += rep.steps;
+      // The same rule as the search's best: strictly closer, the first of equals.
+      const double gap = std::abs(ev.e - sp_.e0);
+      if (kept_history.stage.empty() || gap < kept_gap) {
+        kept = std::move(s);
+        kept_history = std::move(h);
+        kept_report = rep;
+        kept_gap = gap;
+      }
+      if (on_evaluation_) on_evaluation_(ev);
+      return ev;
+    };
+    CompactionSearch search =
+        search_compaction_friction(sp_.e0, sp_.e_tolerance, sp_.compaction_friction_max,
+                                   sp_.compaction_evaluations, evaluate);
+    if (!search.reachable) unreachable(search);
+    g = std::move(kept);
+    out_.history = std::move(kept_history);
+    out_.compaction = std::move(search);
+    kept_report.steps = total_steps;
+    return kept_report;
+  }
+
+  /// e0 outside what the bracket's ends reach: an input error at sample.e0 with both ends and
+  /// what to change.
+  [[noreturn]] void unreachable(const CompactionSearch& search) const {
+    const double e_hi = search.evaluations.at(0).e, e_lo = search.evaluations.at(1).e;
+    const bool loose = sp_.e0 > std::max(e_hi, e_lo);
+    const std::string problem = fmt::format(
+        "not reachable at initial_stress {:g} Pa by the compaction friction: compacted from the "
+        "start box of e = {:.4f} (compaction_dilation {:g}), the sample ends at e = {:.4f} with "
+        "friction 0 and e = {:.4f} with compaction_friction_max = {:g} (after the grains' "
+        "friction {:g} is restored; e_tolerance {:g})",
+        sp_.initial_stress, (1.0 + sp_.e0) * sp_.compaction_dilation - 1.0,
+        sp_.compaction_dilation, e_lo, e_hi, sp_.compaction_friction_max,
+        su_.grain.material.friction, sp_.e_tolerance);
+    const CompactionEvaluation& top = search.evaluations.at(0);
+    const std::string change =
+        loose ? fmt::format("e0 <= {:.4f} here. A looser sample at this stress needs grains that "
+                            "hold a looser packing with their own friction (grain.friction, "
+                            "grains of more balls): a compaction friction above it leaves a "
+                            "packing that compacts when the friction is restored (here at "
+                            "compaction friction {:g}: e {:.4f} compacted, {:.4f} restored); "
+                            "initial_stress 0 keeps the e0 box (e = e0 exactly)",
+                            std::max(e_hi, e_lo) + sp_.e_tolerance, top.friction,
+                            top.e_compaction, top.e)
+              : fmt::format("e0 >= {:.4f} here: frictionless compaction is the densest this "
+                            "control makes; initial_stress 0 keeps the e0 box (e = e0 exactly) "
+                            "and a laboratory stage can load it",
+                            std::min(e_hi, e_lo) - sp_.e_tolerance);
+    if (su_.values.size() == 3) su_.values[2].require(false, "e0", problem, change);
+    throw InputError({}, "sample.e0", fmt::format("{:g}", sp_.e0), problem, change);
+  }
 
   static double seconds_since(Clock::time_point t0) {
     return std::chrono::duration<double>(Clock::now() - t0).count();
@@ -354,9 +524,10 @@ private:
 
 } // namespace
 
-PreparedSample prepare_sample(const PrepareSetup& setup, const PrepareProgress& progress) {
+PreparedSample prepare_sample(const PrepareSetup& setup, const PrepareProgress& progress,
+                              const CompactionProgress& on_evaluation) {
   PreparedSample out;
-  Stages(setup, out, progress).run();
+  Stages(setup, out, progress, on_evaluation).run();
   return out;
 }
 

@@ -11,6 +11,11 @@
 //   /exo/position        exo-sphere centres kept after the expansion (n x 3)
 //   /final/*     position (n x 3), radius, grain_id, ball_id of the balls; per bond ball_id
 //                pairs, normal_strength, shear_strength, bond_alive
+//   /e_control/* e_control friction at initial_stress > 0 only: one entry per evaluation of the
+//                compaction friction search, in the order they ran: compaction_friction,
+//                e_compaction (before the friction is restored), e_macro (after: compared with
+//                e0), steps, converged, bonds_broken, wall_time; /summary/compaction_friction is
+//                the kept one; root attributes e_control_met (0/1), e_control_kept (its index)
 #include "clastic/core/record.hpp"
 #include "clastic/dem/measures.hpp"
 #include "clastic/dem/sample_prepare.hpp"
@@ -53,6 +58,7 @@ void write_prepare_record(RecordWriter& w, const PrepareSetup& setup, const Prep
   w.attribute("/", "exo_diameter", p.exo_diameter);
   w.attribute("/", "placement_diameter", p.placement_diameter);
   w.attribute("/", "box_edge_e0", p.edge0);
+  w.attribute("/", "box_edge_start", p.edge_start);
   w.attribute("/", "seed", std::to_string(p.sample.seed));
 
   std::vector<std::string> names;
@@ -89,6 +95,28 @@ void write_prepare_record(RecordWriter& w, const PrepareSetup& setup, const Prep
   w.write("series/sigma_wall", h.sigma_wall, h.stage.size(), 6);
   w.write("series/bonds_broken", h.bonds_broken);
 
+  if (const auto& ev = p.compaction.evaluations; !ev.empty()) {
+    std::vector<double> mu, ec, e, st, cv, bb, ws;
+    for (const auto& x : ev) {
+      mu.push_back(x.friction);
+      ec.push_back(x.e_compaction);
+      e.push_back(x.e);
+      st.push_back(double(x.steps));
+      cv.push_back(x.converged ? 1 : 0);
+      bb.push_back(double(x.bonds_broken));
+      ws.push_back(x.seconds);
+    }
+    w.write("e_control/compaction_friction", mu);
+    w.write("e_control/e_compaction", ec);
+    w.write("e_control/e_macro", e);
+    w.write("e_control/steps", st);
+    w.write("e_control/converged", cv);
+    w.write("e_control/bonds_broken", bb);
+    w.write("e_control/wall_time", ws);
+    w.write("summary/compaction_friction", std::vector<double>{p.compaction.kept().friction});
+    w.attribute("/", "e_control_met", p.compaction.met ? 1.0 : 0.0);
+    w.attribute("/", "e_control_kept", double(p.compaction.best));
+  }
   w.write("exo/position", xyz(p.exo_centres), p.exo_centres.size(), 3);
   w.write("final/position", xyz(s.balls.x), s.balls.size(), 3);
   w.write("final/radius", s.balls.r);

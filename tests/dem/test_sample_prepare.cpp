@@ -3,9 +3,9 @@
 //  - initial_stress 0 (the paper's setting): the sample stays in the box of e0, e = e0 to
 //    rounding, every ball inside the box, no bond broken, at rest by both criteria, its contacts
 //    counted, the same bit for bit for a seed, and its file steps like it;
-//  - initial_stress > 0: the servo walls carry the stress, the sample is at rest, the wall
-//    stress equals the Love-Weber stress, and the walls moved in the direction the stage-3
-//    wall stresses ask for;
+//  - initial_stress > 0 with e_control none: the servo walls carry the stress, the sample is at
+//    rest, the wall stress equals the Love-Weber stress, and the walls moved in the direction
+//    the stage-3 wall stresses ask for;
 //  - the same sample for any thread count.
 // Each preparation runs once in the test case that checks it (ctest runs each case in a process
 // of its own).
@@ -213,8 +213,11 @@ TEST(SamplePrepare, ZeroInitialStressLeavesTheSampleAtRestInTheE0Box) {
 }
 
 TEST(SamplePrepare, ServoWallsCarryTheInitialStressAtRest) {
+  // e_control none: the servo walls alone, from the e0 box at the grains' friction (the friction
+  // control that meets e0 is tested in test_prepare_e0_stress.cpp).
   const double target = 1e5;
-  const PrepareSetup su = sample_test::small_setup(20, 5, target);
+  PrepareSetup su = sample_test::small_setup(20, 5, target);
+  su.sample.e_control = SampleSpec::EControl::None;
   const PreparedSample p = prepare_sample(su);
   expect_well_made(p, su);
   const System& sys = p.sample.system;

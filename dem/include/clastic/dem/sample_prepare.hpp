@@ -19,7 +19,11 @@
 //      own (kn, ks, friction); with initial_stress 0 (the paper's setting: its sample sat in the
 //      e0 box with no initial stress) the walls stay fixed at the e0 box, so e = e0 exactly;
 //      with initial_stress > 0 the six walls follow servos to it until every wall is within
-//      stress_tolerance of it (the walls move, and e is then the e reached, not e0).
+//      stress_tolerance of it. The walls move: with e_control none e is then the e reached, not
+//      e0; with e_control friction (the default) stage 4 is repeated from a copy of the
+//      stage-3 state, its grains moved apart to a looser box (compaction_dilation), at
+//      compaction frictions mu_c searched (sample_e_control.hpp), each followed by the grains'
+//      friction restored and a new equilibrium at the stress, until e = e0 within e_tolerance.
 // Equilibrium (every stage) needs both (docs/soil-samples.md, "Equilibrium"):
 //  - forces: the mean resultant ball force over max(mean contact force, kn kinetic_tolerance d)
 //    below `tolerance`: Itasca's unbalanced force ratio (measures.hpp) where the contacts carry
@@ -41,6 +45,7 @@
 #include "clastic/dem/grain.hpp"
 #include "clastic/dem/grain_strength.hpp"
 #include "clastic/dem/sample.hpp"
+#include "clastic/dem/sample_e_control.hpp"
 
 #include <cstdint>
 #include <functional>
@@ -77,6 +82,16 @@ struct SampleSpec {
   double wall_friction = 0.0;        ///< wall-ball friction [-]
   double servo_alpha = 0.5;          ///< servo relaxation factor [-]
   double servo_velocity = 1.0;       ///< servo velocity cap [m/s]
+  /// How e0 is met at initial_stress > 0 (docs/soil-samples.md, "e0 under an initial stress"):
+  /// Friction, the compaction friction search (sample_e_control.hpp) from the stage-3 state
+  /// dilated by compaction_dilation; None, the servo walls from the e0 box at the grains'
+  /// friction (e is wherever that compaction stops).
+  enum class EControl { Friction, None };
+  EControl e_control = EControl::Friction;
+  double e_tolerance = 0.005;           ///< |e - e0| of the friction control [-]
+  double compaction_dilation = 1.3;     ///< start box volume / e0 box volume [-]
+  double compaction_friction_max = 0.5; ///< upper end of the compaction friction bracket [-]
+  long compaction_evaluations = 12;     ///< compactions at most in the search
 };
 
 /// Everything `clastic prepare` reads: sections grain, bond_strength, sample.
@@ -136,6 +151,10 @@ struct PreparedSample {
   double exo_diameter = 0;       ///< D_exo [m]
   double placement_diameter = 0; ///< diameter at placement [m]
   double edge0 = 0;              ///< box edge at e0 [m]
+  double edge_start = 0;         ///< box edge the compactions start from [m] (edge0 without)
+  /// e_control friction at initial_stress > 0: every evaluation of the compaction friction
+  /// search and the one kept (the sample is its state); empty otherwise.
+  CompactionSearch compaction;
   std::size_t n_bonds = 0;
   std::vector<double> normal_strength, shear_strength; ///< the scheme's values, bond order
   SampleContacts contacts; ///< of the prepared sample
@@ -144,9 +163,14 @@ struct PreparedSample {
 /// Called after every equilibrium check with the history so far (its last row is the check).
 using PrepareProgress = std::function<void(const PrepareHistory&)>;
 
-/// Run the four steps.
+/// Called after every evaluation of the compaction friction search (e_control friction).
+using CompactionProgress = std::function<void(const CompactionEvaluation&)>;
+
+/// Run the four steps. With e_control friction at initial_stress > 0, an e0 that the search's
+/// bracket does not reach is an InputError at sample.e0 naming e at both ends of the bracket.
 [[nodiscard]] PreparedSample prepare_sample(const PrepareSetup& setup,
-                                            const PrepareProgress& progress = {});
+                                            const PrepareProgress& progress = {},
+                                            const CompactionProgress& on_evaluation = {});
 
 /// Record layout (docs/soil-samples.md): /summary, /stages, /series, /exo, /final.
 void write_prepare_record(RecordWriter& w, const PrepareSetup& setup, const PreparedSample& p);
