@@ -57,11 +57,17 @@ def eps_axial(s, r):
     return s["eps_1"][r] - s["eps_1"][r][0]
 
 
+def engineering(eps_natural):
+    """Engineering (vertical compression / initial height) strain of a natural strain: the
+    paper's "15 %" and "30 %" are fractions of the sample's height."""
+    return 1.0 - np.exp(-eps_natural)
+
+
 def oedometer_numbers(path, threshold=1e5):
     """Strain where sigma_v first exceeds `threshold`, K0 early and late, the end state."""
     s, st, attrs = read(path)
     r, k = stage_rows(st, "oedometer")
-    ea = eps_axial(s, r)
+    ea = engineering(eps_axial(s, r))
     sv, k0, b = s["sigma_v"][r], s["k0"][r], s["breakage"][r]
     on = np.nonzero(sv > threshold)[0]
     onset = float(ea[on[0]]) if len(on) else float("nan")
@@ -146,12 +152,12 @@ def fig_1d(crush, unbreak, outdir):
         ok = sv > 1e5
         ax[1].plot(100 * ea[ok], k0[ok], c=c, lw=1, label=lab)
         ax[2].plot(100 * ea, 100 * b, c=c, lw=1, label=lab)
-    ax[0].set(xlabel="axial strain [%]", ylabel="wall stress [MPa]")
+    ax[0].set(xlabel="axial strain (engineering) [%]", ylabel="wall stress [MPa]")
     ax[1].axhline(0.2, ls=":", c="gray")
     ax[1].axhline(0.5, ls=":", c="gray")
-    ax[1].set(xlabel="axial strain [%]", ylabel="K0 = sigma_h / sigma_v (sigma_v > 0.1 MPa)",
+    ax[1].set(xlabel="axial strain (engineering) [%]", ylabel="K0 = sigma_h / sigma_v (sigma_v > 0.1 MPa)",
               ylim=(0, 1.0))
-    ax[2].set(xlabel="axial strain [%]", ylabel="bonds broken [%]")
+    ax[2].set(xlabel="axial strain (engineering) [%]", ylabel="bonds broken [%]")
     for a in ax:
         a.legend(fontsize=7)
     fig.suptitle("1D compression (paper Figs. 3-4: forces after about 15 %, K0 0.2 -> 0.5)")
