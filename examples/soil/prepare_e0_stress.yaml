@@ -3,8 +3,8 @@
 # search (e_control friction, the default at initial_stress > 0). Measured: 5 compactions
 # (friction 0.5, 0, 0.25, 0.125, 0.0625), e = 0.2984 kept, 980,800 steps in stage 4, 48 s CPU.
 #   clastic prepare examples/soil/prepare_e0_stress.yaml -o out/e0_stress.sample
-# For these grains at 100 kPa e0 is reachable in about 0.22-0.27 to 0.31-0.34 (the window moves
-# with the placement); outside it the run stops with an error naming e at both ends.
+# For these grains at 100 kPa the window's ends were 0.19-0.27 and 0.27-0.34 (they move with the
+# placement, which depends on e0); outside it the run stops with an error naming both ends.
 grain: {lattice: hcp, cutoff_ratio: 1.0, ball_diameter: 1.0e-4, seed: 7}
 bond_strength: {scheme: flaws, normal_strength: 5, shear_strength: 5}
 sample:

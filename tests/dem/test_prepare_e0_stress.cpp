@@ -1,0 +1,237 @@
+// e0 under an initial stress (e_control friction: sample_e_control.hpp, docs/soil-samples.md
+// "e0 under an initial stress"), on the main job's demo make-up at 100 kPa (27 grains of 13
+// balls, seed 7: examples/soil/prepare_e0_stress.yaml with other e0):
+//  - a reachable e0 is met within e_tolerance by the sample after the grains' friction is
+//    restored, every wall within the servo tolerance of the target, at rest by both criteria
+//    measured afresh; the evaluations (mu_c, e) are those of a bisection and are in the
+//    record; the same input gives the same sample and evaluations bit for bit;
+//  - an e0 looser than the bracket's loose end is an InputError at sample.e0 that names e0 and
+//    e at both ends of the bracket, after those two evaluations only.
+// The window that the bracket reaches is a property of each placement (docs/soil-samples.md,
+// "Map": the placement depends on e0), so it is not asserted: the first test asserts that e0
+// lies between the e of its two ends (the precondition of the search) and the tolerances that
+// the input declares; the second that e0 is beyond both ends by more than the tolerance.
+#include "clastic/core/error.hpp"
+#include "clastic/core/input.hpp"
+#include "clastic/core/record.hpp"
+#include "clastic/dem/measures.hpp"
+#include "clastic/dem/sample_prepare.hpp"
+
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <string>
+
+#include <unistd.h>
+
+using namespace clastic;
+using namespace clastic::dem;
+
+namespace {
+
+constexpr double kTarget = 1e5;
+
+template <class T> bool same_bits(const std::vector<T>& a, const std::vector<T>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0;
+}
+
+bool same_state(const System& a, const System& b) {
+  bool walls = a.walls.size() == b.walls.size();
+  for (std::size_t k = 0; walls && k < a.walls.size(); ++k)
+    walls = a.walls[k].point == b.walls[k].point &&
+            a.wall_states()[k].stress == b.wall_states()[k].stress;
+  return walls && same_bits(a.balls.x, b.balls.x) && same_bits(a.balls.v, b.balls.v) &&
+         same_bits(a.balls.w, b.balls.w) && same_bits(a.bonds.us, b.bonds.us) &&
+         same_bits(a.bonds.alive, b.bonds.alive) && same_bits(a.shear_history(), b.shear_history()) &&
+         a.dt() == b.dt() && a.step_count() == b.step_count();
+}
+
+bool same_evaluations(const CompactionSearch& a, const CompactionSearch& b) {
+  if (a.evaluations.size() != b.evaluations.size() || a.best != b.best) return false;
+  for (std::size_t k = 0; k < a.evaluations.size(); ++k) {
+    const auto &x = a.evaluations[k], &y = b.evaluations[k];
+    if (std::memcmp(&x.friction, &y.friction, sizeof(double)) != 0 ||
+        std::memcmp(&x.e, &y.e, sizeof(double)) != 0 ||
+        std::memcmp(&x.e_compaction, &y.e_compaction, sizeof(double)) != 0 || x.steps != y.steps)
+      return false;
+  }
+  return true;
+}
+
+/// The demo make-up (examples/soil/prepare_demo.yaml) at 100 kPa, e_control friction, with a
+/// rest criterion 10 x looser in velocity (kinetic_tolerance 1e-6) to keep the test short: each
+/// compaction ends where its creep at the stress falls below 1e-6 d per step instead of 1e-7
+/// (on a 20-grain trial: 90,200 steps instead of 243,000, e 0.3477 against 0.3481).
+PrepareSetup stressed_setup(double e0, double e_tolerance) {
+  const std::string yaml = fmt::format(
+      "grain: {{lattice: hcp, cutoff_ratio: 1.0, ball_diameter: 1.0e-4, seed: 7}}\n"
+      "bond_strength: {{scheme: flaws, normal_strength: 5, shear_strength: 5}}\n"
+      "sample:\n"
+      "  n_grains: 27\n"
+      "  e0: {}\n"
+      "  initial_stress: {}\n"
+      "  e_tolerance: {}\n"
+      "  kinetic_tolerance: 1.0e-6\n"
+      "  expansion_steps: 2000\n"
+      "  relax_steps: 4000\n",
+      e0, kTarget, e_tolerance);
+  auto f = InputFile::parse(yaml, "stressed_sample.yaml");
+  return read_prepare_setup(*f);
+}
+
+} // namespace
+
+TEST(PrepareE0Stress, ReachableE0IsMetAtTheStressAfterTheFrictionIsRestored) {
+  // e0 = 0.25 with the default e_tolerance 0.005.
+  const double e0 = 0.25, tol = 0.005;
+  const PrepareSetup su = stressed_setup(e0, tol);
+  std::vector<CompactionEvaluation> logged;
+  const PreparedSample p =
+      prepare_sample(su, {}, [&](const CompactionEvaluation& ev) { logged.push_back(ev); });
+  const System& sys = p.sample.system;
+  const CompactionSearch& c = p.compaction;
+  const double mu_max = su.sample.compaction_friction_max;
+  {
+    SCOPED_TRACE("the search: the two ends, then midpoints of a bracket around e0");
+    ASSERT_GE(c.evaluations.size(), 2u);
+    EXPECT_TRUE(c.reachable);
+    EXPECT_EQ(c.evaluations[0].friction, mu_max);
+    EXPECT_EQ(c.evaluations[1].friction, 0.0);
+    const double e_hi = c.evaluations[0].e, e_lo = c.evaluations[1].e;
+    EXPECT_LT(std::min(e_hi, e_lo), e0) << "e0 must lie inside the window for this test";
+    EXPECT_GT(std::max(e_hi, e_lo), e0) << "e0 must lie inside the window for this test";
+    // Frictionless compaction packs denser than at the grains' friction (random close against
+    // random loose packing): the orientation the bracket is expected to have.
+    EXPECT_LT(e_lo, e_hi);
+    double a = 0, b = mu_max, ea = e_lo;
+    for (std::size_t k = 2; k < c.evaluations.size(); ++k) {
+      EXPECT_EQ(c.evaluations[k].friction, 0.5 * (a + b)) << k;
+      if ((c.evaluations[k].e - e0) * (ea - e0) > 0) {
+        a = c.evaluations[k].friction;
+        ea = c.evaluations[k].e;
+      } else {
+        b = c.evaluations[k].friction;
+      }
+    }
+    EXPECT_LE(long(c.evaluations.size()), su.sample.compaction_evaluations);
+    for (const auto& ev : c.evaluations) EXPECT_TRUE(ev.converged) << ev.friction;
+    ASSERT_EQ(logged.size(), c.evaluations.size());
+    for (std::size_t k = 0; k < logged.size(); ++k) EXPECT_EQ(logged[k].e, c.evaluations[k].e);
+  }
+  {
+    SCOPED_TRACE("e0 met by the sample kept, after the grains' friction is restored");
+    EXPECT_TRUE(c.met);
+    const double e = macro_void_ratio(p.sample);
+    EXPECT_LE(std::abs(e - e0), tol);
+    EXPECT_EQ(e, c.kept().e);
+    for (const auto& ev : c.evaluations)
+      EXPECT_GE(std::abs(ev.e - e0), std::abs(e - e0)) << "a closer evaluation was not kept";
+    // The grains' own contact law, not the compaction's.
+    EXPECT_EQ(sys.contact_law().mu, su.grain.material.friction);
+    EXPECT_EQ(sys.contact_law().kt, su.grain.material.ks);
+    EXPECT_TRUE(sys.effects().tangential);
+    // The time step within the critical one of the restored law (kt on: a step left from a
+    // frictionless compaction would exceed it).
+    EXPECT_LT(sys.dt(), sys.critical_time_step());
+  }
+  {
+    SCOPED_TRACE("at the stress: every wall within stress_tolerance, servo-controlled");
+    for (const auto& w : sys.walls) {
+      EXPECT_TRUE(w.servo);
+      EXPECT_EQ(w.target, kTarget);
+    }
+    for (const auto& ws : sys.wall_states()) {
+      EXPECT_NEAR(ws.stress, kTarget, su.sample.stress_tolerance * kTarget);
+      EXPECT_GT(ws.n_contacts, 0);
+    }
+  }
+  {
+    SCOPED_TRACE("at rest by both criteria, measured afresh (sample_prepare.hpp definitions)");
+    const Vec3 L = box_size(sys);
+    const Measures m = measure(sys, L.x * L.y * L.z);
+    const double kt = su.sample.kinetic_tolerance, d = p.sample.ball_diameter;
+    double fb = 0, fc = 0, mass = 0;
+    for (std::size_t b = 0; b < sys.balls.size(); ++b) {
+      fb += norm(sys.balls.f[b]);
+      mass += sys.balls.m[b];
+    }
+    for (std::size_t q = 0; q < sys.pairs().size(); ++q) {
+      const auto i = sys.pairs().i[q], j = sys.pairs().j[q];
+      if (norm(sys.pair_separation(q)) < sys.balls.r[i] + sys.balls.r[j])
+        fc += norm(sys.pair_reaction()[q].f);
+    }
+    fb /= double(sys.balls.size());
+    ASSERT_GT(m.n_contacts, 0);
+    fc /= double(m.n_contacts);
+    EXPECT_LT(fb / std::max(fc, su.grain.material.kn * kt * d), su.sample.tolerance);
+    const double v_ref = kt * d / sys.dt();
+    EXPECT_LE(m.kinetic_energy, 0.5 * mass * v_ref * v_ref);
+    ASSERT_EQ(p.stages.size(), 4u);
+    for (const auto& st : p.stages) EXPECT_TRUE(st.converged) << st.name;
+  }
+  {
+    SCOPED_TRACE("record: every evaluation's mu_c and e, the kept one");
+    const std::string path = (std::filesystem::temp_directory_path() /
+                              ("clastic_test_" + std::to_string(::getpid()) + "_e0stress.h5"))
+                                 .string();
+    {
+      RecordWriter w(path, "sample");
+      write_prepare_record(w, su, p);
+      w.commit();
+    }
+    RecordReader r(path);
+    const auto mu = r.reals("e_control/compaction_friction");
+    const auto e = r.reals("e_control/e_macro");
+    const auto ec = r.reals("e_control/e_compaction");
+    ASSERT_EQ(mu.size(), c.evaluations.size());
+    ASSERT_EQ(e.size(), c.evaluations.size());
+    ASSERT_EQ(ec.size(), c.evaluations.size());
+    for (std::size_t k = 0; k < mu.size(); ++k) {
+      EXPECT_EQ(mu[k], c.evaluations[k].friction);
+      EXPECT_EQ(e[k], c.evaluations[k].e);
+      EXPECT_EQ(ec[k], c.evaluations[k].e_compaction);
+    }
+    EXPECT_EQ(r.reals("summary/compaction_friction").at(0), c.kept().friction);
+    EXPECT_EQ(r.reals("summary/e_macro").at(0), macro_void_ratio(p.sample));
+    std::filesystem::remove(path);
+  }
+  {
+    SCOPED_TRACE("deterministic: the same input gives the same evaluations and sample bit for bit");
+    const PreparedSample again = prepare_sample(su);
+    EXPECT_TRUE(same_evaluations(again.compaction, c));
+    EXPECT_TRUE(same_state(again.sample.system, sys));
+  }
+}
+
+TEST(PrepareE0Stress, TooLooseE0IsAnInputErrorNamingBothEndsOfTheBracket) {
+  // e0 = 0.5 (the paper's, and the demo's at zero stress): far looser than grains of 13 balls
+  // with friction 0.5 hold at 100 kPa. The error must come after the two ends and name them.
+  const double e0 = 0.5;
+  const PrepareSetup su = stressed_setup(e0, 0.005);
+  std::vector<CompactionEvaluation> logged;
+  try {
+    (void)prepare_sample(su, {}, [&](const CompactionEvaluation& ev) { logged.push_back(ev); });
+    FAIL() << "an unreachable e0 gave a sample";
+  } catch (const InputError& err) {
+    const std::string msg = err.what();
+    ASSERT_EQ(logged.size(), 2u) << msg;
+    EXPECT_EQ(logged[0].friction, su.sample.compaction_friction_max);
+    EXPECT_EQ(logged[1].friction, 0.0);
+    EXPECT_LT(std::max(logged[0].e, logged[1].e) + su.sample.e_tolerance, e0);
+    // The file and line of e0 (line 5 of the text), the key, the value, both ends.
+    EXPECT_NE(msg.find("stressed_sample.yaml:5"), std::string::npos) << msg;
+    EXPECT_EQ(err.key(), "sample.e0");
+    EXPECT_EQ(err.value(), "0.5");
+    EXPECT_NE(msg.find(fmt::format("e = {:.4f} with friction 0", logged[1].e)), std::string::npos)
+        << msg;
+    EXPECT_NE(msg.find(fmt::format("e = {:.4f} with compaction_friction_max", logged[0].e)),
+              std::string::npos)
+        << msg;
+    EXPECT_NE(err.allowed().find(fmt::format("e0 <= {:.4f}", std::max(logged[0].e, logged[1].e) + su.sample.e_tolerance)),
+              std::string::npos)
+        << msg;
+  }
+}
