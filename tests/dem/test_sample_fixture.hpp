@@ -39,6 +39,9 @@ inline PrepareSetup small_setup(int n_grains, std::uint64_t seed, double initial
 /// loops on its 156 balls.
 inline PreparedSample quick_sample(std::uint64_t seed, std::size_t min_parallel = 0) {
   PrepareSetup su = small_setup(12, seed, 1e5);
+  // The servo stage alone (the stages cut short cannot meet an e0: e_control friction would
+  // stop with its unreachable-e0 error).
+  su.sample.e_control = SampleSpec::EControl::None;
   su.sample.max_steps = 600;
   su.sample.expansion_steps = 400;
   su.sample.relax_steps = 600;
