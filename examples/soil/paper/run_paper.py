@@ -9,7 +9,7 @@ Jobs (inputs beside this script, run with the work folder as working directory, 
 prepared sample files are found there):
   prepare_159, prepare_389                           (the two packings)
   oedometer_159_flaws, oedometer_159_unbreakable     (1D on the 159-grain packing)
-  isotropic_389_identical                            (Test 1 on the 389-grain packing)
+  isotropic_389_identical, isotropic_389_flaws       (Test 1 and Test 3 on the 389-grain packing)
   fan_389_flaws                                      (Test 3 and probes a..h; the probes on two threads)
 Each laboratory input redraws the bond strengths on its packing (bond_strength beside
 sample.file), so the crushable and unbreakable 1D tests, and Tests 1 and 3, share their grains.
@@ -45,6 +45,8 @@ JOBS = [
     ("oedometer_159_flaws", "lab", ["prepare_159"], 1, 1),
     ("fan_389_flaws", "lab", ["prepare_389"], 1, 2),
     ("isotropic_389_identical", "lab", ["prepare_389"], 1, 1),
+    # Test 3 alone (the fan's first two stages, bitwise): its numbers long before the probes end.
+    ("isotropic_389_flaws", "lab", ["prepare_389"], 1, 1),
     ("oedometer_159_unbreakable", "lab", ["prepare_159"], 1, 1),
 ]
 GROUPS = {"prep": "prepare_", "1d": "oedometer_", "iso": "isotropic_", "fan": "fan_"}
@@ -182,7 +184,9 @@ def main():
             "--table", "table.md"]
     for flag, rec in (("--oed-crush", "oedometer_159_flaws.h5"),
                       ("--oed-unbreak", "oedometer_159_unbreakable.h5"),
-                      ("--iso1", "isotropic_389_identical.h5"), ("--iso3", "fan_389_flaws.h5"),
+                      ("--iso1", "isotropic_389_identical.h5"),
+                      ("--iso3", "isotropic_389_flaws.h5" if os.path.exists("isotropic_389_flaws.h5")
+                       else "fan_389_flaws.h5"),
                       ("--fan", "fan_389_flaws.h5")):
         if os.path.exists(rec):
             args += [flag, rec]
