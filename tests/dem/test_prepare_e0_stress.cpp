@@ -11,6 +11,8 @@
 // "Map": the placement depends on e0), so it is not asserted: the first test asserts that e0
 // lies between the e of its two ends (the precondition of the search) and the tolerances that
 // the input declares; the second that e0 is beyond both ends by more than the tolerance.
+#include "test_sample_fixture.hpp"
+
 #include "clastic/core/error.hpp"
 #include "clastic/core/input.hpp"
 #include "clastic/core/record.hpp"
@@ -150,25 +152,7 @@ TEST(PrepareE0Stress, ReachableE0IsMetAtTheStressAfterTheFrictionIsRestored) {
   }
   {
     SCOPED_TRACE("at rest by both criteria, measured afresh (sample_prepare.hpp definitions)");
-    const Vec3 L = box_size(sys);
-    const Measures m = measure(sys, L.x * L.y * L.z);
-    const double kt = su.sample.kinetic_tolerance, d = p.sample.ball_diameter;
-    double fb = 0, fc = 0, mass = 0;
-    for (std::size_t b = 0; b < sys.balls.size(); ++b) {
-      fb += norm(sys.balls.f[b]);
-      mass += sys.balls.m[b];
-    }
-    for (std::size_t q = 0; q < sys.pairs().size(); ++q) {
-      const auto i = sys.pairs().i[q], j = sys.pairs().j[q];
-      if (norm(sys.pair_separation(q)) < sys.balls.r[i] + sys.balls.r[j])
-        fc += norm(sys.pair_reaction()[q].f);
-    }
-    fb /= double(sys.balls.size());
-    ASSERT_GT(m.n_contacts, 0);
-    fc /= double(m.n_contacts);
-    EXPECT_LT(fb / std::max(fc, su.grain.material.kn * kt * d), su.sample.tolerance);
-    const double v_ref = kt * d / sys.dt();
-    EXPECT_LE(m.kinetic_energy, 0.5 * mass * v_ref * v_ref);
+    sample_test::expect_at_rest(sys, su, p.sample.ball_diameter, /*require_contacts=*/true);
     ASSERT_EQ(p.stages.size(), 4u);
     for (const auto& st : p.stages) EXPECT_TRUE(st.converged) << st.name;
   }

@@ -7,7 +7,12 @@
 #pragma once
 
 #include "clastic/core/input.hpp"
+#include "clastic/dem/measures.hpp"
 #include "clastic/dem/sample_prepare.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
 
 #include <string>
 
@@ -47,6 +52,36 @@ inline PreparedSample quick_sample(std::uint64_t seed, std::size_t min_parallel 
   su.sample.relax_steps = 600;
   su.min_parallel = min_parallel;
   return prepare_sample(su);
+}
+
+/// Both equilibrium criteria of a prepared sample, computed here from their definitions
+/// (sample_prepare.hpp) on the state as it is: forces, mean ball force / max(mean contact force,
+/// kn kinetic_tolerance d) below the sample's tolerance; motion, kinetic energy at most
+/// M (kinetic_tolerance d / dt)^2 / 2. With `require_contacts`, a sample without any contact
+/// fails (a loose e0 box may have none; a sample under stress must have some).
+inline void expect_at_rest(const System& sys, const PrepareSetup& su, double ball_diameter,
+                           bool require_contacts) {
+  const Vec3 L = box_size(sys);
+  const Measures m = measure(sys, L.x * L.y * L.z);
+  const double kt = su.sample.kinetic_tolerance, d = ball_diameter;
+  double fb = 0, fc = 0, mass = 0;
+  for (std::size_t b = 0; b < sys.balls.size(); ++b) {
+    fb += norm(sys.balls.f[b]);
+    mass += sys.balls.m[b];
+  }
+  for (std::size_t q = 0; q < sys.pairs().size(); ++q) {
+    const auto i = sys.pairs().i[q], j = sys.pairs().j[q];
+    if (norm(sys.pair_separation(q)) < sys.balls.r[i] + sys.balls.r[j])
+      fc += norm(sys.pair_reaction()[q].f);
+  }
+  fb /= double(sys.balls.size());
+  if (require_contacts) {
+    ASSERT_GT(m.n_contacts, 0);
+  }
+  if (m.n_contacts > 0) fc /= double(m.n_contacts);
+  EXPECT_LT(fb / std::max(fc, su.grain.material.kn * kt * d), su.sample.tolerance);
+  const double v_ref = kt * d / sys.dt();
+  EXPECT_LE(m.kinetic_energy, 0.5 * mass * v_ref * v_ref);
 }
 
 } // namespace clastic::dem::sample_test

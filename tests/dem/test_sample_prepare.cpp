@@ -90,27 +90,7 @@ void expect_well_made(const PreparedSample& p, const PrepareSetup& su) {
   }
   {
     SCOPED_TRACE("at rest now: both equilibrium criteria, measured afresh");
-    // Both bounds computed here from their definitions (sample_prepare.hpp): forces, mean ball
-    // force / max(mean contact force, kn kinetic_tolerance d); motion, M (kinetic_tolerance d /
-    // dt)^2 / 2.
-    const Vec3 L = box_size(sys);
-    const Measures m = measure(sys, L.x * L.y * L.z);
-    const double kt = su.sample.kinetic_tolerance, d = s.ball_diameter;
-    double fb = 0, fc = 0, mass = 0;
-    for (std::size_t b = 0; b < sys.balls.size(); ++b) {
-      fb += norm(sys.balls.f[b]);
-      mass += sys.balls.m[b];
-    }
-    for (std::size_t q = 0; q < sys.pairs().size(); ++q) {
-      const auto i = sys.pairs().i[q], j = sys.pairs().j[q];
-      if (norm(sys.pair_separation(q)) < sys.balls.r[i] + sys.balls.r[j])
-        fc += norm(sys.pair_reaction()[q].f);
-    }
-    fb /= double(sys.balls.size());
-    if (m.n_contacts > 0) fc /= double(m.n_contacts);
-    EXPECT_LT(fb / std::max(fc, su.grain.material.kn * kt * d), su.sample.tolerance);
-    const double v_ref = kt * d / sys.dt();
-    EXPECT_LE(m.kinetic_energy, 0.5 * mass * v_ref * v_ref);
+    sample_test::expect_at_rest(sys, su, s.ball_diameter, /*require_contacts=*/false);
   }
   {
     SCOPED_TRACE("strong bonds break nothing; final strengths are the scheme's");
