@@ -133,6 +133,17 @@ def fan_numbers(path, levels):
             "seconds": float(meta[n].get("wall_time", np.nan)),
             "steps": int(meta[n].get("steps", 0)),
         }
+        # Peak q, and where the path leaves its straight line: the first row farther from the
+        # line through the start along (dp, dq) than 2.5 % of the start's p (0.5 MPa at 20 MPa).
+        k = int(np.argmax(s["q"]))
+        out[n].update(q_peak=float(s["q"][k]), p_at_peak=float(s["p"][k]),
+                      inertial_median=float(np.median(s["inertial_number"])))
+        dp, dq = out[n]["dp"], out[n]["dq"]
+        off = np.abs((s["p"] - s["p"][0]) * dq - (s["q"] - s["q"][0]) * dp) / np.hypot(dp, dq)
+        far = np.nonzero(off > 0.025 * s["p"][0])[0]
+        out[n]["leaves"] = ((float(s["p"][far[0]]), float(s["q"][far[0]]),
+                             float(s["inertial_number"][far[0]])) if len(far) else None)
+        out[n]["series"] = {key: s[key] for key in ("p", "q", "eps_q", "eps_v", "breakage")}
     contours = {}
     for lv in levels:
         pts = plot_soil.contour_points(probes, lv / 100)
@@ -182,6 +193,27 @@ def fig_iso(t1, t3, outdir):
     plot_soil.save(fig, outdir, "paper_isotropic.png")
 
 
+def fig_h(h, h_slow, outdir):
+    """Path h at the fan's rate and at the slower one: p-q path, and q and eps_v against eps_q."""
+    fig, ax = plt.subplots(1, 2, figsize=(11, 4.2))
+    p0 = (h or h_slow)["series"]["p"][0] * MPA
+    ax[0].plot([p0, 5], [0, 15], "k:", lw=1, label="straight path to (5, 15) MPa")
+    ax[0].plot([0, 7], [0, 21], "k--", lw=0.8, label="q/p = 3 (sigma_3 = 0)")
+    for d, lab, c in ((h, "h, 1e11 Pa/s (fan)", "C7"), (h_slow, "h, 1e10 Pa/s", "C3")):
+        if not d:
+            continue
+        s = d["series"]
+        ax[0].plot(s["p"] * MPA, s["q"] * MPA, color=c, label=lab)
+        ax[1].plot(s["eps_q"] - s["eps_q"][0], s["q"] * MPA, color=c, label=f"q: {lab}")
+    ax[0].set_xlabel("p [MPa]"); ax[0].set_ylabel("q [MPa]"); ax[0].set_xlim(0, 21)
+    ax[0].set_ylim(0, 16); ax[0].legend(fontsize=8); ax[0].set_title("path h")
+    ax[1].set_xlabel("eps_q (from the probe start)"); ax[1].set_ylabel("q [MPa]")
+    ax[1].legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(os.path.join(outdir, "soil_probe_h_rates.png"), dpi=130)
+    plt.close(fig)
+
+
 def fmt(x, spec=".3g"):
     return "-" if x is None or (isinstance(x, float) and not np.isfinite(x)) else format(x, spec)
 
@@ -223,11 +255,21 @@ def table(o_c, o_u, i1, i3, fan, contours):
             rows.append(f"| path g: q/p plateau | 1.25 (31 deg) | {fmt(g['qp_tail'], '.2f')} "
                         f"(end {fmt(g['qp_end'], '.2f')}; eps_v {fmt(100 * g['eps_v'], '.2f')} %) | "
                         "median q/p over the last fifth of eps_q |")
-        if h:
-            rows.append(f"| path h: end | side walls leave; 15 MPa at q/p = 3 | {h['stop']}: "
-                        f"sigma_1 {fmt(h['s1_end'] * MPA)} MPa, sigma_3 {fmt(h['s3_end'] * MPA)} MPa, "
-                        f"q/p {fmt(h['qp_end'], '.2f')}; further breakage "
-                        f"{fmt(100 * h['db_points'], '.2f')} points | last row of the probe |")
+        for lab, hh in (("path h", h), ("path h at the slower rate", fan.get("h_slow"))):
+            if not hh:
+                continue
+            rows.append(f"| {lab}: end | side walls leave; 15 MPa at q/p = 3 | {hh['stop']}: "
+                        f"sigma_1 {fmt(hh['s1_end'] * MPA)} MPa, sigma_3 {fmt(hh['s3_end'] * MPA)} MPa, "
+                        f"q/p {fmt(hh['qp_end'], '.2f')}; further breakage "
+                        f"{fmt(100 * hh['db_points'], '.2f')} points | last row of the probe |")
+            lv = hh["leaves"]
+            rows.append(f"| {lab}: peak | q = 15 MPa at p = 5 MPa | q {fmt(hh['q_peak'] * MPA)} MPa "
+                        f"at p {fmt(hh['p_at_peak'] * MPA)} MPa (q/p "
+                        f"{fmt(hh['q_peak'] / hh['p_at_peak'], '.2f')}); leaves its line at "
+                        + (f"p {fmt(lv[0] * MPA)}, q {fmt(lv[1] * MPA)} MPa (inertial number "
+                           f"{lv[2]:.1e})" if lv else "never")
+                        + f"; median inertial number {hh['inertial_median']:.1e} | largest q of the "
+                        "probe; first row more than 2.5 % of the start's p off the straight path |")
         for lv, (n, fit) in contours.items():
             if fit:
                 M, pc = fit
@@ -242,6 +284,8 @@ def fan_table(fan):
     rows = ["| path | dp, dq | stop | p, q end [MPa] | q/p end | further breakage: points, "
             "of intact | eps_v, eps_q | steps | wall [s] |", "|---|---|---|---|---|---|---|---|---|"]
     for n, d in fan.items():
+        if n == "h_slow":
+            n = "h (slow)"
         rows.append(f"| {n} | {d['dp']:g}, {d['dq']:g} | {d['stop']} | {d['p_end'] * MPA:.1f}, "
                     f"{d['q_end'] * MPA:.1f} | {fmt(d['qp_end'], '.2f')} | "
                     f"{100 * d['db_points']:.2f} %, {100 * d['db_intact']:.2f} % | "
@@ -265,6 +309,7 @@ def main():
     ap.add_argument("--iso1")
     ap.add_argument("--iso3")
     ap.add_argument("--fan")
+    ap.add_argument("--h-slow", help="a fan record whose probe h ran at another (slower) rate")
     ap.add_argument("-o", "--outdir", default=".")
     ap.add_argument("--table")
     ap.add_argument("--levels", type=float, nargs="+", default=[0.8, 2, 5, 10])
@@ -275,6 +320,12 @@ def main():
     i1 = isotropic_numbers(a.iso1) if a.iso1 else None
     i3 = isotropic_numbers(a.iso3) if a.iso3 else None
     fan, contours = fan_numbers(a.fan, a.levels) if a.fan else ({}, {})
+    if a.h_slow:
+        slow, _ = fan_numbers(a.h_slow, [])
+        if "h" in slow:
+            fan["h_slow"] = slow["h"]
+        if "h" in fan or "h_slow" in fan:
+            fig_h(fan.get("h"), fan.get("h_slow"), a.outdir)
     if o_c or o_u:
         fig_1d(o_c, o_u, a.outdir)
     if i1 or i3:

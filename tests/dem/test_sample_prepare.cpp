@@ -239,8 +239,12 @@ TEST(SamplePrepare, ServoWallsCarryTheInitialStressAtRest) {
     const double e = macro_void_ratio(p.sample);
     EXPECT_TRUE(below == 6 || above == 6) << "mixed stage-3 wall stresses: the test needs a "
                                              "sample whose e0 box is loose or tight";
-    if (below == 6) EXPECT_LT(e, 0.5);
-    if (above == 6) EXPECT_GT(e, 0.5);
+    if (below == 6) {
+      EXPECT_LT(e, 0.5);
+    }
+    if (above == 6) {
+      EXPECT_GT(e, 0.5);
+    }
     EXPECT_NEAR(p.history.e_macro.back(), e, 1e-12); // the last check is the final state
   }
 }

@@ -11,6 +11,7 @@ prepared sample files are found there):
   oedometer_159_flaws, oedometer_159_unbreakable     (1D on the 159-grain packing)
   isotropic_389_identical, isotropic_389_flaws       (Test 1 and Test 3 on the 389-grain packing)
   fan_389_flaws                                      (Test 3 and probes a..h; the probes on two threads)
+  fan_389_h_slow                                     (Test 3 and path h alone at a tenth of the rate)
 Each laboratory input redraws the bond strengths on its packing (bond_strength beside
 sample.file), so the crushable and unbreakable 1D tests, and Tests 1 and 3, share their grains.
 Up to -j jobs run at once (a fan's probes add a thread). A job whose record exists is not rerun; a
@@ -48,6 +49,8 @@ JOBS = [
     # Test 3 alone (the fan's first two stages, bitwise): its numbers long before the probes end.
     ("isotropic_389_flaws", "lab", ["prepare_389"], 1, 1),
     ("oedometer_159_unbreakable", "lab", ["prepare_159"], 1, 1),
+    # Path h again at a tenth of the fan's stress rate (the fan's h left its line: rate check).
+    ("fan_389_h_slow", "lab", ["prepare_389"], 1, 1),
 ]
 GROUPS = {"prep": "prepare_", "1d": "oedometer_", "iso": "isotropic_", "fan": "fan_"}
 
@@ -187,7 +190,8 @@ def main():
                       ("--iso1", "isotropic_389_identical.h5"),
                       ("--iso3", "isotropic_389_flaws.h5" if os.path.exists("isotropic_389_flaws.h5")
                        else "fan_389_flaws.h5"),
-                      ("--fan", "fan_389_flaws.h5")):
+                      ("--fan", "fan_389_flaws.h5"),
+                      ("--h-slow", "fan_389_h_slow.h5")):
         if os.path.exists(rec):
             args += [flag, rec]
     if len(args) > 6 and not a.dry_run:
