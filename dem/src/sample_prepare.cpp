@@ -76,6 +76,65 @@ double kinetic_energy_limit(const System& s, double d, double kinetic_tolerance)
   return 0.5 * mass * v_ref * v_ref;
 }
 
+// Why (sample_prepare.hpp): a ball's spin enters the forces only through the tangential relative
+// velocity v_t = v_r - (v_r . n) n + n x (r_i w_i + r_j w_j) of those of its interactions that
+// carry a tangential force (contact_linear.hpp; the bond's shear spring likewise), and local
+// damping acts on it only through the torque, -alpha |T_k| sgn(w_k). A ball with no such
+// interaction keeps its spin for ever; one whose interactions all lie along one normal n keeps
+// the component of w along n (n x w = 0), a twist about a lone bond or contact. Measured
+// (docs/soil-samples.md, "Spin that nothing resists"): a ball whose bonds had all broken in the
+// frictionless compaction, alone in a pore, spinning at 4.4e4 rad/s, held 6.15 x the at-rest
+// bound of the kinetic energy for 1.4 million steps while the forces balanced to 1e-10.
+double remove_unresisted_spin(System& s) {
+  constexpr double kParallel = 1e-9; // |n_1 x n_k| below which two normals are one axis
+  const std::size_t n = s.balls.size();
+  std::vector<Vec3> axis(n, Vec3{});
+  std::vector<std::uint8_t> held(n, 0); // 0: free, 1: one axis (axis[b]), 2: held about all
+  const auto couple = [&](std::size_t b, const Vec3& d) {
+    if (held[b] == 2) return;
+    const Vec3 u = d * (1.0 / norm(d));
+    if (held[b] == 0) {
+      axis[b] = u;
+      held[b] = 1;
+    } else if (norm(cross(axis[b], u)) > kParallel) {
+      held[b] = 2;
+    }
+  };
+  const BondList& bonds = s.bonds;
+  for (std::size_t k = 0; k < bonds.size(); ++k) {
+    if (!bonds.alive[k] || !(bonds.ks[k] > 0)) continue;
+    const Vec3 d = s.balls.x[bonds.i[k]] - s.balls.x[bonds.j[k]];
+    couple(bonds.i[k], d);
+    couple(bonds.j[k], d);
+  }
+  const LinearContact& law = s.contact_law();
+  if (s.effects().tangential && law.kt > 0 && law.mu > 0) {
+    const PairList& pairs = s.pairs();
+    for (std::size_t q = 0; q < pairs.size(); ++q) {
+      const auto i = pairs.i[q], j = pairs.j[q];
+      const Vec3 d = s.pair_separation(q);
+      if (norm(d) < s.balls.r[i] + s.balls.r[j]) {
+        couple(i, d);
+        couple(j, d);
+      }
+    }
+  }
+  for (const Wall& w : s.walls) {
+    if (!(w.kt > 0 && w.mu > 0)) continue;
+    for (std::size_t b = 0; b < n; ++b)
+      if (dot(s.balls.x[b] - w.point, w.normal) < s.balls.r[b]) couple(b, w.normal);
+  }
+  double energy = 0;
+  for (std::size_t b = 0; b < n; ++b) {
+    if (held[b] == 2) continue;
+    Vec3& w = s.balls.w[b];
+    const Vec3 free = held[b] == 0 ? w : dot(w, axis[b]) * axis[b];
+    energy += 0.5 * dot(free, free) / s.balls.inv_i[b];
+    w -= free;
+  }
+  return energy;
+}
+
 namespace {
 
 class Stages {
@@ -134,6 +193,9 @@ public:
       s.step();
       ++rep.steps;
       if (k % sp_.check_every != 0) continue;
+      // At the stress (stage 4), where bonds break and may leave a ball with nothing to stop
+      // its spin: that spin is taken out before the at-rest check (remove_unresisted_spin).
+      if (stage == 3) (void)remove_unresisted_spin(s);
       const Measures m = check(s, stage, rep.steps, 0);
       rep.unbalanced = m.unbalanced;
       rep.kinetic_energy = m.kinetic_energy;

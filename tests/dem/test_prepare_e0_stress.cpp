@@ -22,10 +22,12 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include <unistd.h>
 
@@ -218,4 +220,82 @@ TEST(PrepareE0Stress, TooLooseE0IsAnInputErrorNamingBothEndsOfTheBracket) {
               std::string::npos)
         << msg;
   }
+}
+
+// remove_unresisted_spin (sample_prepare.hpp) against its definition: the spin that none of a
+// ball's interactions carrying a tangential force can act on is removed, the rest is kept bit
+// for bit. A spin removed whole is exactly zero; a projection on a normal along an axis is exact
+// but for the rounding of the unit normal (d / |d|: a few ulp), so those components are compared
+// to 1e-12 of the spin and the energies to 1e-12 relative.
+namespace {
+
+constexpr double kR = 0.5e-4; // the grains' ball radius [m]
+
+/// Balls of radius kR at `x` with spins `w`, bonds (a, b) at zero force (their current
+/// distance, ks > 0), the grains' contact law with friction `mu`; init() builds the pair list.
+System spin_system(const std::vector<Vec3>& x, const std::vector<Vec3>& w,
+                   const std::vector<std::array<std::uint32_t, 2>>& bonds, double mu) {
+  System s;
+  for (std::size_t k = 0; k < x.size(); ++k) s.balls.add(std::int64_t(k), x[k], kR, 2650);
+  for (const auto& [a, b] : bonds) s.bonds.add(a, b, norm(x[a] - x[b]), 4e6, 4e6, 1, 1);
+  s.set_contact_law({4e6, 4e6, 0, 0, mu});
+  s.set_time_step(1e-9);
+  s.set_skin(1e-5);
+  s.init();
+  for (std::size_t k = 0; k < x.size(); ++k) s.balls.w[k] = w[k];
+  return s;
+}
+
+double spin_energy(const System& s, const std::vector<std::size_t>& balls) {
+  double e = 0;
+  for (std::size_t b : balls) e += 0.5 * dot(s.balls.w[b], s.balls.w[b]) / s.balls.inv_i[b];
+  return e;
+}
+
+const Vec3 kSpin{1e3, -2e3, 3e3}; // rad/s
+
+void expect_spin(const Vec3& w, const Vec3& expected) {
+  const double tol = 1e-12 * norm(kSpin);
+  EXPECT_NEAR(w.x, expected.x, tol);
+  EXPECT_NEAR(w.y, expected.y, tol);
+  EXPECT_NEAR(w.z, expected.z, tol);
+}
+
+} // namespace
+
+TEST(PrepareFreeSpin, ABallWithNothingThatResistsItsSpinLosesAllOfIt) {
+  // Apart (no contact, no bond): nothing acts on either spin.
+  System apart = spin_system({{0, 0, 0}, {4 * kR, 0, 0}}, {kSpin, -1.0 * kSpin}, {}, 0.5);
+  const double e0 = spin_energy(apart, {0, 1});
+  EXPECT_NEAR(remove_unresisted_spin(apart), e0, 1e-12 * e0);
+  EXPECT_EQ(apart.balls.w[0], Vec3{});
+  EXPECT_EQ(apart.balls.w[1], Vec3{});
+  // Touching but frictionless (the compaction at mu_c = 0): a contact without tangential force
+  // exerts no torque, so the spins are as free as apart.
+  System smooth = spin_system({{0, 0, 0}, {0, 0, 1.9 * kR}}, {kSpin, kSpin}, {}, 0.0);
+  ASSERT_EQ(smooth.pairs().size(), 1u);
+  const double e1 = spin_energy(smooth, {0, 1});
+  EXPECT_NEAR(remove_unresisted_spin(smooth), e1, 1e-12 * e1);
+  EXPECT_EQ(smooth.balls.w[0], Vec3{});
+  EXPECT_EQ(smooth.balls.w[1], Vec3{});
+}
+
+TEST(PrepareFreeSpin, OnlyTheTwistAboutALoneBondOrContactIsRemoved) {
+  // An L of three bonded balls: ball 0 held by two bonds at right angles keeps its spin; balls
+  // 1 and 2, each on one bond (along x and y), lose the component along it (n x w = 0 there).
+  System ell = spin_system({{0, 0, 0}, {2 * kR, 0, 0}, {0, 2 * kR, 0}}, {kSpin, kSpin, kSpin},
+                           {{0, 1}, {0, 2}}, 0.5);
+  const double i1 = 1.0 / ell.balls.inv_i[1], i2 = 1.0 / ell.balls.inv_i[2];
+  const double twist = 0.5 * i1 * kSpin.x * kSpin.x + 0.5 * i2 * kSpin.y * kSpin.y;
+  EXPECT_NEAR(remove_unresisted_spin(ell), twist, 1e-12 * twist);
+  EXPECT_EQ(ell.balls.w[0], kSpin);
+  expect_spin(ell.balls.w[1], {0, kSpin.y, kSpin.z});
+  expect_spin(ell.balls.w[2], {kSpin.x, 0, kSpin.z});
+  // A frictional contact along z (no bond): the twist about z goes, rolling about x and y stays.
+  System rough = spin_system({{0, 0, 0}, {0, 0, 1.9 * kR}}, {kSpin, kSpin}, {}, 0.5);
+  ASSERT_TRUE(rough.effects().tangential);
+  const double ez = 0.5 * (1.0 / rough.balls.inv_i[0]) * kSpin.z * kSpin.z * 2;
+  EXPECT_NEAR(remove_unresisted_spin(rough), ez, 1e-12 * ez);
+  expect_spin(rough.balls.w[0], {kSpin.x, kSpin.y, 0});
+  expect_spin(rough.balls.w[1], {kSpin.x, kSpin.y, 0});
 }

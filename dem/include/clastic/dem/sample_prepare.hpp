@@ -34,7 +34,9 @@
 //  - motion: the kinetic energy below that of the whole mass moving at
 //    v_ref = kinetic_tolerance d / dt (d the ball diameter, dt the time step): local damping
 //    does not slow a ball that feels no force, so this tells a sample at rest from grains
-//    still flying.
+//    still flying. In stage 4, where bonds break, a ball may be left with nothing that can
+//    act on its spin (remove_unresisted_spin below): that spin is removed at every check, as it
+//    would otherwise keep the kinetic energy above the bound for ever.
 //
 // Deterministic: every random draw comes from a seeded sub-stream (random.hpp) and the engine's
 // steps do not depend on the thread count, so the same input gives the same sample bit for bit.
@@ -122,6 +124,17 @@ const ParamTable& sample_param_table();
 /// The kinetic-energy bound of the equilibrium criterion: M v_ref^2 / 2 with M the sum of the
 /// balls' (inertial) masses and v_ref = kinetic_tolerance d / dt, d the ball diameter [J].
 [[nodiscard]] double kinetic_energy_limit(const System& s, double d, double kinetic_tolerance);
+
+/// Spin that nothing resists, set to zero; returns the rotational energy removed [J]. A ball's
+/// spin is resisted only by its interactions that carry a tangential force: intact bonds with
+/// ks > 0, touching contacts where the law has kt > 0 and mu > 0 (tangential on), touching walls
+/// with kt > 0 and mu > 0. Without any, the whole spin is removed; with all of them along one
+/// normal n, its component along n (a twist about a lone bond or contact, n x w = 0); else
+/// nothing. No force of the next step changes (the removed part enters none), but local damping,
+/// which acts through the torque, can never slow it, so left alone it holds the kinetic energy
+/// of the at-rest criterion above its bound for ever. Stage 4 applies it at every check. Uses
+/// the pair list of the last init() or step().
+double remove_unresisted_spin(System& s);
 
 /// One stage of the preparation, for the summary and the record.
 struct StageReport {
