@@ -5,18 +5,13 @@
 #include "clastic/dem/dispatch.hpp"
 
 #include <fmt/format.h>
+#include <omp.h>
 
 #include <algorithm>
 #include <bit>
 #include <cmath>
 
 namespace clastic::dem {
-
-namespace {
-// How many balls ahead finish_pass() prefetches the reaction slots (a few hundred cycles of
-// work ahead of the ~100-cycle latency of a last-level-cache miss).
-constexpr std::size_t kPrefetchAhead = 16;
-} // namespace
 
 void System::set_contact_law(const LinearContact& law) {
   if (!(law.kn > 0)) throw NumericalError(fmt::format("contact kn = {:g}: must be > 0", law.kn));
@@ -267,6 +262,77 @@ void System::insert_broken_pairs() {
   added_shear_.clear();
 }
 
+// How the contact forces are summed (the same for both passes below, and for any number of
+// threads). Every listed pair (i, j), i < j, adds its force to i and its reaction to j at once
+// (Newton's third law, no second pass over the pairs), and each ball's force is the sum of its
+// contributions in pair order starting from zero: first the reactions of the pairs where it is
+// second member (their first members come before it), then its own pairs. One thread visiting
+// the balls in order produces exactly this order. With several threads, each owning a
+// contiguous range of balls [lo, hi), a pair whose second member lies beyond hi ("cross pair";
+// only near the end of a range, as pairs join nearby balls) is evaluated first, before a
+// barrier, by the owner of i: its reaction goes to the pair's slot and its force on i is kept
+// for later. After the barrier each thread starts its balls' sums with the reactions from lower
+// ranges (the first of their pairs as second member, in pair order), then runs its own pairs in
+// order, adding a ball's kept cross-pair forces after its other pairs (they are its last pairs).
+// So the sums are bitwise those of one thread.
+namespace {
+// The range of balls of thread t of nt under `omp for schedule(static)` (libgomp's split, so
+// that this pass and the other ball loops keep each ball's data in the same core's cache).
+inline void thread_range(std::size_t n, int nt, int t, std::size_t& lo, std::size_t& hi) {
+  const std::size_t q = n / std::size_t(nt), rem = n % std::size_t(nt), k = std::size_t(t);
+  lo = q * k + std::min(k, rem);
+  hi = lo + q + (k < rem ? 1 : 0);
+}
+} // namespace
+
+template <bool V, bool T, bool E>
+void System::cross_pairs(std::size_t lo, std::size_t hi, std::vector<CrossContact>& out) {
+  out.clear();
+  const Vec3* x = balls.x.data();
+  const Vec3* v = balls.v.data();
+  const Vec3* w = balls.w.data();
+  const double* r = balls.r.data();
+  const std::uint32_t* first = pairs_.first.data();
+  const std::uint32_t* pj = pairs_.j.data();
+  const std::uint8_t* img = pairs_.image.data();
+  const Vec3* shift = shifts_.s.data();
+  for (std::size_t i = lo; i < hi; ++i) {
+    const std::uint32_t q0 = first[i];
+    std::uint32_t q = first[i + 1];
+    while (q > q0 && pj[q - 1] >= hi) --q;
+    for (; q < first[i + 1]; ++q) {
+      const std::uint32_t j = pj[q];
+      const Vec3 d = x[i] - x[j] + shift[img[q]];
+      ContactForce c;
+      if (!linear_contact<V, T, E>(law_, d, r[i], r[j], v[i], v[j], w[i], w[j], meff_[q], dt_,
+                                   shear_[q], c)) {
+        slot_[q] = Reaction{};
+        continue;
+      }
+      slot_[q].f = -c.f;
+      slot_[q].t = T ? -r[j] * c.nxft : Vec3{};
+      out.push_back({std::uint32_t(i), c.f, T ? c.nxft : Vec3{}, c.slip_work, c.visc_work});
+    }
+  }
+}
+
+// Before the own pairs: zero the range's sums and add the reactions of the cross pairs of lower
+// ranges (pairs (i, b) with i < lo come first among b's pairs as second member).
+void System::start_sums(std::size_t lo, std::size_t hi) {
+  Vec3* f = balls.f.data();
+  Vec3* t = balls.t.data();
+  for (std::size_t b = lo; b < hi; ++b) f[b] = Vec3{}, t[b] = Vec3{};
+  if (lo == 0) return;
+  const std::uint32_t* jfirst = pairs_.jfirst.data();
+  const std::uint32_t* jpairs = pairs_.jpairs.data();
+  const std::uint32_t* pi = pairs_.i.data();
+  for (std::size_t b = lo; b < hi; ++b)
+    for (std::uint32_t k = jfirst[b]; k < jfirst[b + 1] && pi[jpairs[k]] < lo; ++k) {
+      f[b] += slot_[jpairs[k]].f;
+      t[b] += slot_[jpairs[k]].t;
+    }
+}
+
 template <bool V, bool T, bool E> void System::force_pass() {
   const bool par = balls.size() >= min_parallel_;
   const std::size_t n = balls.size();
@@ -287,31 +353,42 @@ template <bool V, bool T, bool E> void System::force_pass() {
   const double dt = dt_;
   double* dfric = E ? diss_fric_.data() : nullptr;
   double* dvisc = E ? diss_visc_.data() : nullptr;
+  cross_.resize(std::size_t(std::max(1, omp_get_max_threads())));
 #pragma omp parallel if (par)
   {
+    const int nt = omp_get_num_threads(), tid = omp_get_thread_num();
+    std::size_t lo, hi;
+    thread_range(n, nt, tid, lo, hi);
+    std::vector<CrossContact>& cross = cross_[std::size_t(tid)];
+    if (nt > 1) cross_pairs<V, T, E>(lo, hi, cross);
+    else cross.clear();
+#pragma omp barrier
+    start_sums(lo, hi);
+    std::size_t ck = 0; // next kept cross-pair force
     // Indices of this ball's touching pairs: the overlap test runs branch-free over all listed
     // pairs first, so that the contact law loops over contacts only (no mispredicted branch
     // per listed pair).
     std::uint32_t touching[64];
-#pragma omp for schedule(static)
-    for (std::size_t i = 0; i < n; ++i) {
-      Vec3 fi{}, ti{};
+    for (std::size_t i = lo; i < hi; ++i) {
       double e_fric = 0, e_visc = 0;
       const Vec3 xi = x[i], vi = v[i], wi = w[i];
       const double ri = r[i];
-      const std::uint32_t q0 = first[i], q1 = first[i + 1];
-      std::uint32_t nt = 0;
+      const std::uint32_t q0 = first[i];
+      std::uint32_t q1 = first[i + 1];
+      while (q1 > q0 && pj[q1 - 1] >= hi) --q1; // cross pairs: done before the barrier
+      std::uint32_t nt_ = 0;
       for (std::uint32_t q = q0; q < q1; ++q) {
         const Vec3 d = xi - x[pj[q]] + shift[img[q]];
         const double rs = ri + r[pj[q]];
         const bool touch = dot(d, d) < rs * rs;
         slot[q] = Reaction{};
         if constexpr (T) shear[q] = touch ? shear[q] : Vec3{};
-        touching[nt] = q;
-        nt += touch ? 1u : 0u;
-        if (nt == 64) [[unlikely]] nt = 63; // cannot happen for spheres; keeps the buffer safe
+        touching[nt_] = q;
+        nt_ += touch ? 1u : 0u;
+        if (nt_ == 64) [[unlikely]] nt_ = 63; // cannot happen for spheres; keeps the buffer safe
       }
-      for (std::uint32_t k = 0; k < nt; ++k) {
+      Vec3 fi = f[i], ti = t[i];
+      for (std::uint32_t k = 0; k < nt_; ++k) {
         const std::uint32_t q = touching[k];
         const std::uint32_t j = pj[q];
         const Vec3 d = xi - x[j] + shift[img[q]];
@@ -319,13 +396,23 @@ template <bool V, bool T, bool E> void System::force_pass() {
         linear_contact<V, T, E>(law, d, ri, r[j], vi, v[j], wi, w[j], meff[q], dt, shear[q], c);
         fi += c.f;
         slot[q].f = -c.f;
+        f[j] += slot[q].f;
         if constexpr (T) {
           ti -= ri * c.nxft;
           slot[q].t = -r[j] * c.nxft;
+          t[j] += slot[q].t;
         }
         if constexpr (E) {
           e_fric += c.slip_work;
           e_visc += c.visc_work;
+        }
+      }
+      for (; ck < cross.size() && cross[ck].i == i; ++ck) {
+        fi += cross[ck].f;
+        if constexpr (T) ti -= ri * cross[ck].nxft;
+        if constexpr (E) {
+          e_fric += cross[ck].slip;
+          e_visc += cross[ck].visc;
         }
       }
       f[i] = fi;
@@ -340,12 +427,10 @@ template <bool V, bool T, bool E> void System::force_pass() {
 
 // The force pass without energy terms (every run that does not track the ledger): the same law
 // and the same sums as force_pass(), restructured so that the contact law runs in SIMD lanes.
-// Each thread takes a contiguous range of balls (the partition of the other ball loops, so that
-// the forces, slots and velocities it writes stay in its own cache); its listed pairs are
-// scanned in pair order, the overlap test compacts the touching ones into a ContactBatch
-// (structure of arrays), linear_contact_batch() evaluates the batch, and the results are
-// scattered: the force on i is added to f[i] in pair order from zero, exactly as force_pass()
-// sums it, so the results are bitwise those of force_pass<V, T, false> (test EngineForcePass.*).
+// Each thread's own pairs are scanned in pair order, the overlap test compacts the touching
+// ones into a ContactBatch (structure of arrays), linear_contact_batch() evaluates the batch,
+// and the results are scattered in batch (= pair) order to both members, so the results are
+// bitwise those of force_pass<V, T, false> (test EngineForcePass.*).
 template <bool V, bool T> void System::contact_pass() {
   const bool par = balls.size() >= min_parallel_;
   const std::size_t n = balls.size();
@@ -365,33 +450,44 @@ template <bool V, bool T> void System::contact_pass() {
   const Vec3* shift = shifts_.s.data();
   const LinearContact law = law_;
   const double dt = dt_;
+  cross_.resize(std::size_t(std::max(1, omp_get_max_threads())));
 #pragma omp parallel if (par)
   {
+    const int nt = omp_get_num_threads(), tid = omp_get_thread_num();
+    std::size_t lo, hi;
+    thread_range(n, nt, tid, lo, hi);
+    std::vector<CrossContact>& cross = cross_[std::size_t(tid)];
+    if (nt > 1) cross_pairs<V, T, false>(lo, hi, cross);
+    else cross.clear();
+#pragma omp barrier
+    start_sums(lo, hi);
     ContactBatch b;
     alignas(64) std::uint32_t bq[ContactBatch::kSize];
     // Evaluate the first m contacts of the batch and scatter the results in batch (= pair)
-    // order. (m is passed by value: a captured counter would live in memory.)
+    // order to both members. (m is passed by value: a captured counter would live in memory.)
     auto flush = [&](int m) {
       linear_contact_batch<V, T>(law, dt, m, b);
       for (int k = 0; k < m; ++k) {
-        const std::uint32_t q = bq[k], i = pi[q];
+        const std::uint32_t q = bq[k], i = pi[q], j = pj[q];
         const Vec3 fk{b.fx[k], b.fy[k], b.fz[k]};
         f[i] += fk;
         slot[q].f = -fk;
+        f[j] += slot[q].f;
         if constexpr (T) {
           const Vec3 nxft{b.tx[k], b.ty[k], b.tz[k]};
           t[i] -= r[i] * nxft;
-          slot[q].t = -r[pj[q]] * nxft;
+          slot[q].t = -r[j] * nxft;
+          t[j] += slot[q].t;
           shear[q] = {b.ux[k], b.uy[k], b.uz[k]};
         }
       }
     };
     int m = 0;
-#pragma omp for schedule(static) nowait
-    for (std::size_t i = 0; i < n; ++i) {
-      f[i] = Vec3{};
-      t[i] = Vec3{};
-      const std::uint32_t q0 = first[i], q1 = first[i + 1];
+    std::size_t ck = 0; // next kept cross-pair force
+    for (std::size_t i = lo; i < hi; ++i) {
+      const std::uint32_t q0 = first[i];
+      std::uint32_t q1 = first[i + 1];
+      while (q1 > q0 && pj[q1 - 1] >= hi) --q1; // cross pairs: done before the barrier
       // A ball's pairs go into one batch when they fit (a ball with more than kSize listed
       // pairs is split over several; its sum stays in pair order).
       if (m + int(q1 - q0) > ContactBatch::kSize) {
@@ -443,6 +539,15 @@ template <bool V, bool T> void System::contact_pass() {
           m = 0;
         }
       }
+      if (ck < cross.size() && cross[ck].i == i) {
+        // This ball's cross pairs are its last: their forces go after the batched ones.
+        flush(m);
+        m = 0;
+        for (; ck < cross.size() && cross[ck].i == i; ++ck) {
+          f[i] += cross[ck].f;
+          if constexpr (T) t[i] -= ri * cross[ck].nxft;
+        }
+      }
     }
     flush(m);
   }
@@ -466,8 +571,8 @@ void System::forces() {
     dispatch([this](auto V) { bond_pass<decltype(V)::value>(); }, fx_.viscous);
 }
 
-// Sum the reactions of the pairs where the ball is second member, add body forces and local
-// damping, and kick the velocities by `kick` (dt/2; 0 at initialisation).
+// Add the bond forces, body forces and local damping to the contact sums, and kick the
+// velocities by `kick` (dt/2; 0 at initialisation).
 template <bool G, bool D, bool E, bool B> void System::finish_pass(double kick) {
   const bool par = balls.size() >= min_parallel_;
   const std::size_t n = balls.size();
@@ -478,9 +583,6 @@ template <bool G, bool D, bool E, bool B> void System::finish_pass(double kick) 
   const double* m = balls.m.data();
   const double* inv_m = balls.inv_m.data();
   const double* inv_i = balls.inv_i.data();
-  const std::uint32_t* jfirst = pairs_.jfirst.data();
-  const std::uint32_t* jpairs = pairs_.jpairs.data();
-  const Reaction* slot = slot_.data();
   const std::uint32_t* bfirst = bond_first_.data();
   const std::uint32_t* blist = bond_of_ball_.data();
   const BondSlot* bslot = bond_slot_.data();
@@ -492,19 +594,7 @@ template <bool G, bool D, bool E, bool B> void System::finish_pass(double kick) 
   double* wbody = E ? work_body_.data() : nullptr;
 #pragma omp parallel for schedule(static) if (par)
   for (std::size_t b = 0; b < n; ++b) {
-    // The slots of a ball's pairs as second member lie far apart in the pair list (one cache
-    // miss each): fetch those of a ball a few places ahead while this one sums.
-    if (b + kPrefetchAhead < n)
-      for (std::uint32_t k = jfirst[b + kPrefetchAhead]; k < jfirst[b + kPrefetchAhead + 1]; ++k) {
-        __builtin_prefetch(&slot[jpairs[k]].f);
-        __builtin_prefetch(&slot[jpairs[k]].t.z);
-      }
     Vec3 fb = f[b], tb = t[b];
-    for (std::uint32_t k = jfirst[b]; k < jfirst[b + 1]; ++k) {
-      const Reaction& rq = slot[jpairs[k]];
-      fb += rq.f;
-      tb += rq.t; // zero without tangential forces
-    }
     if constexpr (B) {
       // This ball's bonds in bond order (first member: +F; second: -F; torque -r nxft both).
       for (std::uint32_t k = bfirst[b]; k < bfirst[b + 1]; ++k) {

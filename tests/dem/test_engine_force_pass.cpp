@@ -169,3 +169,33 @@ TEST(EngineForcePass, BatchedPassIsThreadCountIndependent) {
   omp_set_num_threads(saved);
   expect_same_state(a, b);
 }
+
+// Three ranges of balls: the random packing lists pairs whose second member lies one or two
+// ranges beyond the first's (cross pairs evaluated before the barrier, their reactions summed
+// first by the later range). Both passes, batched and scalar (ledger on), must give the one-
+// thread state bit for bit.
+TEST(EngineForcePass, ThreeThreadsGiveTheOneThreadStateForBothPasses) {
+  const int saved = omp_get_max_threads();
+  for (const bool energy : {false, true}) {
+    SCOPED_TRACE(energy ? "scalar pass (energy ledger on)" : "batched pass");
+    System a = packing(energy), b = packing(energy);
+    omp_set_num_threads(1);
+    a.init();
+    a.run(200);
+    omp_set_num_threads(3);
+    b.init();
+    // Pairs spanning more than one range exist (a third of the balls per range).
+    std::size_t far = 0;
+    const std::size_t n = b.balls.size(), third = n / 3;
+    for (std::size_t q = 0; q < b.pairs().size(); ++q)
+      far += (b.pairs().j[q] / third) >= (b.pairs().i[q] / third) + 2 ? 1 : 0;
+    EXPECT_GT(far, std::size_t(0));
+    b.run(200);
+    omp_set_num_threads(saved);
+    expect_same_state(a, b);
+    if (energy) {
+      EXPECT_EQ(a.energy().friction, b.energy().friction);
+      EXPECT_EQ(a.energy().viscous, b.energy().viscous);
+    }
+  }
+}

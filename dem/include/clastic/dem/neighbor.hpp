@@ -6,10 +6,11 @@
 // needs_rebuild). The build cost is linear in the number of balls: each ball looks only at the
 // 27 cells around its own, cells being at least one cutoff wide.
 //
-// Layout (for race-free force sums): pairs are sorted by (i, j); the pairs of ball b as first
-// member are the range [first[b], first[b+1]); those where b is the second member are listed,
-// in pair order, in jpairs[jfirst[b] .. jfirst[b+1]). Each ball therefore sums its own forces
-// in a fixed order, whatever the number of threads.
+// Layout (for race-free force sums in a fixed order): pairs are sorted by (i, j); the pairs of
+// ball b as first member are the range [first[b], first[b+1]); those where b is the second
+// member are listed, in pair order, in jpairs[jfirst[b] .. jfirst[b+1]). The force pass sums
+// every ball's contributions in pair order whatever the number of threads (system.cpp); a
+// thread reads jpairs for the reactions its balls receive from lower threads' ranges.
 #pragma once
 
 #include "clastic/dem/box.hpp"

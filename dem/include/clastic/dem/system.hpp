@@ -211,6 +211,17 @@ private:
   template <bool V> void bond_pass();
   void rebuild();
   void forces();
+  // A contact evaluated before the force pass's barrier (a pair whose second member another
+  // thread owns): its force on the first member, added there after the ball's other pairs.
+  struct CrossContact {
+    std::uint32_t i;
+    Vec3 f, nxft;
+    double slip, visc;
+  };
+  std::vector<std::vector<CrossContact>> cross_; // per thread
+  template <bool V, bool T, bool E>
+  void cross_pairs(std::size_t lo, std::size_t hi, std::vector<CrossContact>& out);
+  void start_sums(std::size_t lo, std::size_t hi);
   template <bool V, bool T, bool E> void force_pass();
   template <bool V, bool T> void contact_pass();
   template <bool G, bool D, bool E, bool B> void finish_pass(double kick);
