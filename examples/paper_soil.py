@@ -110,12 +110,18 @@ def isotropic_numbers(path):
     }
 
 
-def fan_numbers(path, levels):
+def fan_numbers(path, levels, contour_h=None):
+    """Numbers of each probe of a fan record, and the further-breakage contours (with path h
+    taken from the record `contour_h` when given: the run at a quasi-static rate)."""
     with h5py.File(path, "r") as f:
         names = sorted(f["probes"].keys())
         probes = {n: plot_soil.series(f["probes"][n]["series"]) for n in names}
         meta = {n: {k: f["probes"][n].attrs[k] for k in f["probes"][n].attrs.keys()}
                 for n in names}
+    on_contours = dict(probes)
+    if contour_h:
+        with h5py.File(contour_h, "r") as f:
+            on_contours["h"] = plot_soil.series(f["probes"]["h"]["series"])
     out = {}
     for n, s in probes.items():
         q_p = s["q"] / np.where(s["p"] > 0, s["p"], np.nan)
@@ -146,7 +152,7 @@ def fan_numbers(path, levels):
         out[n]["series"] = {key: s[key] for key in ("p", "q", "eps_q", "eps_v", "breakage")}
     contours = {}
     for lv in levels:
-        pts = plot_soil.contour_points(probes, lv / 100)
+        pts = plot_soil.contour_points(on_contours, lv / 100)
         fit = plot_soil.fit_ellipse(pts) if len(pts) else None
         contours[lv] = (len(pts), fit)
     return out, contours
@@ -319,7 +325,7 @@ def main():
     o_u = oedometer_numbers(a.oed_unbreak) if a.oed_unbreak else None
     i1 = isotropic_numbers(a.iso1) if a.iso1 else None
     i3 = isotropic_numbers(a.iso3) if a.iso3 else None
-    fan, contours = fan_numbers(a.fan, a.levels) if a.fan else ({}, {})
+    fan, contours = fan_numbers(a.fan, a.levels, a.h_slow) if a.fan else ({}, {})
     if a.h_slow:
         slow, _ = fan_numbers(a.h_slow, [])
         if "h" in slow:
@@ -331,7 +337,7 @@ def main():
     if i1 or i3:
         fig_iso(i1, i3, a.outdir)
     if a.fan:
-        plot_soil.fan(a.fan, a.outdir, a.levels)
+        plot_soil.fan(a.fan, a.outdir, a.levels, a.h_slow)
     out = [table(o_c, o_u, i1, i3, fan, contours)]
     if fan:
         out.append(fan_table(fan))

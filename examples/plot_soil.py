@@ -102,11 +102,18 @@ def fit_ellipse(pts):
     return np.sqrt(b), a / b  # M, pc
 
 
-def fan(path, outdir, levels):
+def fan(path, outdir, levels, replace_from=None):
+    """Probe paths with further-breakage contours. `replace_from`: another fan record whose
+    probes replace those of the same name (a probe rerun, e.g. at a slower rate)."""
     with h5py.File(path, "r") as f:
         names = sorted(f["probes"].keys())
         probes = {n: series(f["probes"][n]["series"]) for n in names}
         reasons = {n: f["probes"][n].attrs["stop_reason"] for n in names}
+    if replace_from:
+        with h5py.File(replace_from, "r") as f:
+            for n in f["probes"].keys():
+                probes[n] = series(f["probes"][n]["series"])
+                reasons[n] = f"{f['probes'][n].attrs['stop_reason']}, rerun"
     fig, ax = plt.subplots(figsize=(7, 6))
     for n, s in probes.items():
         ax.plot(s["p"] * MPA, s["q"] * MPA, lw=1, label=f"{n} ({reasons[n]})")
