@@ -110,7 +110,7 @@ def isotropic_numbers(path):
     }
 
 
-def fan_numbers(path, levels, contour_h=None):
+def fan_numbers(path, levels, contour_h=None, of_intact=False):
     """Numbers of each probe of a fan record, and the further-breakage contours (with path h
     taken from the record `contour_h` when given: the run at a quasi-static rate)."""
     with h5py.File(path, "r") as f:
@@ -152,7 +152,7 @@ def fan_numbers(path, levels, contour_h=None):
         out[n]["series"] = {key: s[key] for key in ("p", "q", "eps_q", "eps_v", "breakage")}
     contours = {}
     for lv in levels:
-        pts = plot_soil.contour_points(on_contours, lv / 100)
+        pts = plot_soil.contour_points(on_contours, lv / 100, of_intact)
         fit = plot_soil.fit_ellipse(pts) if len(pts) else None
         contours[lv] = (len(pts), fit)
     return out, contours
@@ -224,7 +224,7 @@ def fmt(x, spec=".3g"):
     return "-" if x is None or (isinstance(x, float) and not np.isfinite(x)) else format(x, spec)
 
 
-def table(o_c, o_u, i1, i3, fan, contours):
+def table(o_c, o_u, i1, i3, fan, contours, of_intact=True, other=None):
     rows = ["| quantity | paper | Clastic | definition |", "|---|---|---|---|"]
     if o_c:
         rows += [
@@ -276,13 +276,15 @@ def table(o_c, o_u, i1, i3, fan, contours):
                            f"{lv[2]:.1e})" if lv else "never")
                         + f"; median inertial number {hh['inertial_median']:.1e} | largest q of the "
                         "probe; first row more than 2.5 % of the start's p off the straight path |")
-        for lv, (n, fit) in contours.items():
-            if fit:
-                M, pc = fit
-                rows.append(f"| {lv:g} % further-breakage contour: ellipse | MCC-like"
-                            + ("; passes 40 MPa" if lv == 0.8 else "")
-                            + f" | M {M:.2f}, pc {pc * MPA:.1f} MPa ({n} paths) | least squares "
-                            "q^2 = M^2 p (pc - p) |")
+        for basis, cont in ((of_intact, contours), (not of_intact, other or {})):
+            for lv, (n, fit) in cont.items():
+                if fit:
+                    M, pc = fit
+                    rows.append(f"| {lv:g} % further-breakage contour "
+                                f"({'of intact' if basis else 'points of all bonds'}): ellipse | MCC-like"
+                                + ("; passes 40 MPa" if lv == 0.8 else "")
+                                + f" | M {M:.2f}, pc {pc * MPA:.1f} MPa ({n} paths) | least squares "
+                                "q^2 = M^2 p (pc - p) |")
     return "\n".join(rows)
 
 
@@ -319,13 +321,18 @@ def main():
     ap.add_argument("-o", "--outdir", default=".")
     ap.add_argument("--table")
     ap.add_argument("--levels", type=float, nargs="+", default=[0.8, 2, 5, 10])
+    ap.add_argument("--contour-basis", choices=["intact", "all"], default="intact",
+                    help="contour levels as %% of the bonds intact at the probe start (as the "
+                         "fan's stop, breakage_count: intact) or of all bonds; the table gives both")
     a = ap.parse_args()
     os.makedirs(a.outdir, exist_ok=True)
     o_c = oedometer_numbers(a.oed_crush) if a.oed_crush else None
     o_u = oedometer_numbers(a.oed_unbreak) if a.oed_unbreak else None
     i1 = isotropic_numbers(a.iso1) if a.iso1 else None
     i3 = isotropic_numbers(a.iso3) if a.iso3 else None
-    fan, contours = fan_numbers(a.fan, a.levels, a.h_slow) if a.fan else ({}, {})
+    intact = a.contour_basis == "intact"
+    fan, contours = fan_numbers(a.fan, a.levels, a.h_slow, intact) if a.fan else ({}, {})
+    other = (fan_numbers(a.fan, a.levels, a.h_slow, not intact)[1] if a.fan else {})
     if a.h_slow:
         slow, _ = fan_numbers(a.h_slow, [])
         if "h" in slow:
@@ -337,8 +344,8 @@ def main():
     if i1 or i3:
         fig_iso(i1, i3, a.outdir)
     if a.fan:
-        plot_soil.fan(a.fan, a.outdir, a.levels, a.h_slow)
-    out = [table(o_c, o_u, i1, i3, fan, contours)]
+        plot_soil.fan(a.fan, a.outdir, a.levels, a.h_slow, intact)
+    out = [table(o_c, o_u, i1, i3, fan, contours, intact, other)]
     if fan:
         out.append(fan_table(fan))
     out.append(cost_table([("1D crushable", o_c), ("1D unbreakable", o_u),

@@ -72,11 +72,15 @@ def isotropic(path, outdir):
     save(fig, outdir, "soil_isotropic.png")
 
 
-def contour_points(probes, level):
-    """Where each path first reaches `level` (fraction) of further breakage, interpolated."""
+def contour_points(probes, level, of_intact=False):
+    """Where each path first reaches `level` (fraction) of further breakage, interpolated:
+    of all bonds (percentage points), or with `of_intact` of the bonds intact at the path's
+    start (the basis of a fan's `breakage_count: intact` stop)."""
     pts = []
     for s in probes.values():
         db = s["breakage"] - s["breakage"][0]
+        if of_intact:
+            db = db / (1.0 - s["breakage"][0])
         k = np.nonzero(db >= level)[0]
         if len(k) == 0:
             continue
@@ -102,9 +106,10 @@ def fit_ellipse(pts):
     return np.sqrt(b), a / b  # M, pc
 
 
-def fan(path, outdir, levels, replace_from=None):
+def fan(path, outdir, levels, replace_from=None, of_intact=False):
     """Probe paths with further-breakage contours. `replace_from`: another fan record whose
-    probes replace those of the same name (a probe rerun, e.g. at a slower rate)."""
+    probes replace those of the same name (a probe rerun, e.g. at a slower rate); `of_intact`:
+    contour levels as fractions of the bonds intact at the start (else of all bonds)."""
     with h5py.File(path, "r") as f:
         names = sorted(f["probes"].keys())
         probes = {n: series(f["probes"][n]["series"]) for n in names}
@@ -114,12 +119,12 @@ def fan(path, outdir, levels, replace_from=None):
             for n in f["probes"].keys():
                 probes[n] = series(f["probes"][n]["series"])
                 reasons[n] = f"{f['probes'][n].attrs['stop_reason']}, rerun"
-    fig, ax = plt.subplots(figsize=(7, 6))
+    fig, ax = plt.subplots(figsize=(9.5, 6))
     for n, s in probes.items():
         ax.plot(s["p"] * MPA, s["q"] * MPA, lw=1, label=f"{n} ({reasons[n]})")
         ax.annotate(n, (s["p"][-1] * MPA, s["q"][-1] * MPA))
     for lv in levels:
-        pts = contour_points(probes, lv / 100)
+        pts = contour_points(probes, lv / 100, of_intact)
         if len(pts) == 0:
             continue
         ax.plot(pts[:, 0] * MPA, pts[:, 1] * MPA, "o", ms=4, c="k")
@@ -128,10 +133,11 @@ def fan(path, outdir, levels, replace_from=None):
             M, pc = fit
             pp = np.linspace(0, pc, 200)
             ax.plot(pp * MPA, M * np.sqrt(np.maximum(pp * (pc - pp), 0)) * MPA, "--", lw=0.8,
-                    label=f"{lv:g} %: M = {M:.2f}, pc = {pc * MPA:.1f} MPa")
+                    label=f"{lv:g} %{' of intact' if of_intact else ''}: M = {M:.2f}, "
+                          f"pc = {pc * MPA:.1f} MPa")
     ax.set(xlabel="p [MPa]", ylabel="q [MPa]", title="probe paths and further-breakage contours")
     ax.set_xlim(left=0)
-    ax.legend(fontsize=7)
+    ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0))
     save(fig, outdir, "soil_probes_pq.png")
 
     fig, ax = plt.subplots(1, 3, figsize=(14, 4))
