@@ -333,9 +333,24 @@ void System::start_sums(std::size_t lo, std::size_t hi) {
     }
 }
 
+// Inside a force pass's parallel region: this thread's range of balls [lo, hi), its cross pairs
+// evaluated, a barrier, and its sums started. Returns the kept cross-pair forces, in order.
+template <bool V, bool T, bool E>
+const std::vector<System::CrossContact>& System::open_range(std::size_t& lo, std::size_t& hi) {
+  const int nt = omp_get_num_threads(), tid = omp_get_thread_num();
+  thread_range(balls.size(), nt, tid, lo, hi);
+  std::vector<CrossContact>& cross = cross_[std::size_t(tid)];
+  if (nt > 1)
+    cross_pairs<V, T, E>(lo, hi, cross);
+  else
+    cross.clear();
+#pragma omp barrier
+  start_sums(lo, hi);
+  return cross;
+}
+
 template <bool V, bool T, bool E> void System::force_pass() {
   const bool par = balls.size() >= min_parallel_;
-  const std::size_t n = balls.size();
   const Vec3* x = balls.x.data();
   const Vec3* v = balls.v.data();
   const Vec3* w = balls.w.data();
@@ -356,14 +371,8 @@ template <bool V, bool T, bool E> void System::force_pass() {
   cross_.resize(std::size_t(std::max(1, omp_get_max_threads())));
 #pragma omp parallel if (par)
   {
-    const int nt = omp_get_num_threads(), tid = omp_get_thread_num();
     std::size_t lo, hi;
-    thread_range(n, nt, tid, lo, hi);
-    std::vector<CrossContact>& cross = cross_[std::size_t(tid)];
-    if (nt > 1) cross_pairs<V, T, E>(lo, hi, cross);
-    else cross.clear();
-#pragma omp barrier
-    start_sums(lo, hi);
+    const std::vector<CrossContact>& cross = open_range<V, T, E>(lo, hi);
     std::size_t ck = 0; // next kept cross-pair force
     // Indices of this ball's touching pairs: the overlap test runs branch-free over all listed
     // pairs first, so that the contact law loops over contacts only (no mispredicted branch
@@ -433,7 +442,6 @@ template <bool V, bool T, bool E> void System::force_pass() {
 // bitwise those of force_pass<V, T, false> (test EngineForcePass.*).
 template <bool V, bool T> void System::contact_pass() {
   const bool par = balls.size() >= min_parallel_;
-  const std::size_t n = balls.size();
   const Vec3* x = balls.x.data();
   const Vec3* v = balls.v.data();
   const Vec3* w = balls.w.data();
@@ -453,14 +461,8 @@ template <bool V, bool T> void System::contact_pass() {
   cross_.resize(std::size_t(std::max(1, omp_get_max_threads())));
 #pragma omp parallel if (par)
   {
-    const int nt = omp_get_num_threads(), tid = omp_get_thread_num();
     std::size_t lo, hi;
-    thread_range(n, nt, tid, lo, hi);
-    std::vector<CrossContact>& cross = cross_[std::size_t(tid)];
-    if (nt > 1) cross_pairs<V, T, false>(lo, hi, cross);
-    else cross.clear();
-#pragma omp barrier
-    start_sums(lo, hi);
+    const std::vector<CrossContact>& cross = open_range<V, T, false>(lo, hi);
     ContactBatch b;
     alignas(64) std::uint32_t bq[ContactBatch::kSize];
     // Evaluate the first m contacts of the batch and scatter the results in batch (= pair)

@@ -222,6 +222,8 @@ private:
   template <bool V, bool T, bool E>
   void cross_pairs(std::size_t lo, std::size_t hi, std::vector<CrossContact>& out);
   void start_sums(std::size_t lo, std::size_t hi);
+  template <bool V, bool T, bool E>
+  const std::vector<CrossContact>& open_range(std::size_t& lo, std::size_t& hi);
   template <bool V, bool T, bool E> void force_pass();
   template <bool V, bool T> void contact_pass();
   template <bool G, bool D, bool E, bool B> void finish_pass(double kick);
