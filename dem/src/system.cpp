@@ -269,7 +269,7 @@ void System::insert_broken_pairs() {
 // second member (their first members come before it), then its own pairs. One thread visiting
 // the balls in order produces exactly this order. With several threads, each owning a
 // contiguous range of balls [lo, hi), a pair whose second member lies beyond hi ("cross pair";
-// only near the end of a range, as pairs join nearby balls) is evaluated first, before a
+// few when the ball order is spatially coherent, many for a random order) is evaluated first, before a
 // barrier, by the owner of i: its reaction goes to the pair's slot and its force on i is kept
 // for later. After the barrier each thread starts its balls' sums with the reactions from lower
 // ranges (the first of their pairs as second member, in pair order), then runs its own pairs in
@@ -282,6 +282,15 @@ inline void thread_range(std::size_t n, int nt, int t, std::size_t& lo, std::siz
   const std::size_t q = n / std::size_t(nt), rem = n % std::size_t(nt), k = std::size_t(t);
   lo = q * k + std::min(k, rem);
   hi = lo + q + (k < rem ? 1 : 0);
+}
+
+// End of ball i's pairs inside its thread's range [.., hi): its pairs are sorted by j, so those
+// reaching beyond hi (cross pairs) are the tail [own_end, first[i + 1]).
+inline std::uint32_t own_end(const std::uint32_t* first, const std::uint32_t* pj, std::size_t i,
+                             std::size_t hi) {
+  std::uint32_t q = first[i + 1];
+  while (q > first[i] && pj[q - 1] >= hi) --q;
+  return q;
 }
 } // namespace
 
@@ -297,10 +306,7 @@ void System::cross_pairs(std::size_t lo, std::size_t hi, std::vector<CrossContac
   const std::uint8_t* img = pairs_.image.data();
   const Vec3* shift = shifts_.s.data();
   for (std::size_t i = lo; i < hi; ++i) {
-    const std::uint32_t q0 = first[i];
-    std::uint32_t q = first[i + 1];
-    while (q > q0 && pj[q - 1] >= hi) --q;
-    for (; q < first[i + 1]; ++q) {
+    for (std::uint32_t q = own_end(first, pj, i, hi); q < first[i + 1]; ++q) {
       const std::uint32_t j = pj[q];
       const Vec3 d = x[i] - x[j] + shift[img[q]];
       ContactForce c;
@@ -383,8 +389,7 @@ template <bool V, bool T, bool E> void System::force_pass() {
       const Vec3 xi = x[i], vi = v[i], wi = w[i];
       const double ri = r[i];
       const std::uint32_t q0 = first[i];
-      std::uint32_t q1 = first[i + 1];
-      while (q1 > q0 && pj[q1 - 1] >= hi) --q1; // cross pairs: done before the barrier
+      const std::uint32_t q1 = own_end(first, pj, i, hi); // cross pairs: before the barrier
       std::uint32_t nt_ = 0;
       for (std::uint32_t q = q0; q < q1; ++q) {
         const Vec3 d = xi - x[pj[q]] + shift[img[q]];
@@ -488,8 +493,7 @@ template <bool V, bool T> void System::contact_pass() {
     std::size_t ck = 0; // next kept cross-pair force
     for (std::size_t i = lo; i < hi; ++i) {
       const std::uint32_t q0 = first[i];
-      std::uint32_t q1 = first[i + 1];
-      while (q1 > q0 && pj[q1 - 1] >= hi) --q1; // cross pairs: done before the barrier
+      const std::uint32_t q1 = own_end(first, pj, i, hi); // cross pairs: before the barrier
       // A ball's pairs go into one batch when they fit (a ball with more than kSize listed
       // pairs is split over several; its sum stays in pair order).
       if (m + int(q1 - q0) > ContactBatch::kSize) {
