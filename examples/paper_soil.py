@@ -150,11 +150,13 @@ def fan_numbers(path, levels, contour_h=None, of_intact=False):
         out[n]["leaves"] = ((float(s["p"][far[0]]), float(s["q"][far[0]]),
                              float(s["inertial_number"][far[0]])) if len(far) else None)
         out[n]["series"] = {key: s[key] for key in ("p", "q", "eps_q", "eps_v", "breakage")}
-    contours = {}
-    for lv in levels:
-        pts = plot_soil.contour_points(on_contours, lv / 100, of_intact)
-        fit = plot_soil.fit_ellipse(pts) if len(pts) else None
-        contours[lv] = (len(pts), fit)
+    # Contours on the chosen basis (of_intact) and on the other one, from the same series.
+    contours = ({}, {})
+    for k, basis in enumerate((of_intact, not of_intact)):
+        for lv in levels:
+            pts = plot_soil.contour_points(on_contours, lv / 100, basis)
+            fit = plot_soil.fit_ellipse(pts) if len(pts) else None
+            contours[k][lv] = (len(pts), fit)
     return out, contours
 
 
@@ -331,8 +333,8 @@ def main():
     i1 = isotropic_numbers(a.iso1) if a.iso1 else None
     i3 = isotropic_numbers(a.iso3) if a.iso3 else None
     intact = a.contour_basis == "intact"
-    fan, contours = fan_numbers(a.fan, a.levels, a.h_slow, intact) if a.fan else ({}, {})
-    other = (fan_numbers(a.fan, a.levels, a.h_slow, not intact)[1] if a.fan else {})
+    fan, (contours, other) = (fan_numbers(a.fan, a.levels, a.h_slow, intact) if a.fan
+                              else ({}, ({}, {})))
     if a.h_slow:
         slow, _ = fan_numbers(a.h_slow, [])
         if "h" in slow:
