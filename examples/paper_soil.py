@@ -111,8 +111,9 @@ def isotropic_numbers(path):
 
 
 def fan_numbers(path, levels, contour_h=None, of_intact=False):
-    """Numbers of each probe of a fan record, and the further-breakage contours (with path h
-    taken from the record `contour_h` when given: the run at a quasi-static rate)."""
+    """Numbers of each probe of a fan record, and the further-breakage contours as a pair
+    (on the basis `of_intact`, then on the other), path h taken from the record `contour_h`
+    when given (the run at a quasi-static rate)."""
     with h5py.File(path, "r") as f:
         names = sorted(f["probes"].keys())
         probes = {n: plot_soil.series(f["probes"][n]["series"]) for n in names}
