@@ -74,6 +74,7 @@ void System::load_state(StateReader& in) {
   in.get(alpha_), in.get(box_velocity_), in.get(cell_servo_);
   ns_.load_state(in);
   get_pairs(in, pairs_);
+  ++pairs_version_;
   in.get(shifts_), in.get(shear_), in.get(slot_), in.get(meff_), in.get(ledger_);
   in.get(bond_first_), in.get(bond_of_ball_), in.get(bond_slot_), in.get(bond_broke_);
   in.get(pending_), in.get(events_), in.get(force_rebuild_), in.get(safety_), in.get(mass_phys_);

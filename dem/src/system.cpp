@@ -41,6 +41,7 @@ void System::init() {
   wall_cand_.clear();
   wall_shear_.clear();
   pairs_ = {};
+  ++pairs_version_;
   setup_bonds();
   rebuild();
   forces();
@@ -52,6 +53,7 @@ void System::rebuild() {
   // Carry contact history over: old and new lists are both sorted by (i, j).
   std::swap(old_pairs_, pairs_);
   std::swap(old_shear_, shear_);
+  ++pairs_version_;
   if (fx_.bonds)
     ns_.build(balls, box, pairs_, [this](std::uint32_t i, std::uint32_t j) { return bonded(i, j); });
   else
@@ -238,6 +240,7 @@ template <bool V> void System::bond_pass() {
 void System::insert_broken_pairs() {
   if (added_.empty()) return;
   const std::vector<std::uint32_t> from = insert_pairs(pairs_, balls.size(), added_);
+  ++pairs_version_;
   const std::size_t np = pairs_.size();
   old_shear_.resize(np);
   std::vector<Reaction> slot(np);
@@ -268,13 +271,14 @@ void System::insert_broken_pairs() {
 // contributions in pair order starting from zero: first the reactions of the pairs where it is
 // second member (their first members come before it), then its own pairs. One thread visiting
 // the balls in order produces exactly this order. With several threads, each owning a
-// contiguous range of balls [lo, hi), a pair whose second member lies beyond hi ("cross pair";
-// few when the ball order is spatially coherent, many for a random order) is evaluated first, before a
-// barrier, by the owner of i: its reaction goes to the pair's slot and its force on i is kept
-// for later. After the barrier each thread starts its balls' sums with the reactions from lower
-// ranges (the first of their pairs as second member, in pair order), then runs its own pairs in
-// order, adding a ball's kept cross-pair forces after its other pairs (they are its last pairs).
-// So the sums are bitwise those of one thread.
+// contiguous range of balls [lo, hi), a pair whose second member lies beyond hi ("cross pair":
+// few when the ball order is spatially coherent, many for a random order) is evaluated first,
+// before a barrier, by all threads together (the list split evenly): its reaction goes to the
+// pair's slot and its force on i is kept. After the barrier each thread starts its balls' sums
+// with the reactions of the cross pairs reaching them from lower ranges (for each ball in pair
+// order: the first of its pairs as second member), then runs its own pairs in order, adding a
+// ball's kept cross-pair forces after its other pairs (they are its last pairs). So the sums
+// are bitwise those of one thread.
 namespace {
 // The range of balls of thread t of nt under `omp for schedule(static)` (libgomp's split, so
 // that this pass and the other ball loops keep each ball's data in the same core's cache).
@@ -282,6 +286,12 @@ inline void thread_range(std::size_t n, int nt, int t, std::size_t& lo, std::siz
   const std::size_t q = n / std::size_t(nt), rem = n % std::size_t(nt), k = std::size_t(t);
   lo = q * k + std::min(k, rem);
   hi = lo + q + (k < rem ? 1 : 0);
+}
+
+// The thread whose range holds ball b (inverse of thread_range).
+inline std::size_t range_of(std::size_t n, int nt, std::size_t b) {
+  const std::size_t q = n / std::size_t(nt), rem = n % std::size_t(nt);
+  return b < rem * (q + 1) ? b / (q + 1) : rem + (b - rem * (q + 1)) / q;
 }
 
 // End of ball i's pairs inside its thread's range [.., hi): its pairs are sorted by j, so those
@@ -294,65 +304,176 @@ inline std::uint32_t own_end(const std::uint32_t* first, const std::uint32_t* pj
 }
 } // namespace
 
-template <bool V, bool T, bool E>
-void System::cross_pairs(std::size_t lo, std::size_t hi, std::vector<CrossContact>& out) {
-  out.clear();
+void System::make_cross_plan(int nt) {
+  CrossPlan& c = cross_;
+  const std::size_t n = balls.size();
+  c.version = pairs_version_;
+  c.nt = nt;
+  c.q.clear();
+  c.own.assign(std::size_t(nt) + 1, 0);
+  c.in_start.assign(std::size_t(nt) + 1, 0);
+  c.in.clear();
+  if (nt > 1) {
+    const std::uint32_t* first = pairs_.first.data();
+    const std::uint32_t* pj = pairs_.j.data();
+    for (int t = 0; t < nt; ++t) {
+      std::size_t lo, hi;
+      thread_range(n, nt, t, lo, hi);
+      c.own[std::size_t(t)] = std::uint32_t(c.q.size());
+      for (std::size_t i = lo; i < hi; ++i)
+        for (std::uint32_t q = own_end(first, pj, i, hi); q < first[i + 1]; ++q) c.q.push_back(q);
+    }
+    c.own[std::size_t(nt)] = std::uint32_t(c.q.size());
+    // Group by the thread owning the second member (counting sort, stable: ascending q), then
+    // order each group by second member (stable: for one ball its pairs stay in pair order).
+    for (std::uint32_t q : c.q) ++c.in_start[range_of(n, nt, pj[q]) + 1];
+    for (int t = 0; t < nt; ++t) c.in_start[std::size_t(t) + 1] += c.in_start[std::size_t(t)];
+    c.in.resize(c.q.size());
+    std::vector<std::uint32_t> fill(c.in_start.begin(), c.in_start.end() - 1);
+    for (std::uint32_t k = 0; k < c.q.size(); ++k) c.in[fill[range_of(n, nt, pj[c.q[k]])]++] = k;
+    for (int t = 0; t < nt; ++t)
+      std::stable_sort(c.in.begin() + c.in_start[std::size_t(t)],
+                       c.in.begin() + c.in_start[std::size_t(t) + 1],
+                       [&](std::uint32_t a, std::uint32_t b) { return pj[c.q[a]] < pj[c.q[b]]; });
+  }
+  c.out.resize(c.q.size());
+  for (std::size_t k = 0; k < c.q.size(); ++k) c.out[k].i = pairs_.i[c.q[k]];
+}
+
+// Cross pairs [a, b) of the plan with the scalar kernel (the pass with energy terms).
+template <bool V, bool T, bool E> void System::cross_pairs(std::size_t a, std::size_t b) {
   const Vec3* x = balls.x.data();
   const Vec3* v = balls.v.data();
   const Vec3* w = balls.w.data();
   const double* r = balls.r.data();
-  const std::uint32_t* first = pairs_.first.data();
   const std::uint32_t* pj = pairs_.j.data();
   const std::uint8_t* img = pairs_.image.data();
   const Vec3* shift = shifts_.s.data();
-  for (std::size_t i = lo; i < hi; ++i) {
-    for (std::uint32_t q = own_end(first, pj, i, hi); q < first[i + 1]; ++q) {
-      const std::uint32_t j = pj[q];
-      const Vec3 d = x[i] - x[j] + shift[img[q]];
-      ContactForce c;
-      if (!linear_contact<V, T, E>(law_, d, r[i], r[j], v[i], v[j], w[i], w[j], meff_[q], dt_,
-                                   shear_[q], c)) {
-        slot_[q] = Reaction{};
-        continue;
-      }
-      slot_[q].f = -c.f;
-      slot_[q].t = T ? -r[j] * c.nxft : Vec3{};
-      out.push_back({std::uint32_t(i), c.f, T ? c.nxft : Vec3{}, c.slip_work, c.visc_work});
+  for (std::size_t k = a; k < b; ++k) {
+    const std::uint32_t q = cross_.q[k];
+    CrossContact& o = cross_.out[k];
+    const std::uint32_t i = o.i, j = pj[q];
+    const Vec3 d = x[i] - x[j] + shift[img[q]];
+    ContactForce c;
+    o.touch = linear_contact<V, T, E>(law_, d, r[i], r[j], v[i], v[j], w[i], w[j], meff_[q], dt_,
+                                      shear_[q], c)
+                  ? 1u
+                  : 0u;
+    if (!o.touch) {
+      slot_[q] = Reaction{};
+      continue;
     }
+    slot_[q].f = -c.f;
+    slot_[q].t = T ? -r[j] * c.nxft : Vec3{};
+    o.f = c.f;
+    o.nxft = T ? c.nxft : Vec3{};
+    o.slip = c.slip_work;
+    o.visc = c.visc_work;
   }
 }
 
-// Before the own pairs: zero the range's sums and add the reactions of the cross pairs of lower
-// ranges (pairs (i, b) with i < lo come first among b's pairs as second member).
-void System::start_sums(std::size_t lo, std::size_t hi) {
+// Cross pairs [a, b) of the plan in SIMD batches (the pass without energy terms): the same
+// overlap test and kernel as contact_pass(), so bitwise the scalar results.
+template <bool V, bool T> void System::cross_pairs_batch(std::size_t a, std::size_t b) {
+  const Vec3* x = balls.x.data();
+  const Vec3* v = balls.v.data();
+  const Vec3* w = balls.w.data();
+  const double* r = balls.r.data();
+  const std::uint32_t* pj = pairs_.j.data();
+  const std::uint8_t* img = pairs_.image.data();
+  const Vec3* shift = shifts_.s.data();
+  const std::uint32_t* cq = cross_.q.data();
+  CrossContact* out = cross_.out.data();
+  ContactBatch bt;
+  alignas(64) std::uint32_t bk[ContactBatch::kSize];
+  for (std::size_t k0 = a; k0 < b;) {
+    const std::size_t k1 = std::min(b, k0 + std::size_t(ContactBatch::kSize));
+    int m = 0;
+    for (std::size_t k = k0; k < k1; ++k) {
+      const std::uint32_t q = cq[k], i = out[k].i, j = pj[q];
+      const Vec3 d = x[i] - x[j] + shift[img[q]];
+      const double rs = r[i] + r[j];
+      const bool touch = dot(d, d) < rs * rs;
+      out[k].touch = touch ? 1u : 0u;
+      slot_[q] = Reaction{};
+      if constexpr (T)
+        if (!touch) shear_[q] = Vec3{};
+      bt.dx[m] = d.x, bt.dy[m] = d.y, bt.dz[m] = d.z, bt.rs[m] = rs;
+      bk[m] = std::uint32_t(k);
+      m += touch ? 1 : 0;
+    }
+    for (int e = 0; e < m; ++e) {
+      const std::uint32_t q = cq[bk[e]], i = out[bk[e]].i, j = pj[q];
+      const Vec3 vr = v[i] - v[j];
+      bt.vx[e] = vr.x, bt.vy[e] = vr.y, bt.vz[e] = vr.z;
+      bt.meff[e] = meff_[q];
+      if constexpr (T) {
+        const Vec3 ws = r[i] * w[i] + r[j] * w[j];
+        bt.wx[e] = ws.x, bt.wy[e] = ws.y, bt.wz[e] = ws.z;
+        const Vec3 u = shear_[q];
+        bt.ux[e] = u.x, bt.uy[e] = u.y, bt.uz[e] = u.z;
+      }
+    }
+    linear_contact_batch<V, T>(law_, dt_, m, bt);
+    for (int e = 0; e < m; ++e) {
+      const std::uint32_t q = cq[bk[e]], j = pj[q];
+      CrossContact& o = out[bk[e]];
+      o.f = {bt.fx[e], bt.fy[e], bt.fz[e]};
+      slot_[q].f = -o.f;
+      if constexpr (T) {
+        o.nxft = {bt.tx[e], bt.ty[e], bt.tz[e]};
+        slot_[q].t = -r[j] * o.nxft;
+        shear_[q] = {bt.ux[e], bt.uy[e], bt.uz[e]};
+      }
+    }
+    k0 = k1;
+  }
+}
+
+// After the barrier: zero the range's sums and add the reactions of the cross pairs reaching
+// it from lower ranges, each ball's in pair order.
+void System::start_sums(std::size_t lo, std::size_t hi, int tid) {
   Vec3* f = balls.f.data();
   Vec3* t = balls.t.data();
   for (std::size_t b = lo; b < hi; ++b) f[b] = Vec3{}, t[b] = Vec3{};
-  if (lo == 0) return;
-  const std::uint32_t* jfirst = pairs_.jfirst.data();
-  const std::uint32_t* jpairs = pairs_.jpairs.data();
-  const std::uint32_t* pi = pairs_.i.data();
-  for (std::size_t b = lo; b < hi; ++b)
-    for (std::uint32_t k = jfirst[b]; k < jfirst[b + 1] && pi[jpairs[k]] < lo; ++k) {
-      f[b] += slot_[jpairs[k]].f;
-      t[b] += slot_[jpairs[k]].t;
-    }
+  const std::uint32_t* pj = pairs_.j.data();
+  for (std::uint32_t e = cross_.in_start[std::size_t(tid)];
+       e < cross_.in_start[std::size_t(tid) + 1]; ++e) {
+    const std::uint32_t k = cross_.in[e];
+    if (!cross_.out[k].touch) continue;
+    const std::uint32_t q = cross_.q[k], b = pj[q];
+    f[b] += slot_[q].f;
+    t[b] += slot_[q].t;
+  }
 }
 
-// Inside a force pass's parallel region: this thread's range of balls [lo, hi), its cross pairs
-// evaluated, a barrier, and its sums started. Returns the kept cross-pair forces, in order.
+// Inside a force pass's parallel region: this thread's range of balls [lo, hi), the plan made
+// if the pair list or the team changed (plan_ok, plan_nt: read before the region, so that
+// every thread takes the same branch), the cross pairs evaluated by all threads, a barrier,
+// and this thread's sums started. Returns the start of this thread's kept cross-pair forces in
+// cross_.out; ce is their end.
 template <bool V, bool T, bool E>
-const std::vector<System::CrossContact>& System::open_range(std::size_t& lo, std::size_t& hi) {
+std::size_t System::open_range(bool plan_ok, int plan_nt, std::size_t& lo, std::size_t& hi,
+                               std::size_t& ce) {
   const int nt = omp_get_num_threads(), tid = omp_get_thread_num();
   thread_range(balls.size(), nt, tid, lo, hi);
-  std::vector<CrossContact>& cross = cross_[std::size_t(tid)];
-  if (nt > 1)
-    cross_pairs<V, T, E>(lo, hi, cross);
-  else
-    cross.clear();
+  if (!plan_ok || plan_nt != nt) {
+#pragma omp single
+    make_cross_plan(nt);
+  }
+  if (nt > 1) {
+    const std::size_t nc = cross_.q.size();
+    const std::size_t a = nc * std::size_t(tid) / std::size_t(nt);
+    const std::size_t b = nc * std::size_t(tid + 1) / std::size_t(nt);
+    if constexpr (E)
+      cross_pairs<V, T, E>(a, b);
+    else
+      cross_pairs_batch<V, T>(a, b);
 #pragma omp barrier
-  start_sums(lo, hi);
-  return cross;
+  }
+  start_sums(lo, hi, tid);
+  ce = cross_.own[std::size_t(tid) + 1];
+  return cross_.own[std::size_t(tid)];
 }
 
 template <bool V, bool T, bool E> void System::force_pass() {
@@ -374,12 +495,13 @@ template <bool V, bool T, bool E> void System::force_pass() {
   const double dt = dt_;
   double* dfric = E ? diss_fric_.data() : nullptr;
   double* dvisc = E ? diss_visc_.data() : nullptr;
-  cross_.resize(std::size_t(std::max(1, omp_get_max_threads())));
+  const bool plan_ok = cross_.version == pairs_version_;
+  const int plan_nt = cross_.nt;
 #pragma omp parallel if (par)
   {
-    std::size_t lo, hi;
-    const std::vector<CrossContact>& cross = open_range<V, T, E>(lo, hi);
-    std::size_t ck = 0; // next kept cross-pair force
+    std::size_t lo, hi, ce;
+    std::size_t ck = open_range<V, T, E>(plan_ok, plan_nt, lo, hi, ce); // next kept cross force
+    const CrossContact* cross = cross_.out.data();
     // Indices of this ball's touching pairs: the overlap test runs branch-free over all listed
     // pairs first, so that the contact law loops over contacts only (no mispredicted branch
     // per listed pair).
@@ -421,7 +543,8 @@ template <bool V, bool T, bool E> void System::force_pass() {
           e_visc += c.visc_work;
         }
       }
-      for (; ck < cross.size() && cross[ck].i == i; ++ck) {
+      for (; ck < ce && cross[ck].i == i; ++ck) {
+        if (!cross[ck].touch) continue;
         fi += cross[ck].f;
         if constexpr (T) ti -= ri * cross[ck].nxft;
         if constexpr (E) {
@@ -463,11 +586,13 @@ template <bool V, bool T> void System::contact_pass() {
   const Vec3* shift = shifts_.s.data();
   const LinearContact law = law_;
   const double dt = dt_;
-  cross_.resize(std::size_t(std::max(1, omp_get_max_threads())));
+  const bool plan_ok = cross_.version == pairs_version_;
+  const int plan_nt = cross_.nt;
 #pragma omp parallel if (par)
   {
-    std::size_t lo, hi;
-    const std::vector<CrossContact>& cross = open_range<V, T, false>(lo, hi);
+    std::size_t lo, hi, ce;
+    std::size_t ck = open_range<V, T, false>(plan_ok, plan_nt, lo, hi, ce); // next kept cross force
+    const CrossContact* cross = cross_.out.data();
     ContactBatch b;
     alignas(64) std::uint32_t bq[ContactBatch::kSize];
     // Evaluate the first m contacts of the batch and scatter the results in batch (= pair)
@@ -490,7 +615,6 @@ template <bool V, bool T> void System::contact_pass() {
       }
     };
     int m = 0;
-    std::size_t ck = 0; // next kept cross-pair force
     for (std::size_t i = lo; i < hi; ++i) {
       const std::uint32_t q0 = first[i];
       const std::uint32_t q1 = own_end(first, pj, i, hi); // cross pairs: before the barrier
@@ -545,11 +669,12 @@ template <bool V, bool T> void System::contact_pass() {
           m = 0;
         }
       }
-      if (ck < cross.size() && cross[ck].i == i) {
+      if (ck < ce && cross[ck].i == i) {
         // This ball's cross pairs are its last: their forces go after the batched ones.
         flush(m);
         m = 0;
-        for (; ck < cross.size() && cross[ck].i == i; ++ck) {
+        for (; ck < ce && cross[ck].i == i; ++ck) {
+          if (!cross[ck].touch) continue;
           f[i] += cross[ck].f;
           if constexpr (T) t[i] -= ri * cross[ck].nxft;
         }

@@ -166,7 +166,6 @@ private:
   ImageShifts shifts_;
   std::vector<Vec3> shear_;
   std::vector<Reaction> slot_;
-  std::vector<std::uint32_t> touch_; // per-thread scratch of touching pair indices
   std::vector<double> meff_;
   // Per-ball dissipation scratch (summed in ball order: deterministic).
   std::vector<double> diss_fric_, diss_visc_, diss_damp_, work_body_;
@@ -211,19 +210,33 @@ private:
   template <bool V> void bond_pass();
   void rebuild();
   void forces();
-  // A contact evaluated before the force pass's barrier (a pair whose second member another
-  // thread owns): its force on the first member, added there after the ball's other pairs.
+  // Cross pairs (see the force passes in system.cpp): pairs whose second member lies in a
+  // later thread's range. All threads evaluate them together before the pass's barrier; the
+  // owner of the first member adds the force after that ball's other pairs, the owner of the
+  // second starts its sums with the reaction. The plan is made once per pair list and team.
   struct CrossContact {
-    std::uint32_t i;
+    std::uint32_t i = 0;     // first member
+    std::uint32_t touch = 0; // 1 when the pair touched this step (f, nxft, slip, visc valid)
     Vec3 f, nxft;
-    double slip, visc;
+    double slip = 0, visc = 0;
   };
-  std::vector<std::vector<CrossContact>> cross_; // per thread
+  struct CrossPlan {
+    long version = -1; // pairs_version_ it was made for
+    int nt = 0;        // team size it was made for
+    std::vector<std::uint32_t> q;            // the cross pairs, ascending
+    std::vector<std::uint32_t> own;          // nt + 1: thread t's first members: q[own[t]..own[t+1])
+    std::vector<std::uint32_t> in, in_start; // entries of q by thread of the second member, by (j, q)
+    std::vector<CrossContact> out;           // per entry of q: this step's result
+  };
+  CrossPlan cross_;
+  long pairs_version_ = 0; // advanced whenever pairs_ changes
+  void make_cross_plan(int nt);
+  template <bool V, bool T, bool E> void cross_pairs(std::size_t a, std::size_t b);
+  template <bool V, bool T> void cross_pairs_batch(std::size_t a, std::size_t b);
+  void start_sums(std::size_t lo, std::size_t hi, int tid);
   template <bool V, bool T, bool E>
-  void cross_pairs(std::size_t lo, std::size_t hi, std::vector<CrossContact>& out);
-  void start_sums(std::size_t lo, std::size_t hi);
-  template <bool V, bool T, bool E>
-  const std::vector<CrossContact>& open_range(std::size_t& lo, std::size_t& hi);
+  std::size_t open_range(bool plan_ok, int plan_nt, std::size_t& lo, std::size_t& hi,
+                         std::size_t& ce);
   template <bool V, bool T, bool E> void force_pass();
   template <bool V, bool T> void contact_pass();
   template <bool G, bool D, bool E, bool B> void finish_pass(double kick);
