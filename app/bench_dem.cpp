@@ -90,6 +90,13 @@ void run_granular(const Opts& o) {
                  rall / g::peer_rate_2t);
     fmt::print("  neighbour builds: {} in phase A, {} in phase B; {:.2f} listed pairs per ball\n",
                rebuilds_a, s.n_rebuilds() - rebuilds_a, double(s.pairs().size()) / n);
+    if (s.thread_split().size() > 2) {
+      // The balanced ranges (set_thread_balance): balls per thread at the end of the run.
+      std::string sizes;
+      for (std::size_t k = 0; k + 1 < s.thread_split().size(); ++k)
+        sizes += fmt::format("{}{}", k ? " / " : "", s.thread_split()[k + 1] - s.thread_split()[k]);
+      fmt::print("  balls per thread at the end (balanced ranges): {}\n", sizes);
+    }
     auto line = [&](const char* at, const dem::Measures& m, double pc, double pp) {
       const double pk = (m.stress_kinetic[0] + m.stress_kinetic[1] + m.stress_kinetic[2]) / 3;
       if (full)

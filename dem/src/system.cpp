@@ -50,6 +50,7 @@ void System::init() {
 
 void System::rebuild() {
   const bool par = balls.size() >= min_parallel_;
+  rebalance();
   // Carry contact history over: old and new lists are both sorted by (i, j).
   std::swap(old_pairs_, pairs_);
   std::swap(old_shear_, shear_);
@@ -280,18 +281,13 @@ void System::insert_broken_pairs() {
 // ball's kept cross-pair forces after its other pairs (they are its last pairs). So the sums
 // are bitwise those of one thread.
 namespace {
-// The range of balls of thread t of nt under `omp for schedule(static)` (libgomp's split, so
-// that this pass and the other ball loops keep each ball's data in the same core's cache).
+// The equal split of n balls over nt threads (libgomp's static schedule): the ranges until
+// the first rebalance. Every ball loop of a step takes its range from System::ball_range, so
+// that each ball's data stays in one core's cache.
 inline void thread_range(std::size_t n, int nt, int t, std::size_t& lo, std::size_t& hi) {
   const std::size_t q = n / std::size_t(nt), rem = n % std::size_t(nt), k = std::size_t(t);
   lo = q * k + std::min(k, rem);
   hi = lo + q + (k < rem ? 1 : 0);
-}
-
-// The thread whose range holds ball b (inverse of thread_range).
-inline std::size_t range_of(std::size_t n, int nt, std::size_t b) {
-  const std::size_t q = n / std::size_t(nt), rem = n % std::size_t(nt);
-  return b < rem * (q + 1) ? b / (q + 1) : rem + (b - rem * (q + 1)) / q;
 }
 
 // End of ball i's pairs inside its thread's range [.., hi): its pairs are sorted by j, so those
@@ -304,10 +300,92 @@ inline std::uint32_t own_end(const std::uint32_t* first, const std::uint32_t* pj
 }
 } // namespace
 
+void System::ball_range(int nt, int tid, std::size_t& lo, std::size_t& hi) const {
+  if (split_.size() == std::size_t(nt) + 1 && split_.back() == balls.size()) {
+    lo = split_[std::size_t(tid)];
+    hi = split_[std::size_t(tid) + 1];
+  } else {
+    thread_range(balls.size(), nt, tid, lo, hi);
+  }
+}
+
+// Inside a force pass's region: this thread's seconds in its own pairs since `since`.
+void System::add_busy(double since) {
+  const std::size_t t = std::size_t(omp_get_thread_num());
+  if (busy_.size() == std::size_t(omp_get_num_threads()) * kBusyStride)
+    busy_[t * kBusyStride] += omp_get_wtime() - since;
+}
+
+void System::set_thread_split(std::vector<std::size_t> split) {
+  if (split.size() < 2 || split.front() != 0 || split.back() != balls.size() ||
+      !std::is_sorted(split.begin(), split.end()))
+    throw NumericalError(fmt::format(
+        "thread split of {} entries (first {}, last {}): needs at least two, 0 first, the "
+        "number of balls ({}) last, non-decreasing", split.size(),
+        split.empty() ? 0 : split.front(), split.empty() ? 0 : split.back(), balls.size()));
+  split_ = std::move(split);
+  busy_.assign((split_.size() - 1) * kBusyStride, 0.0);
+  balance_ = false;
+  ++split_version_;
+}
+
+// Serial, before a step's loops: the equal split when the ranges are not for nt threads and
+// the current number of balls.
+void System::prepare_split(int nt) {
+  const std::size_t n = balls.size();
+  if (split_.size() == std::size_t(nt) + 1 && split_.back() == n) return;
+  split_.assign(std::size_t(nt) + 1, 0);
+  for (int t = 0; t < nt; ++t) {
+    std::size_t lo, hi;
+    thread_range(n, nt, t, lo, hi);
+    split_[std::size_t(t) + 1] = hi;
+  }
+  busy_.assign(std::size_t(nt) * kBusyStride, 0.0);
+  ++split_version_;
+}
+
+// Serial, at a neighbour rebuild: move the ranges halfway toward sizes that would have given
+// equal times at each thread's measured cost per ball since the last move (a thread that is
+// slower per ball, whatever the reason, gets fewer balls). Below 1 % imbalance, or with too
+// little measured, nothing moves.
+void System::rebalance() {
+  const std::size_t nt = split_.size() - 1, n = balls.size();
+  if (!balance_ || split_.size() < 3 || split_.back() != n) return;
+  double sum = 0, worst = 0;
+  for (std::size_t t = 0; t < nt; ++t) {
+    const double b = busy_[t * kBusyStride];
+    if (!(b > 0) || split_[t + 1] == split_[t]) return;
+    sum += b;
+    worst = std::max(worst, b);
+  }
+  const double mean = sum / double(nt);
+  if (sum < 1e-3 || worst < 1.01 * mean) return;
+  std::vector<double> speed(nt); // balls per second of thread t
+  double speed_sum = 0;
+  for (std::size_t t = 0; t < nt; ++t) {
+    speed[t] = double(split_[t + 1] - split_[t]) / busy_[t * kBusyStride];
+    speed_sum += speed[t];
+  }
+  const double least = double(n) / double(8 * nt); // no range shrinks below an eighth of equal
+  std::vector<std::size_t> next(nt + 1, 0);
+  double acc = 0;
+  for (std::size_t t = 0; t + 1 < nt; ++t) {
+    const double now = double(split_[t + 1] - split_[t]);
+    const double want = double(n) * speed[t] / speed_sum;
+    acc += std::max(least, now + 0.5 * (want - now));
+    next[t + 1] = std::min(n, std::max(next[t], std::size_t(std::llround(acc))));
+  }
+  next[nt] = n;
+  std::fill(busy_.begin(), busy_.end(), 0.0);
+  if (next == split_) return;
+  split_ = std::move(next);
+  ++split_version_;
+}
+
 void System::make_cross_plan(int nt) {
   CrossPlan& c = cross_;
-  const std::size_t n = balls.size();
   c.version = pairs_version_;
+  c.split_version = split_version_;
   c.nt = nt;
   c.q.clear();
   c.own.assign(std::size_t(nt) + 1, 0);
@@ -316,9 +394,11 @@ void System::make_cross_plan(int nt) {
   if (nt > 1) {
     const std::uint32_t* first = pairs_.first.data();
     const std::uint32_t* pj = pairs_.j.data();
+    std::vector<std::size_t> bound(std::size_t(nt) + 1, 0); // range t is [bound[t], bound[t+1])
     for (int t = 0; t < nt; ++t) {
       std::size_t lo, hi;
-      thread_range(n, nt, t, lo, hi);
+      ball_range(nt, t, lo, hi);
+      bound[std::size_t(t) + 1] = hi;
       c.own[std::size_t(t)] = std::uint32_t(c.q.size());
       for (std::size_t i = lo; i < hi; ++i)
         for (std::uint32_t q = own_end(first, pj, i, hi); q < first[i + 1]; ++q) c.q.push_back(q);
@@ -326,11 +406,15 @@ void System::make_cross_plan(int nt) {
     c.own[std::size_t(nt)] = std::uint32_t(c.q.size());
     // Group by the thread owning the second member (counting sort, stable: ascending q), then
     // order each group by second member (stable: for one ball its pairs stay in pair order).
-    for (std::uint32_t q : c.q) ++c.in_start[range_of(n, nt, pj[q]) + 1];
+    // The range holding ball b: the last t with bound[t] <= b (empty ranges skipped).
+    auto range_of = [&](std::size_t b) {
+      return std::size_t(std::upper_bound(bound.begin(), bound.end(), b) - bound.begin()) - 1;
+    };
+    for (std::uint32_t q : c.q) ++c.in_start[range_of(pj[q]) + 1];
     for (int t = 0; t < nt; ++t) c.in_start[std::size_t(t) + 1] += c.in_start[std::size_t(t)];
     c.in.resize(c.q.size());
     std::vector<std::uint32_t> fill(c.in_start.begin(), c.in_start.end() - 1);
-    for (std::uint32_t k = 0; k < c.q.size(); ++k) c.in[fill[range_of(n, nt, pj[c.q[k]])]++] = k;
+    for (std::uint32_t k = 0; k < c.q.size(); ++k) c.in[fill[range_of(pj[c.q[k]])]++] = k;
     for (int t = 0; t < nt; ++t)
       std::stable_sort(c.in.begin() + c.in_start[std::size_t(t)],
                        c.in.begin() + c.in_start[std::size_t(t) + 1],
@@ -456,7 +540,7 @@ template <bool V, bool T, bool E>
 std::size_t System::open_range(bool plan_ok, int plan_nt, std::size_t& lo, std::size_t& hi,
                                std::size_t& ce) {
   const int nt = omp_get_num_threads(), tid = omp_get_thread_num();
-  thread_range(balls.size(), nt, tid, lo, hi);
+  ball_range(nt, tid, lo, hi);
   if (!plan_ok || plan_nt != nt) {
 #pragma omp single
     make_cross_plan(nt);
@@ -495,13 +579,15 @@ template <bool V, bool T, bool E> void System::force_pass() {
   const double dt = dt_;
   double* dfric = E ? diss_fric_.data() : nullptr;
   double* dvisc = E ? diss_visc_.data() : nullptr;
-  const bool plan_ok = cross_.version == pairs_version_;
+  const bool plan_ok =
+      cross_.version == pairs_version_ && cross_.split_version == split_version_;
   const int plan_nt = cross_.nt;
 #pragma omp parallel if (par)
   {
     std::size_t lo, hi, ce;
     std::size_t ck = open_range<V, T, E>(plan_ok, plan_nt, lo, hi, ce); // next kept cross force
     const CrossContact* cross = cross_.out.data();
+    const double t_own = omp_get_wtime();
     // Indices of this ball's touching pairs: the overlap test runs branch-free over all listed
     // pairs first, so that the contact law loops over contacts only (no mispredicted branch
     // per listed pair).
@@ -559,6 +645,7 @@ template <bool V, bool T, bool E> void System::force_pass() {
         dvisc[i] = e_visc;
       }
     }
+    add_busy(t_own);
   }
 }
 
@@ -586,13 +673,15 @@ template <bool V, bool T> void System::contact_pass() {
   const Vec3* shift = shifts_.s.data();
   const LinearContact law = law_;
   const double dt = dt_;
-  const bool plan_ok = cross_.version == pairs_version_;
+  const bool plan_ok =
+      cross_.version == pairs_version_ && cross_.split_version == split_version_;
   const int plan_nt = cross_.nt;
 #pragma omp parallel if (par)
   {
     std::size_t lo, hi, ce;
     std::size_t ck = open_range<V, T, false>(plan_ok, plan_nt, lo, hi, ce); // next kept cross force
     const CrossContact* cross = cross_.out.data();
+    const double t_own = omp_get_wtime();
     ContactBatch b;
     alignas(64) std::uint32_t bq[ContactBatch::kSize];
     // Evaluate the first m contacts of the batch and scatter the results in batch (= pair)
@@ -681,6 +770,7 @@ template <bool V, bool T> void System::contact_pass() {
       }
     }
     flush(m);
+    add_busy(t_own);
   }
 }
 
@@ -723,38 +813,42 @@ template <bool G, bool D, bool E, bool B> void System::finish_pass(double kick) 
   const double dt = dt_;
   double* ddamp = E ? diss_damp_.data() : nullptr;
   double* wbody = E ? work_body_.data() : nullptr;
-#pragma omp parallel for schedule(static) if (par)
-  for (std::size_t b = 0; b < n; ++b) {
-    Vec3 fb = f[b], tb = t[b];
-    if constexpr (B) {
-      // This ball's bonds in bond order (first member: +F; second: -F; torque -r nxft both).
-      for (std::uint32_t k = bfirst[b]; k < bfirst[b + 1]; ++k) {
-        const std::uint32_t e = blist[k];
-        const BondSlot& sl = bslot[e >> 1];
-        fb += (e & 1u) ? -sl.f : sl.f;
-        tb -= rb[b] * sl.nxft;
+#pragma omp parallel if (par)
+  {
+    std::size_t b0, b1;
+    ball_range(omp_get_num_threads(), omp_get_thread_num(), b0, b1);
+    for (std::size_t b = b0; b < b1; ++b) {
+      Vec3 fb = f[b], tb = t[b];
+      if constexpr (B) {
+        // This ball's bonds in bond order (first member: +F; second: -F; torque -r nxft both).
+        for (std::uint32_t k = bfirst[b]; k < bfirst[b + 1]; ++k) {
+          const std::uint32_t e = blist[k];
+          const BondSlot& sl = bslot[e >> 1];
+          fb += (e & 1u) ? -sl.f : sl.f;
+          tb -= rb[b] * sl.nxft;
+        }
       }
-    }
-    if constexpr (G) {
-      fb += m[b] * g;
-      if constexpr (E) wbody[b] = m[b] * dot(g, v[b]) * dt;
-    }
-    if constexpr (D) {
-      // PFC local damping (Cundall 1987): each component of force and torque loses
-      // alpha |F_k| against the sign of the matching velocity component.
-      if constexpr (E) ddamp[b] = 0;
-      for (int k = 0; k < 3; ++k) {
-        const double fd = -alpha * std::abs(fb[k]) * (v[b][k] > 0 ? 1.0 : (v[b][k] < 0 ? -1.0 : 0.0));
-        const double td = -alpha * std::abs(tb[k]) * (w[b][k] > 0 ? 1.0 : (w[b][k] < 0 ? -1.0 : 0.0));
-        if constexpr (E) ddamp[b] -= (fd * v[b][k] + td * w[b][k]) * dt;
-        fb[k] += fd;
-        tb[k] += td;
+      if constexpr (G) {
+        fb += m[b] * g;
+        if constexpr (E) wbody[b] = m[b] * dot(g, v[b]) * dt;
       }
+      if constexpr (D) {
+        // PFC local damping (Cundall 1987): each component of force and torque loses
+        // alpha |F_k| against the sign of the matching velocity component.
+        if constexpr (E) ddamp[b] = 0;
+        for (int k = 0; k < 3; ++k) {
+          const double fd = -alpha * std::abs(fb[k]) * (v[b][k] > 0 ? 1.0 : (v[b][k] < 0 ? -1.0 : 0.0));
+          const double td = -alpha * std::abs(tb[k]) * (w[b][k] > 0 ? 1.0 : (w[b][k] < 0 ? -1.0 : 0.0));
+          if constexpr (E) ddamp[b] -= (fd * v[b][k] + td * w[b][k]) * dt;
+          fb[k] += fd;
+          tb[k] += td;
+        }
+      }
+      f[b] = fb;
+      t[b] = tb;
+      v[b] += (kick * inv_m[b]) * fb;
+      w[b] += (kick * inv_i[b]) * tb;
     }
-    f[b] = fb;
-    t[b] = tb;
-    v[b] += (kick * inv_m[b]) * fb;
-    w[b] += (kick * inv_i[b]) * tb;
   }
   if constexpr (E) {
     // Per-ball dissipation summed in ball order: the same for any number of threads.
@@ -780,7 +874,6 @@ void System::finish(double kick) {
 
 void System::step() {
   const bool par = balls.size() >= min_parallel_;
-  const std::size_t n = balls.size();
   const double dt = dt_, h = 0.5 * dt_;
   Vec3* x = balls.x.data();
   Vec3* v = balls.v.data();
@@ -791,14 +884,20 @@ void System::step() {
   const double* inv_i = balls.inv_i.data();
   const Vec3 lo = box.lo;
   const Vec3 ratio = ns_.ratio(box.length());
+  prepare_split(par ? std::max(1, omp_get_max_threads()) : 1);
   double dmax2 = 0;
-#pragma omp parallel for simd schedule(static) reduction(max : dmax2) if (par)
-  for (std::size_t b = 0; b < n; ++b) {
-    v[b] += (h * inv_m[b]) * f[b];
-    w[b] += (h * inv_i[b]) * t[b];
-    x[b] += dt * v[b];
-    const Vec3 d = ns_.displacement(x[b], b, lo, ratio);
-    dmax2 = std::max(dmax2, dot(d, d));
+#pragma omp parallel reduction(max : dmax2) if (par)
+  {
+    std::size_t b0, b1;
+    ball_range(omp_get_num_threads(), omp_get_thread_num(), b0, b1);
+#pragma omp simd reduction(max : dmax2)
+    for (std::size_t b = b0; b < b1; ++b) {
+      v[b] += (h * inv_m[b]) * f[b];
+      w[b] += (h * inv_i[b]) * t[b];
+      x[b] += dt * v[b];
+      const Vec3 d = ns_.displacement(x[b], b, lo, ratio);
+      dmax2 = std::max(dmax2, dot(d, d));
+    }
   }
   double dmax = std::sqrt(dmax2);
   if (fx_.walls) {
@@ -895,8 +994,12 @@ void System::deform() {
   Vec3* x = balls.x.data();
   const Vec3 lo = box.lo;
   const bool par = n >= min_parallel_;
-#pragma omp parallel for schedule(static) if (par)
-  for (std::size_t b = 0; b < n; ++b) x[b] = lo + hadamard(x[b] - lo, s);
+#pragma omp parallel if (par)
+  {
+    std::size_t b0, b1;
+    ball_range(omp_get_num_threads(), omp_get_thread_num(), b0, b1);
+    for (std::size_t b = b0; b < b1; ++b) x[b] = lo + hadamard(x[b] - lo, s);
+  }
   box.hi = box.lo + l1;
   shifts_.update(l1);
 }

@@ -2,6 +2,7 @@
 // kernel and pass it replaces: the same IEEE operations in the same order, so bitwise equal
 // results, for every combination of the viscous and tangential effects, for a ball whose listed
 // pairs overflow one batch, and for any number of threads.
+#include "clastic/core/error.hpp"
 #include "clastic/dem/contact_linear_batch.hpp"
 #include "clastic/dem/system.hpp"
 
@@ -11,6 +12,8 @@
 #include <omp.h>
 
 #include <random>
+#include <string>
+#include <vector>
 
 using namespace clastic::dem;
 
@@ -196,6 +199,50 @@ TEST(EngineForcePass, ThreeThreadsGiveTheOneThreadStateForBothPasses) {
     if (energy) {
       EXPECT_EQ(a.energy().friction, b.energy().friction);
       EXPECT_EQ(a.energy().viscous, b.energy().viscous);
+    }
+  }
+}
+
+// The thread ranges move for speed (set_thread_balance), so the state must not depend on them:
+// an empty range, a range of a few balls and a range holding nearly all, on both passes, and
+// ranges changed in mid-run, all give the one-thread state bit for bit.
+TEST(EngineForcePass, UnevenEmptyAndMovedThreadRangesGiveTheOneThreadState) {
+  const int saved = omp_get_max_threads();
+  for (const bool energy : {false, true}) {
+    SCOPED_TRACE(energy ? "scalar pass (energy ledger on)" : "batched pass");
+    System a = packing(energy), b = packing(energy);
+    const std::size_t n = b.balls.size();
+    omp_set_num_threads(1);
+    a.init();
+    a.run(200);
+    omp_set_num_threads(3);
+    b.set_thread_split({0, 0, 7, n});
+    b.init();
+    b.run(70);
+    EXPECT_EQ(b.thread_split(), (std::vector<std::size_t>{0, 0, 7, n}));
+    b.set_thread_split({0, n - 40, n - 40, n});
+    b.run(70);
+    b.set_thread_split({0, n / 5, n / 2, n});
+    b.run(60);
+    omp_set_num_threads(saved);
+    expect_same_state(a, b);
+    if (energy) {
+      EXPECT_EQ(a.energy().friction, b.energy().friction);
+      EXPECT_EQ(a.energy().viscous, b.energy().viscous);
+    }
+  }
+}
+
+TEST(EngineForcePass, AThreadSplitThatDoesNotCoverTheBallsIsRejected) {
+  System s = packing(false);
+  const std::size_t n = s.balls.size();
+  for (const auto& bad : {std::vector<std::size_t>{0}, std::vector<std::size_t>{1, n},
+                          std::vector<std::size_t>{0, n - 1}, std::vector<std::size_t>{0, 9, 5, n}}) {
+    try {
+      s.set_thread_split(bad);
+      ADD_FAILURE() << "accepted a split of " << bad.size() << " entries";
+    } catch (const clastic::NumericalError& e) {
+      EXPECT_NE(std::string(e.what()).find("thread split"), std::string::npos) << e.what();
     }
   }
 }

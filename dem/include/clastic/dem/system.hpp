@@ -73,6 +73,15 @@ public:
     min_parallel_ = n;
     ns_.set_min_parallel(n);
   }
+  /// Each thread's contiguous range of balls in the ball loops (force pass, integration) moves
+  /// at every neighbour rebuild toward equal measured force-pass times (on by default). The
+  /// results do not depend on the ranges, only the speed does.
+  void set_thread_balance(bool on) { balance_ = on; }
+  /// Fix the ranges: thread t of split.size() - 1 owns balls [split[t], split[t + 1]),
+  /// split[0] = 0, split.back() = the number of balls, non-decreasing (tests; stops balancing).
+  void set_thread_split(std::vector<std::size_t> split);
+  /// The ranges in use (empty before the first step on several threads).
+  [[nodiscard]] const std::vector<std::size_t>& thread_split() const { return split_; }
   /// Stress control of periodic axis `axis`: the edge follows a servo on the Love-Weber normal
   /// stress, strain rate = alpha (sigma_aa - target) / (K_aa dt) (extension positive) with
   /// K_aa = sum kn d_a^4 / |d|^2 / V the cell's affine stiffness, capped at max_rate [1/s].
@@ -222,6 +231,7 @@ private:
   };
   struct CrossPlan {
     long version = -1; // pairs_version_ it was made for
+    long split_version = -1; // split_version_ it was made for
     int nt = 0;        // team size it was made for
     std::vector<std::uint32_t> q;            // the cross pairs, ascending
     std::vector<std::uint32_t> own;          // nt + 1: thread t's first members: q[own[t]..own[t+1])
@@ -230,6 +240,18 @@ private:
   };
   CrossPlan cross_;
   long pairs_version_ = 0; // advanced whenever pairs_ changes
+  // Thread ranges of the ball loops (see set_thread_balance): thread t of split_.size() - 1
+  // owns [split_[t], split_[t + 1]); busy_ holds each thread's seconds in its own pairs since
+  // the last move (one cache line per thread).
+  std::vector<std::size_t> split_;
+  std::vector<double> busy_;
+  long split_version_ = 0;
+  bool balance_ = true;
+  static constexpr std::size_t kBusyStride = 8;
+  void ball_range(int nt, int tid, std::size_t& lo, std::size_t& hi) const;
+  void prepare_split(int nt);
+  void rebalance();
+  void add_busy(double since);
   void make_cross_plan(int nt);
   template <bool V, bool T, bool E> void cross_pairs(std::size_t a, std::size_t b);
   template <bool V, bool T> void cross_pairs_batch(std::size_t a, std::size_t b);
