@@ -93,6 +93,7 @@ void index_by_second(PairList& p, std::size_t n, std::vector<std::uint32_t>& scr
   p.jfirst.assign(n + 1, 0);
   for (std::size_t q = 0; q < np; ++q) ++p.jfirst[p.j[q] + 1];
   for (std::size_t b = 0; b < n; ++b) p.jfirst[b + 1] += p.jfirst[b];
+  reserve_growing(p.jpairs, np);
   p.jpairs.resize(np);
   scratch.assign(n, 0);
   for (std::size_t q = 0; q < np; ++q) {

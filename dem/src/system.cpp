@@ -60,6 +60,7 @@ void System::rebuild() {
   else
     ns_.build(balls, box, pairs_);
   const std::size_t n = balls.size(), np = pairs_.size();
+  reserve_growing(shear_, np), reserve_growing(slot_, np), reserve_growing(meff_, np);
   shear_.assign(np, Vec3{});
   slot_.assign(np, Reaction{});
   meff_.resize(np);

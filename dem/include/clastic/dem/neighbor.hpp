@@ -32,6 +32,14 @@ struct PairList {
   [[nodiscard]] std::size_t size() const { return i.size(); }
 };
 
+/// Make room for n elements in v, growing its capacity by half again when it must grow: the
+/// per-pair arrays are refilled at every rebuild, and a vector reallocated to the exact size
+/// each time the list grows gets fresh pages that fault in on first touch (measured: most of
+/// a rebuild's time in phase A of granular20k).
+template <class V> void reserve_growing(V& v, std::size_t n) {
+  if (n > v.capacity()) v.reserve(n + n / 2);
+}
+
 /// Rebuild the CSR by second member (jfirst, jpairs) of a list sorted by (i, j), n balls: a
 /// stable counting sort, so each ball's pairs as second member stay in pair order.
 void index_by_second(PairList& p, std::size_t n, std::vector<std::uint32_t>& scratch);
@@ -96,6 +104,13 @@ private:
   int nc_[3] = {1, 1, 1};
   std::vector<std::uint32_t> cell_start_, cell_balls_, cell_of_;
   std::vector<std::uint32_t> count_;
+  // Per thread: the pairs of its balls (j, image code) in ball order, from the one visit of a
+  // build, copied into the list once every thread's count is known.
+  struct alignas(64) Found { // one cache line per thread: the vectors grow at every push
+    std::vector<std::uint32_t> j;
+    std::vector<std::uint8_t> image;
+  };
+  std::vector<Found> found_;
 
   void bin(Particles& p, const Box& box, Vec3& lo, Vec3& cs);
 };

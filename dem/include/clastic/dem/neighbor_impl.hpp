@@ -1,6 +1,8 @@
 // Template part of NeighborSearch::build (the exclusion predicate inlines).
 #pragma once
 
+#include <omp.h>
+
 #include <algorithm>
 #include <cmath>
 
@@ -62,43 +64,56 @@ void NeighborSearch::build(Particles& p, const Box& box, PairList& out, Exclude&
     }
   };
 
+  // One visit per ball: each thread keeps its balls' pairs (sorted by j per ball) in its own
+  // buffer, then, with every count known, copies them into the list at their offsets.
+  found_.resize(std::size_t(par ? std::max(1, omp_get_max_threads()) : 1));
   count_.assign(n + 1, 0);
-#pragma omp parallel for schedule(static) if (par)
-  for (std::size_t i = 0; i < n; ++i) {
-    std::uint32_t c = 0;
-    visit(std::uint32_t(i), [&](std::uint32_t, int) { ++c; });
-    count_[i] = c;
-  }
   out.first.assign(n + 1, 0);
-  for (std::size_t i = 0; i < n; ++i) out.first[i + 1] = out.first[i] + count_[i];
-  const std::size_t np = out.first[n];
-  out.i.resize(np);
-  out.j.resize(np);
-  out.image.resize(np);
-#pragma omp parallel for schedule(static) if (par)
-  for (std::size_t i = 0; i < n; ++i) {
-    std::uint32_t q = out.first[i];
-    visit(std::uint32_t(i), [&](std::uint32_t j, int code) {
-      out.i[q] = std::uint32_t(i);
-      out.j[q] = j;
-      out.image[q] = std::uint8_t(code);
-      ++q;
-    });
-    // Sort this ball's pairs by j (insertion sort: a handful of entries): a fixed order that
-    // does not depend on the cell traversal, and the order the history merge relies on.
-    const std::uint32_t b = out.first[i], e = out.first[i + 1];
-    for (std::uint32_t a = b + 1; a < e; ++a) {
-      const std::uint32_t jj = out.j[a];
-      const std::uint8_t im = out.image[a];
-      std::uint32_t c = a;
-      while (c > b && out.j[c - 1] > jj) {
-        out.j[c] = out.j[c - 1];
-        out.image[c] = out.image[c - 1];
-        --c;
+#pragma omp parallel if (par)
+  {
+    const std::size_t nt = std::size_t(omp_get_num_threads()), t = std::size_t(omp_get_thread_num());
+    const std::size_t i0 = n * t / nt, i1 = n * (t + 1) / nt;
+    Found& mine = found_[t];
+    mine.j.clear();
+    mine.image.clear();
+    for (std::size_t i = i0; i < i1; ++i) {
+      const std::size_t b = mine.j.size();
+      visit(std::uint32_t(i), [&](std::uint32_t j, int code) {
+        mine.j.push_back(j);
+        mine.image.push_back(std::uint8_t(code));
+      });
+      // Sort this ball's pairs by j (insertion sort: a handful of entries): a fixed order that
+      // does not depend on the cell traversal, and the order the history merge relies on.
+      const std::size_t e = mine.j.size();
+      for (std::size_t a = b + 1; a < e; ++a) {
+        const std::uint32_t jj = mine.j[a];
+        const std::uint8_t im = mine.image[a];
+        std::size_t c = a;
+        while (c > b && mine.j[c - 1] > jj) {
+          mine.j[c] = mine.j[c - 1];
+          mine.image[c] = mine.image[c - 1];
+          --c;
+        }
+        mine.j[c] = jj;
+        mine.image[c] = im;
       }
-      out.j[c] = jj;
-      out.image[c] = im;
+      count_[i] = std::uint32_t(e - b);
     }
+#pragma omp barrier
+#pragma omp single
+    {
+      for (std::size_t i = 0; i < n; ++i) out.first[i + 1] = out.first[i] + count_[i];
+      const std::size_t np = out.first[n];
+      reserve_growing(out.i, np), reserve_growing(out.j, np), reserve_growing(out.image, np);
+      out.i.resize(np);
+      out.j.resize(np);
+      out.image.resize(np);
+    }
+    const std::uint32_t q0 = out.first[i0];
+    std::copy(mine.j.begin(), mine.j.end(), out.j.begin() + q0);
+    std::copy(mine.image.begin(), mine.image.end(), out.image.begin() + q0);
+    for (std::size_t i = i0; i < i1; ++i)
+      std::fill(out.i.begin() + out.first[i], out.i.begin() + out.first[i + 1], std::uint32_t(i));
   }
   index_by_second(out, n, count_);
   ++n_builds_;
