@@ -685,8 +685,18 @@ template <bool V, bool T> void System::contact_pass() {
     const double t_own = omp_get_wtime();
     ContactBatch b;
     alignas(64) std::uint32_t bq[ContactBatch::kSize];
-    // Evaluate the first m contacts of the batch and scatter the results in batch (= pair)
-    // order to both members. (m is passed by value: a captured counter would live in memory.)
+    // Balls of the batch with cross pairs: their kept cross-pair forces are added after the
+    // batch is scattered. Ball i's cross pairs are its last pairs, and the batch's later pairs
+    // (first members above i) add nothing to i, so this is the order of one thread.
+    struct CrossWait {
+      std::uint32_t i, k0, k1; // cross_.out[k0, k1)
+    };
+    static constexpr int kPending = 64;
+    CrossWait pend[kPending];
+    int npend = 0;
+    // Evaluate the first m contacts of the batch, scatter the results in batch (= pair) order to
+    // both members, then add the pending cross-pair forces. (m is passed by value: a captured
+    // counter would live in memory.)
     auto flush = [&](int m) {
       linear_contact_batch<V, T>(law, dt, m, b);
       for (int k = 0; k < m; ++k) {
@@ -703,6 +713,15 @@ template <bool V, bool T> void System::contact_pass() {
           shear[q] = {b.ux[k], b.uy[k], b.uz[k]};
         }
       }
+      for (int e = 0; e < npend; ++e) {
+        const std::uint32_t i = pend[e].i;
+        for (std::uint32_t k = pend[e].k0; k < pend[e].k1; ++k) {
+          if (!cross[k].touch) continue;
+          f[i] += cross[k].f;
+          if constexpr (T) t[i] -= r[i] * cross[k].nxft;
+        }
+      }
+      npend = 0;
     };
     int m = 0;
     for (std::size_t i = lo; i < hi; ++i) {
@@ -760,14 +779,15 @@ template <bool V, bool T> void System::contact_pass() {
         }
       }
       if (ck < ce && cross[ck].i == i) {
-        // This ball's cross pairs are its last: their forces go after the batched ones.
-        flush(m);
-        m = 0;
-        for (; ck < ce && cross[ck].i == i; ++ck) {
-          if (!cross[ck].touch) continue;
-          f[i] += cross[ck].f;
-          if constexpr (T) t[i] -= ri * cross[ck].nxft;
+        // This ball's cross pairs are its last: their forces wait for the flush of its
+        // batched ones (flushing here would cut the batches short at every such ball).
+        if (npend == kPending) {
+          flush(m);
+          m = 0;
         }
+        const std::size_t k0 = ck;
+        while (ck < ce && cross[ck].i == i) ++ck;
+        pend[npend++] = {std::uint32_t(i), std::uint32_t(k0), std::uint32_t(ck)};
       }
     }
     flush(m);
