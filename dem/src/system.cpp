@@ -347,8 +347,9 @@ void System::prepare_split(int nt) {
 
 // Serial, at a neighbour rebuild: move the ranges halfway toward sizes that would have given
 // equal times at each thread's measured cost per ball since the last move (a thread that is
-// slower per ball, whatever the reason, gets fewer balls). Below 1 % imbalance, or with too
-// little measured, nothing moves.
+// slower per ball, whatever the reason, gets fewer balls), by at most a sixteenth of an equal
+// range per move (one interval disturbed by the machine moves them little). Below 1 %
+// imbalance, or with too little measured, nothing moves.
 void System::rebalance() {
   const std::size_t nt = split_.size() - 1, n = balls.size();
   if (!balance_ || split_.size() < 3 || split_.back() != n) return;
@@ -368,12 +369,13 @@ void System::rebalance() {
     speed_sum += speed[t];
   }
   const double least = double(n) / double(8 * nt); // no range shrinks below an eighth of equal
+  const double most = double(n) / double(16 * nt);  // nor moves more than a sixteenth at once
   std::vector<std::size_t> next(nt + 1, 0);
   double acc = 0;
   for (std::size_t t = 0; t + 1 < nt; ++t) {
     const double now = double(split_[t + 1] - split_[t]);
     const double want = double(n) * speed[t] / speed_sum;
-    acc += std::max(least, now + 0.5 * (want - now));
+    acc += std::max(least, now + std::clamp(0.5 * (want - now), -most, most));
     next[t + 1] = std::min(n, std::max(next[t], std::size_t(std::llround(acc))));
   }
   next[nt] = n;
