@@ -427,15 +427,14 @@ void System::make_cross_plan(int nt) {
   for (std::size_t k = 0; k < c.q.size(); ++k) c.out[k].i = pairs_.i[c.q[k]];
 }
 
+System::PairInputs System::pair_inputs() const {
+  return {balls.x.data(), balls.v.data(), balls.w.data(), balls.r.data(), pairs_.j.data(),
+          pairs_.image.data(), shifts_.s.data()};
+}
+
 // Cross pairs [a, b) of the plan with the scalar kernel (the pass with energy terms).
 template <bool V, bool T, bool E> void System::cross_pairs(std::size_t a, std::size_t b) {
-  const Vec3* x = balls.x.data();
-  const Vec3* v = balls.v.data();
-  const Vec3* w = balls.w.data();
-  const double* r = balls.r.data();
-  const std::uint32_t* pj = pairs_.j.data();
-  const std::uint8_t* img = pairs_.image.data();
-  const Vec3* shift = shifts_.s.data();
+  const auto [x, v, w, r, pj, img, shift] = pair_inputs();
   for (std::size_t k = a; k < b; ++k) {
     const std::uint32_t q = cross_.q[k];
     CrossContact& o = cross_.out[k];
@@ -462,13 +461,7 @@ template <bool V, bool T, bool E> void System::cross_pairs(std::size_t a, std::s
 // Cross pairs [a, b) of the plan in SIMD batches (the pass without energy terms): the same
 // overlap test and kernel as contact_pass(), so bitwise the scalar results.
 template <bool V, bool T> void System::cross_pairs_batch(std::size_t a, std::size_t b) {
-  const Vec3* x = balls.x.data();
-  const Vec3* v = balls.v.data();
-  const Vec3* w = balls.w.data();
-  const double* r = balls.r.data();
-  const std::uint32_t* pj = pairs_.j.data();
-  const std::uint8_t* img = pairs_.image.data();
-  const Vec3* shift = shifts_.s.data();
+  const auto [x, v, w, r, pj, img, shift] = pair_inputs();
   const std::uint32_t* cq = cross_.q.data();
   CrossContact* out = cross_.out.data();
   ContactBatch bt;

@@ -173,11 +173,10 @@ TEST(EngineForcePass, BatchedPassIsThreadCountIndependent) {
   expect_same_state(a, b);
 }
 
-// Three ranges of balls: the random packing lists pairs whose second member lies one or two
-// ranges beyond the first's (cross pairs evaluated before the barrier, their reactions summed
-// first by the later range). Both passes, batched and scalar (ledger on), must give the one-
-// thread state bit for bit.
-TEST(EngineForcePass, ThreeThreadsGiveTheOneThreadStateForBothPasses) {
+// For both passes (batched; scalar with the ledger on): the packing run 200 steps on one thread,
+// and on three threads by `three` (which sets b up, inits and runs it 200 steps), must end in
+// the same state bit for bit, ledgers included.
+template <class Run> void expect_three_threads_match_one(Run&& three) {
   const int saved = omp_get_max_threads();
   for (const bool energy : {false, true}) {
     SCOPED_TRACE(energy ? "scalar pass (energy ledger on)" : "batched pass");
@@ -186,14 +185,7 @@ TEST(EngineForcePass, ThreeThreadsGiveTheOneThreadStateForBothPasses) {
     a.init();
     a.run(200);
     omp_set_num_threads(3);
-    b.init();
-    // Pairs spanning more than one range exist (a third of the balls per range).
-    std::size_t far = 0;
-    const std::size_t n = b.balls.size(), third = n / 3;
-    for (std::size_t q = 0; q < b.pairs().size(); ++q)
-      far += (b.pairs().j[q] / third) >= (b.pairs().i[q] / third) + 2 ? 1 : 0;
-    EXPECT_GT(far, std::size_t(0));
-    b.run(200);
+    three(b);
     omp_set_num_threads(saved);
     expect_same_state(a, b);
     if (energy) {
@@ -203,19 +195,28 @@ TEST(EngineForcePass, ThreeThreadsGiveTheOneThreadStateForBothPasses) {
   }
 }
 
+// Three ranges of balls: the random packing lists pairs whose second member lies one or two
+// ranges beyond the first's (cross pairs evaluated before the barrier, their reactions summed
+// first by the later range).
+TEST(EngineForcePass, ThreeThreadsGiveTheOneThreadStateForBothPasses) {
+  expect_three_threads_match_one([](System& b) {
+    b.init();
+    // Pairs spanning more than one range exist (a third of the balls per range).
+    std::size_t far = 0;
+    const std::size_t third = b.balls.size() / 3;
+    for (std::size_t q = 0; q < b.pairs().size(); ++q)
+      far += (b.pairs().j[q] / third) >= (b.pairs().i[q] / third) + 2 ? 1 : 0;
+    EXPECT_GT(far, std::size_t(0));
+    b.run(200);
+  });
+}
+
 // The thread ranges move for speed (set_thread_balance), so the state must not depend on them:
-// an empty range, a range of a few balls and a range holding nearly all, on both passes, and
-// ranges changed in mid-run, all give the one-thread state bit for bit.
+// an empty range, a range of a few balls and a range holding nearly all, and ranges changed in
+// mid-run.
 TEST(EngineForcePass, UnevenEmptyAndMovedThreadRangesGiveTheOneThreadState) {
-  const int saved = omp_get_max_threads();
-  for (const bool energy : {false, true}) {
-    SCOPED_TRACE(energy ? "scalar pass (energy ledger on)" : "batched pass");
-    System a = packing(energy), b = packing(energy);
+  expect_three_threads_match_one([](System& b) {
     const std::size_t n = b.balls.size();
-    omp_set_num_threads(1);
-    a.init();
-    a.run(200);
-    omp_set_num_threads(3);
     b.set_thread_split({0, 0, 7, n});
     b.init();
     b.run(70);
@@ -224,13 +225,7 @@ TEST(EngineForcePass, UnevenEmptyAndMovedThreadRangesGiveTheOneThreadState) {
     b.run(70);
     b.set_thread_split({0, n / 5, n / 2, n});
     b.run(60);
-    omp_set_num_threads(saved);
-    expect_same_state(a, b);
-    if (energy) {
-      EXPECT_EQ(a.energy().friction, b.energy().friction);
-      EXPECT_EQ(a.energy().viscous, b.energy().viscous);
-    }
-  }
+  });
 }
 
 TEST(EngineForcePass, AThreadSplitThatDoesNotCoverTheBallsIsRejected) {

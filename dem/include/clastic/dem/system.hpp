@@ -253,6 +253,16 @@ private:
   void rebalance();
   void add_busy(double since);
   void make_cross_plan(int nt);
+  // What a contact evaluation reads: ball positions, velocities, spins, radii; each pair's
+  // second member and image; the image shifts.
+  struct PairInputs {
+    const Vec3 *x, *v, *w;
+    const double* r;
+    const std::uint32_t* pj;
+    const std::uint8_t* img;
+    const Vec3* shift;
+  };
+  [[nodiscard]] PairInputs pair_inputs() const;
   template <bool V, bool T, bool E> void cross_pairs(std::size_t a, std::size_t b);
   template <bool V, bool T> void cross_pairs_batch(std::size_t a, std::size_t b);
   void start_sums(std::size_t lo, std::size_t hi, int tid);
