@@ -76,7 +76,7 @@ std::size_t public_array_bytes(const dem::System& s) {
          bytes(p.inv_m) + bytes(p.inv_i) + bytes(p.id) + bytes(p.grain) + bytes(b.i) + bytes(b.j) +
          bytes(b.d0) + bytes(b.kn) + bytes(b.ks) + bytes(b.tensile) + bytes(b.shear) + bytes(b.us) +
          bytes(b.alive) + bytes(b.grain) + bytes(q.i) + bytes(q.j) + bytes(q.image) +
-         bytes(q.first) + bytes(q.jfirst) + bytes(q.jpairs) + bytes(s.shear_history()) +
+         bytes(q.first) + bytes(s.shear_history()) +
          bytes(s.pair_reaction()) + bytes(s.bond_forces());
 }
 

@@ -32,10 +32,10 @@ void get_bonds(StateReader& in, BondList& b) {
   in.get(b.shear), in.get(b.us), in.get(b.alive), in.get(b.grain);
 }
 void put_pairs(StateWriter& o, const PairList& p) {
-  o.put(p.i), o.put(p.j), o.put(p.image), o.put(p.first), o.put(p.jfirst), o.put(p.jpairs);
+  o.put(p.i), o.put(p.j), o.put(p.image), o.put(p.first);
 }
 void get_pairs(StateReader& in, PairList& p) {
-  in.get(p.i), in.get(p.j), in.get(p.image), in.get(p.first), in.get(p.jfirst), in.get(p.jpairs);
+  in.get(p.i), in.get(p.j), in.get(p.image), in.get(p.first);
 }
 
 } // namespace

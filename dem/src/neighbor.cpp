@@ -88,20 +88,6 @@ bool NeighborSearch::needs_rebuild(double max_delta_sq, Vec3 length_now) const {
   return 4.0 * max_delta_sq >= allowance * allowance;
 }
 
-void index_by_second(PairList& p, std::size_t n, std::vector<std::uint32_t>& scratch) {
-  const std::size_t np = p.size();
-  p.jfirst.assign(n + 1, 0);
-  for (std::size_t q = 0; q < np; ++q) ++p.jfirst[p.j[q] + 1];
-  for (std::size_t b = 0; b < n; ++b) p.jfirst[b + 1] += p.jfirst[b];
-  reserve_growing(p.jpairs, np);
-  p.jpairs.resize(np);
-  scratch.assign(n, 0);
-  for (std::size_t q = 0; q < np; ++q) {
-    const std::uint32_t b = p.j[q];
-    p.jpairs[p.jfirst[b] + scratch[b]++] = std::uint32_t(q);
-  }
-}
-
 std::vector<std::uint32_t> insert_pairs(PairList& p, std::size_t n,
                                         const std::vector<AddedPair>& add) {
   const std::size_t np0 = p.size(), np = np0 + add.size();
@@ -127,8 +113,6 @@ std::vector<std::uint32_t> insert_pairs(PairList& p, std::size_t n,
     ++out.first[out.i[q] + 1];
   }
   for (std::size_t b = 0; b < n; ++b) out.first[b + 1] += out.first[b];
-  std::vector<std::uint32_t> scratch;
-  index_by_second(out, n, scratch);
   p = std::move(out);
   return from;
 }

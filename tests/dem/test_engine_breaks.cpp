@@ -74,13 +74,13 @@ TEST(EngineBreaks, BrokenBondsJoinThePairListWithoutARebuild) {
                          << s.step_count();
       ++checked;
     }
-    // Sorted by (i, j) and the CSR by second member consistent: what the force pass and the
+    // Sorted by (i, j) and the CSR by first member consistent: what the force pass and the
     // history merge rely on.
     for (std::size_t q = 1; q < p.size(); ++q)
       ASSERT_TRUE(p.i[q - 1] < p.i[q] || (p.i[q - 1] == p.i[q] && p.j[q - 1] < p.j[q])) << q;
     for (std::uint32_t b = 0; b < s.balls.size(); ++b)
-      for (std::uint32_t k2 = p.jfirst[b]; k2 < p.jfirst[b + 1]; ++k2) ASSERT_EQ(p.j[p.jpairs[k2]], b);
-    ASSERT_EQ(p.jfirst.back(), p.size());
+      for (std::uint32_t k2 = p.first[b]; k2 < p.first[b + 1]; ++k2) ASSERT_EQ(p.i[k2], b);
+    ASSERT_EQ(p.first.back(), p.size());
   }
   ASSERT_GT(s.break_events().size(), 10u);
   EXPECT_GT(breaks_without_rebuild, 0u); // breaks no longer force a rebuild

@@ -59,16 +59,17 @@ TEST(Neighbor, EqualsBruteForceOnRandomPeriodicPackings) {
     const auto ref = brute_force(p, box, skin);
     ASSERT_GT(ref.size(), 1000u);
     EXPECT_EQ(listed(pl), ref) << "seed " << seed;
-    // Sorted by (i, j) and the CSR by second member lists each pair once.
+    // Sorted by (i, j), and the CSR by first member (what the force pass walks) lists each pair
+    // once, under its first member.
     for (std::size_t q = 1; q < pl.size(); ++q)
       ASSERT_TRUE(pl.i[q - 1] < pl.i[q] || (pl.i[q - 1] == pl.i[q] && pl.j[q - 1] < pl.j[q]));
-    std::size_t n_j = 0;
+    std::size_t n_i = 0;
     for (std::uint32_t b = 0; b < p.size(); ++b)
-      for (auto k = pl.jfirst[b]; k < pl.jfirst[b + 1]; ++k) {
-        ASSERT_EQ(pl.j[pl.jpairs[k]], b);
-        ++n_j;
+      for (auto k = pl.first[b]; k < pl.first[b + 1]; ++k) {
+        ASSERT_EQ(pl.i[k], b);
+        ++n_i;
       }
-    EXPECT_EQ(n_j, pl.size());
+    EXPECT_EQ(n_i, pl.size());
   }
 }
 

@@ -7,10 +7,8 @@
 // 27 cells around its own, cells being at least one cutoff wide.
 //
 // Layout (for race-free force sums in a fixed order): pairs are sorted by (i, j); the pairs of
-// ball b as first member are the range [first[b], first[b+1]); those where b is the second
-// member are listed, in pair order, in jpairs[jfirst[b] .. jfirst[b+1]). The force pass sums
-// every ball's contributions in pair order whatever the number of threads (system.cpp); a
-// thread reads jpairs for the reactions its balls receive from lower threads' ranges.
+// ball b as first member are the range [first[b], first[b+1]). The force pass sums every
+// ball's contributions in pair order whatever the number of threads (system.cpp).
 #pragma once
 
 #include "clastic/dem/box.hpp"
@@ -28,7 +26,6 @@ struct PairList {
   std::vector<std::uint32_t> i, j;
   std::vector<std::uint8_t> image; ///< image_code of the pair (kNoImage if none)
   std::vector<std::uint32_t> first;             ///< size n + 1
-  std::vector<std::uint32_t> jfirst, jpairs;    ///< CSR of pairs by second member
   [[nodiscard]] std::size_t size() const { return i.size(); }
 };
 
@@ -40,9 +37,6 @@ template <class V> void reserve_growing(V& v, std::size_t n) {
   if (n > v.capacity()) v.reserve(n + n / 2);
 }
 
-/// Rebuild the CSR by second member (jfirst, jpairs) of a list sorted by (i, j), n balls: a
-/// stable counting sort, so each ball's pairs as second member stay in pair order.
-void index_by_second(PairList& p, std::size_t n, std::vector<std::uint32_t>& scratch);
 
 /// A pair to add to a list between builds (a bond that broke: from then on a contact candidate).
 struct AddedPair {

@@ -115,7 +115,6 @@ void NeighborSearch::build(Particles& p, const Box& box, PairList& out, Exclude&
     for (std::size_t i = i0; i < i1; ++i)
       std::fill(out.i.begin() + out.first[i], out.i.begin() + out.first[i + 1], std::uint32_t(i));
   }
-  index_by_second(out, n, count_);
   ++n_builds_;
 }
 
