@@ -80,7 +80,7 @@ public:
   /// Fix the ranges: thread t of split.size() - 1 owns balls [split[t], split[t + 1]),
   /// split[0] = 0, split.back() = the number of balls, non-decreasing (tests; stops balancing).
   void set_thread_split(std::vector<std::size_t> split);
-  /// The ranges in use (empty before the first step on several threads).
+  /// The ranges in use (empty before the first step).
   [[nodiscard]] const std::vector<std::size_t>& thread_split() const { return split_; }
   /// Stress control of periodic axis `axis`: the edge follows a servo on the Love-Weber normal
   /// stress, strain rate = alpha (sigma_aa - target) / (K_aa dt) (extension positive) with
