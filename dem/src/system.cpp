@@ -385,6 +385,12 @@ void System::rebalance() {
   ++split_version_;
 }
 
+// Whether the plan was made for the current pair list and ranges (its team size is checked
+// inside the region, where it is known).
+bool System::cross_plan_current() const {
+  return cross_.version == pairs_version_ && cross_.split_version == split_version_;
+}
+
 void System::make_cross_plan(int nt) {
   CrossPlan& c = cross_;
   c.version = pairs_version_;
@@ -575,8 +581,7 @@ template <bool V, bool T, bool E> void System::force_pass() {
   const double dt = dt_;
   double* dfric = E ? diss_fric_.data() : nullptr;
   double* dvisc = E ? diss_visc_.data() : nullptr;
-  const bool plan_ok =
-      cross_.version == pairs_version_ && cross_.split_version == split_version_;
+  const bool plan_ok = cross_plan_current();
   const int plan_nt = cross_.nt;
 #pragma omp parallel if (par)
   {
@@ -669,8 +674,7 @@ template <bool V, bool T> void System::contact_pass() {
   const Vec3* shift = shifts_.s.data();
   const LinearContact law = law_;
   const double dt = dt_;
-  const bool plan_ok =
-      cross_.version == pairs_version_ && cross_.split_version == split_version_;
+  const bool plan_ok = cross_plan_current();
   const int plan_nt = cross_.nt;
 #pragma omp parallel if (par)
   {

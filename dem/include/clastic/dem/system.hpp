@@ -253,6 +253,7 @@ private:
   void rebalance();
   void add_busy(double since);
   void make_cross_plan(int nt);
+  [[nodiscard]] bool cross_plan_current() const;
   // What a contact evaluation reads: ball positions, velocities, spins, radii; each pair's
   // second member and image; the image shifts.
   struct PairInputs {
