@@ -39,6 +39,7 @@ std::string ParamSpec::allowed() const {
 
 std::string ParamSpec::default_str() const {
   if (default_value) return num(*default_value);
+  if (!same_as.empty()) return "= " + same_as;
   if (default_text) return *default_text;
   return "(required)";
 }
@@ -125,6 +126,7 @@ long ParamValues::integer(const std::string& name) const {
 bool ParamValues::boolean(const std::string& name) const { return at(name).txt == "true"; }
 const std::string& ParamValues::text(const std::string& name) const { return at(name).txt; }
 bool ParamValues::given(const std::string& name) const { return at(name).given; }
+bool ParamValues::has(const std::string& name) const { return entries_.count(name) > 0; }
 SourceLocation ParamValues::where(const std::string& name) const {
   const auto& e = at(name);
   return e.given ? e.where : section_where_;
@@ -180,7 +182,7 @@ const ParamSpec* ParamTable::find(const std::string& name) const {
 namespace {
 
 bool in_range(const ParamSpec& s, double v) {
-  if (std::isnan(v)) return false;
+  if (!std::isfinite(v)) return false; // no table allows NaN or an infinity
   if (s.lo_open ? !(v > s.lo) : !(v >= s.lo)) return false;
   if (s.hi_open ? !(v < s.hi) : !(v <= s.hi)) return false;
   return true;
@@ -202,6 +204,7 @@ ParamValues ParamTable::defaults() const {
       throw std::logic_error("parameter '" + s.name + "' has no default in '" + section_ + "'");
     ParamValues::Entry e;
     set_default(s, e);
+    if (!s.same_as.empty()) e.num = v.at(s.same_as).num;
     v.order_.push_back(s.name);
     v.entries_[s.name] = e;
   }
@@ -240,6 +243,7 @@ ParamValues ParamTable::read(const Section& sec, const std::vector<std::string>&
       if (s.required())
         throw InputError(sec.where(), key, "", "required parameter is missing",
                          s.allowed() + (s.unit != "-" ? " [" + s.unit + "]" : ""));
+      if (!s.same_as.empty()) e.num = v.at(s.same_as).num;
     } else {
       e.given = true;
       e.where = sec.where(n);
@@ -261,7 +265,9 @@ ParamValues ParamTable::read(const Section& sec, const std::vector<std::string>&
           throw InputError(e.where, key, raw,
                            s.kind == ParamKind::Integer ? "not an integer" : "not a number",
                            s.allowed());
-        if (!in_range(s, x)) throw InputError(e.where, key, raw, "out of range", s.allowed());
+        if (!in_range(s, x))
+          throw InputError(e.where, key, raw,
+                           std::isfinite(x) ? "out of range" : "not a finite number", s.allowed());
         e.num = x;
         break;
       }
@@ -284,6 +290,69 @@ ParamValues ParamTable::read(const Section& sec, const std::vector<std::string>&
         e.txt = raw;
         break;
       }
+    }
+    v.order_.push_back(s.name);
+    v.entries_[s.name] = e;
+  }
+  return v;
+}
+
+ParamValues ParamTable::values(const std::map<std::string, double>& reals,
+                               const std::map<std::string, std::string>& texts,
+                               const std::string& prefix, const std::string& origin) const {
+  ParamValues v;
+  v.prefix_ = prefix;
+  v.section_where_ = SourceLocation{origin, 0, 0};
+  const SourceLocation at{origin, 0, 0};
+  const auto key = [&](const std::string& n) { return prefix.empty() ? n : prefix + "." + n; };
+  const auto names_of = [&](bool numeric) {
+    std::vector<std::string> names;
+    for (const auto& s : specs_)
+      if ((s.kind == ParamKind::Real || s.kind == ParamKind::Integer) == numeric)
+        names.push_back(s.name);
+    return "one of: " + join(names);
+  };
+  for (const auto& [n, x] : reals) {
+    const ParamSpec* s = find(n);
+    if (!s || (s->kind != ParamKind::Real && s->kind != ParamKind::Integer))
+      throw InputError(at, key(n), num(x), s ? "not a numeric parameter" : "unknown parameter",
+                       names_of(true));
+  }
+  for (const auto& [n, t] : texts) {
+    const ParamSpec* s = find(n);
+    if (!s || s->kind == ParamKind::Real || s->kind == ParamKind::Integer)
+      throw InputError(at, key(n), t, s ? "a numeric parameter given as text" : "unknown parameter",
+                       names_of(false));
+  }
+  for (const auto& s : specs_) {
+    ParamValues::Entry e;
+    set_default(s, e);
+    e.where = at;
+    const bool numeric = s.kind == ParamKind::Real || s.kind == ParamKind::Integer;
+    const auto r = reals.find(s.name);
+    const auto t = texts.find(s.name);
+    if (numeric && r != reals.end()) {
+      const double x = r->second;
+      if (s.kind == ParamKind::Integer && std::isfinite(x) && std::floor(x) != x)
+        throw InputError(at, key(s.name), num(x), "not an integer", s.allowed());
+      if (!in_range(s, x))
+        throw InputError(at, key(s.name), num(x),
+                         std::isfinite(x) ? "out of range" : "not a finite number", s.allowed());
+      e.num = x;
+      e.given = true;
+    } else if (!numeric && t != texts.end()) {
+      const std::string& x = t->second;
+      if (s.kind == ParamKind::Choice &&
+          std::find(s.choices.begin(), s.choices.end(), x) == s.choices.end())
+        throw InputError(at, key(s.name), x, "not a known choice", s.allowed());
+      if (s.kind == ParamKind::Boolean && x != "true" && x != "false")
+        throw InputError(at, key(s.name), x, "not a boolean", s.allowed());
+      e.txt = x;
+      e.given = true;
+    } else if (s.required()) {
+      throw InputError(at, key(s.name), "", "required parameter is missing", s.allowed());
+    } else if (!s.same_as.empty()) {
+      e.num = v.at(s.same_as).num;
     }
     v.order_.push_back(s.name);
     v.entries_[s.name] = e;

@@ -5,6 +5,9 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
+#include <map>
+
 using namespace clastic;
 
 namespace {
@@ -69,7 +72,82 @@ TEST(Params, WrongTypes) {
             std::string::npos);
   EXPECT_NE(error_of("material:\n  kappa: 1\n  law: c\n").find("one of: a, b"), std::string::npos);
   EXPECT_NE(error_of("material:\n  kappa: [1, 2]\n").find("expected a scalar"), std::string::npos);
-  EXPECT_NE(error_of("material:\n  kappa: .nan\n").find("out of range"), std::string::npos);
+  EXPECT_NE(error_of("material:\n  kappa: .nan\n").find("not a finite number"),
+            std::string::npos);
+}
+
+namespace {
+
+// A table with an unbounded closed interval (an infinity would be in range but for the
+// finiteness rule) and a parameter that defaults to another one.
+const ParamTable& open_table() {
+  static const ParamTable t = [] {
+    ParamSpec y = real("M_y", "-", std::nullopt, 0.0, 3.0, "defaults to M", true);
+    y.same_as = "M";
+    return ParamTable("material", "test table",
+                      {real("ocr", "-", 1.0, 1.0, std::numeric_limits<double>::infinity(), "ratio"),
+                       real("M", "-", 1.25, 0.0, 3.0, "ratio", true), y});
+  }();
+  return t;
+}
+
+std::string open_error(const std::string& yaml) {
+  try {
+    (void)InputFile::parse(yaml, "t.yaml")->root().child("material").read(open_table());
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+} // namespace
+
+TEST(Params, NoNumberIsInfiniteOrNaN) {
+  for (const char* v : {".inf", "-.inf", ".nan"}) {
+    const std::string msg = open_error(std::string("material:\n  ocr: ") + v + "\n");
+    EXPECT_NE(msg.find("t.yaml:2"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("not a finite number"), std::string::npos) << msg;
+  }
+}
+
+TEST(Params, SameAsTakesTheOtherValueWhenAbsent) {
+  const auto in = InputFile::parse("material:\n  M: 1.1\n", "t.yaml");
+  const ParamValues v = in->root().child("material").read(open_table());
+  EXPECT_EQ(v.real("M_y"), 1.1);
+  EXPECT_FALSE(v.given("M_y"));
+  EXPECT_EQ(open_table().defaults().real("M_y"), 1.25);
+  EXPECT_EQ(open_table().find("M_y")->default_str(), "= M");
+  EXPECT_NE(open_error("material:\n  M_y: 0\n").find("(0, 3]"), std::string::npos);
+}
+
+TEST(Params, ValuesFromAMapGoThroughTheSameChecks) {
+  const ParamValues v = table().values({{"kappa", 0.05}, {"n", 3}}, {{"law", "b"}}, "mat", "opt");
+  EXPECT_EQ(v.real("kappa"), 0.05);
+  EXPECT_EQ(v.integer("n"), 3);
+  EXPECT_EQ(v.text("law"), "b");
+  EXPECT_TRUE(v.given("kappa"));
+  EXPECT_FALSE(v.given("lambda"));
+  EXPECT_EQ(v.real("lambda"), 0.2);
+  const auto err = [](const std::map<std::string, double>& r,
+                      const std::map<std::string, std::string>& t) {
+    try {
+      (void)table().values(r, t, "mat", "opt");
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(err({}, {}).find("mat.kappa"), std::string::npos); // required
+  EXPECT_NE(err({{"kappa", 1}, {"kapa", 1}}, {}).find("unknown parameter"), std::string::npos);
+  EXPECT_NE(err({{"kappa", -1}}, {}).find("out of range"), std::string::npos);
+  EXPECT_NE(err({{"kappa", 1}, {"n", 2.5}}, {}).find("not an integer"), std::string::npos);
+  EXPECT_NE(err({{"kappa", std::numeric_limits<double>::quiet_NaN()}}, {}).find("not a finite"),
+            std::string::npos);
+  EXPECT_NE(err({{"kappa", 1}}, {{"law", "c"}}).find("one of: a, b"), std::string::npos);
+  EXPECT_NE(err({{"kappa", 1}}, {{"flag", "maybe"}}).find("not a boolean"), std::string::npos);
+  EXPECT_NE(err({{"kappa", 1}}, {{"kappa", "x"}}).find("numeric parameter"), std::string::npos);
+  EXPECT_NE(err({{"kappa", 1}, {"law", 1}}, {}).find("not a numeric parameter"),
+            std::string::npos);
 }
 
 TEST(Params, MissingRequiredAndMissingSection) {

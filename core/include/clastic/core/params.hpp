@@ -33,8 +33,13 @@ struct ParamSpec {
   // Choice / Text / Boolean default as text.
   std::vector<std::string> choices;
   std::optional<std::string> default_text;
+  /// Real without a default: when absent it takes the value of this (earlier) parameter, e.g.
+  /// M_yield of M. Its bounds still apply to a given value.
+  std::string same_as;
 
-  [[nodiscard]] bool required() const { return !default_value && !default_text; }
+  [[nodiscard]] bool required() const {
+    return !default_value && !default_text && same_as.empty();
+  }
   [[nodiscard]] std::string allowed() const; ///< e.g. "(0, inf)" or "one of: a, b"
   [[nodiscard]] std::string default_str() const;
 };
@@ -60,6 +65,7 @@ public:
   [[nodiscard]] bool boolean(const std::string& name) const;
   [[nodiscard]] const std::string& text(const std::string& name) const; ///< Choice or Text
   [[nodiscard]] bool given(const std::string& name) const; ///< present in the file (not default)
+  [[nodiscard]] bool has(const std::string& name) const;   ///< declared in the table read
   [[nodiscard]] SourceLocation where(const std::string& name) const;
   [[nodiscard]] std::string key_path(const std::string& name) const;
   /// Throws InputError at `name` unless `ok`: use for relations between parameters.
@@ -101,6 +107,13 @@ public:
                                  const std::vector<std::string>& extra_keys = {}) const;
   /// Defaults only (every parameter must have a default).
   [[nodiscard]] ParamValues defaults() const;
+  /// Values from name-to-value maps (what an optimiser holds) through the same checks as a
+  /// file: unknown names, non-finite or out-of-range reals, non-integers, unknown choices are
+  /// InputError naming `prefix.name` at `origin`; absent parameters take their defaults
+  /// (required ones are errors).
+  [[nodiscard]] ParamValues values(const std::map<std::string, double>& reals,
+                                   const std::map<std::string, std::string>& texts,
+                                   const std::string& prefix, const std::string& origin) const;
 
   /// Markdown table of the declarations.
   [[nodiscard]] std::string markdown() const;
