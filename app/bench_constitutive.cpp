@@ -9,11 +9,17 @@
 // Printed: the error, the cost of one material-point update (ns, the accepted increments
 // replayed through mcc_step alone) and of the whole path through the element-test driver (us,
 // with its Newton iterations on the stage conditions).
+// A second table puts the registered Cam Clay models side by side (built through the registry,
+// called through Material::step as the driver and the FE solver call them): a drained triaxial
+// compression at constant cell pressure to eps_a = 5 % in 10 ... 1,000 increments, its end
+// error against the same model in 100,000 increments, and ns per update with its ratio to mcc,
+// the models' updates timed in interleaved rounds (best of each).
 #include "commands.hpp"
 
 #include "clastic/constitutive/closed_form.hpp"
 #include "clastic/constitutive/element_test.hpp"
 #include "clastic/constitutive/element_test_io.hpp"
+#include "clastic/constitutive/model.hpp"
 #include "clastic/core/files.hpp"
 
 #include <fmt/format.h>
@@ -24,6 +30,7 @@
 #include <cstdio>
 #include <fstream>
 #include <limits>
+#include <map>
 #include <vector>
 
 namespace clastic::app {
@@ -126,7 +133,8 @@ Row measure(bool undrained, Integrator integ, int steps, double stol, double bud
   const double t_mat = best_time(
       [&] {
         double acc = 0;
-        for (std::size_t i = 0; i < incs.size(); ++i) acc += mcc_step(m, opt, starts[i], incs[i]).state.pc;
+        for (std::size_t i = 0; i < incs.size(); ++i)
+          acc += pc_of(mcc_step(m, opt, starts[i], incs[i]).state);
         sink = sink + acc;
       },
       budget);
@@ -135,6 +143,105 @@ Row measure(bool undrained, Integrator integ, int steps, double stol, double bud
                                   budget);
   row.us_path = 1e6 * t_path;
   return row;
+}
+
+struct ModelCase {
+  std::string label;
+  std::map<std::string, double> reals;
+  std::map<std::string, std::string> choices;
+};
+
+std::vector<ModelCase> model_cases() {
+  const std::map<std::string, double> base = {{"M", 1.25}, {"nu", 0.25}};
+  auto with = [&](std::map<std::string, double> extra) {
+    std::map<std::string, double> m = base;
+    m.insert(extra.begin(), extra.end());
+    return m;
+  };
+  return {
+      {"mcc", with({{"lambda", 0.2}, {"kappa", 0.02}}), {{"model", "mcc"}}},
+      {"breakage_cam_clay (M_yield = M)", with({{"lambda", 0.2}, {"kappa", 0.02}}),
+       {{"model", "breakage_cam_clay"}}},
+      {"breakage_cam_clay (M_yield = 0.8 M)",
+       with({{"lambda", 0.2}, {"kappa", 0.02}, {"M_yield", 1.0}}),
+       {{"model", "breakage_cam_clay"}}},
+      {"breakage_cam_clay (ln e - ln p)", with({{"lambda_e", 0.15}, {"kappa_e", 0.02}}),
+       {{"model", "breakage_cam_clay"}, {"compression", "ln_e_ln_p"}}},
+  };
+}
+
+struct ModelRun {
+  ElementTestResult r;
+  std::vector<MaterialState> starts;
+  std::vector<Vec6> incs;
+};
+
+ModelRun model_run(const Material& mat, int steps) {
+  ModelRun out;
+  const MaterialState s0 = mat.isotropic_state(p0, p0, e0);
+  out.r = run_element_test(mat, s0, {drained_triaxial_stage(Target::EpsA, 0.05, steps)},
+                           DriverOptions{});
+  MaterialState s = s0;
+  for (std::size_t i = 1; i < out.r.steps.size(); ++i) {
+    const Vec6 d = out.r.steps[i].eps - out.r.steps[i - 1].eps;
+    out.starts.push_back(s);
+    out.incs.push_back(d);
+    s = mat.step(s, d).state;
+  }
+  return out;
+}
+
+void model_table(double budget) {
+  fmt::print("\n## The registered Cam Clay models (drained triaxial, constant cell pressure, "
+             "eps_a 0 -> 5 %, p0 = 10 MPa, OCR 1, e0 0.8)\n\n");
+  fmt::print("| model | integrator | steps | error vs 100,000 steps | ns/update | vs mcc |\n"
+             "|---|---|---|---|---|---|\n");
+  const auto cases = model_cases();
+  for (Integrator integ : {Integrator::Implicit, Integrator::Explicit}) {
+    StepOptions opt;
+    opt.integrator = integ;
+    if (integ == Integrator::Explicit) opt.tolerance = 1e-6;
+    std::vector<MaterialPtr> mats;
+    std::vector<ElementStep> fine;
+    for (const auto& c : cases) {
+      mats.push_back(build_material(material_values(c.choices.at("model"), c.reals, c.choices),
+                                    opt));
+      fine.push_back(model_run(*mats.back(), 100000).r.steps.back());
+    }
+    for (int steps : {10, 100, 1000}) {
+      std::vector<ModelRun> runs;
+      for (const auto& m : mats) runs.push_back(model_run(*m, steps));
+      // Interleaved rounds: every model's replay once per round, the best of each kept.
+      std::vector<double> best(mats.size(), 1e300);
+      const int rounds = 7;
+      volatile double sink = 0;
+      for (int round = 0; round < rounds; ++round)
+        for (std::size_t k = 0; k < mats.size(); ++k) {
+          const ModelRun& mr = runs[k];
+          const double t = best_time(
+              [&] {
+                double acc = 0;
+                for (std::size_t i = 0; i < mr.incs.size(); ++i)
+                  acc += mats[k]->step(mr.starts[i], mr.incs[i]).state.stress[0];
+                sink = sink + acc;
+              },
+              budget / rounds);
+          best[k] = std::min(best[k], t / double(mr.incs.size()));
+        }
+      for (std::size_t k = 0; k < mats.size(); ++k) {
+        const ElementStep& end = runs[k].r.steps.back();
+        const double err = std::max(
+            std::abs(deviator_q(end.sigma) - deviator_q(fine[k].sigma)) / deviator_q(fine[k].sigma),
+            std::abs(volumetric_strain(end.eps) - volumetric_strain(fine[k].eps)) /
+                std::abs(volumetric_strain(fine[k].eps)));
+        fmt::print("| {} | {} | {} | {:.3e} | {:.0f} | {:.2f}x |{}\n", cases[k].label,
+                   integ == Integrator::Implicit ? "implicit" : "explicit (STOL 1e-6)", steps,
+                   err, 1e9 * best[k], best[k] / best[0],
+                   runs[k].r.completed() ? "" : " (stage stopped)");
+        std::fflush(stdout);
+      }
+    }
+  }
 }
 
 std::string cpu_name() {
@@ -199,6 +306,7 @@ void add_bench_constitutive(CLI::App& bench) {
       write_text_atomic(csv, s);
       fmt::print("\ncsv: {}\n", csv);
     }
+    model_table(budget);
   });
 }
 

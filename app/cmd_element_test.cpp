@@ -116,13 +116,12 @@ void add_element_test_command(CLI::App& app) {
     if (output.empty())
       output = use_demo ? "element_test_demo.h5" : fs::path(file).stem().string() + ".h5";
 
-    log.info(fmt::format("element test: {} stage(s) from {}, integrator {}", setup.stages.size(),
-                         input->name(),
+    log.info(fmt::format("element test: {} stage(s) from {}, material {}, integrator {}",
+                         setup.stages.size(), input->name(), setup.material->model(),
                          setup.integrator.integrator == Integrator::Implicit ? "implicit"
                                                                              : "explicit"));
-    const ElementTestResult r =
-        run_element_test(mcc_step_function(setup.material, setup.integrator),
-                         initial_state(setup), setup.stages, setup.driver, &log);
+    const ElementTestResult r = run_element_test(*setup.material, initial_state(setup),
+                                                 setup.stages, setup.driver, &log);
 
     RecordWriter w(output, "element_test");
     w.provenance(input.get(), command_line());

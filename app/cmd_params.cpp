@@ -3,6 +3,7 @@
 
 #include "clastic/constitutive/element_test_io.hpp"
 #include "clastic/constitutive/mcc.hpp"
+#include "clastic/constitutive/model.hpp"
 #include "clastic/core/files.hpp"
 #include "clastic/core/glossary.hpp"
 #include "clastic/dem/crush.hpp"
@@ -20,8 +21,10 @@
 namespace clastic::app {
 
 std::vector<const ParamTable*> all_param_tables() {
-  std::vector<const ParamTable*> tables{
-      &constitutive::mcc_param_table(),
+  std::vector<const ParamTable*> tables;
+  // The material models of the registry, one table each (constitutive/model.hpp).
+  for (const auto& m : constitutive::material_models()) tables.push_back(&m.table());
+  const std::vector<const ParamTable*> rest{
       &constitutive::integrator_param_table(),
       &constitutive::element_initial_param_table(), &constitutive::driver_param_table(),
       &dem::grain_param_table(),
@@ -30,6 +33,7 @@ std::vector<const ParamTable*> all_param_tables() {
       &dem::crush_param_table(),
       &dem::sample_param_table(), // sample_prepare.hpp: clastic prepare
   };
+  tables.insert(tables.end(), rest.begin(), rest.end());
   for (const auto* t : constitutive::stage_param_tables()) tables.push_back(t); // element-test
   for (const auto* t : dem::lab_param_tables()) tables.push_back(t); // clastic lab
 #ifdef CLASTIC_HAVE_FEM

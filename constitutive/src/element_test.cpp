@@ -2,6 +2,7 @@
 // (element_test.hpp). The material is only ever called through the pure step function, from the
 // state at the start of the increment.
 #include "clastic/constitutive/element_test.hpp"
+#include "clastic/constitutive/model.hpp"
 
 #include "clastic/core/log.hpp"
 
@@ -12,6 +13,7 @@
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <stdexcept>
 
 namespace clastic::constitutive {
 
@@ -165,17 +167,30 @@ bool ElementTestResult::completed() const {
   return true;
 }
 
-ElementTestResult run_element_test(const StepFunction& material, const MaterialState& initial,
+ElementTestResult run_element_test(const Material& material, const MaterialState& initial,
                                    const std::vector<Stage>& stages, const DriverOptions& opt,
                                    const Log* log) {
+  std::vector<std::string> names;
+  for (const auto& iv : material.internals()) names.push_back(iv.name);
+  return run_element_test(
+      [&material](const MaterialState& s, const Vec6& d) { return material.step(s, d); },
+      initial, stages, opt, log, names);
+}
+
+ElementTestResult run_element_test(const StepFunction& material, const MaterialState& initial,
+                                   const std::vector<Stage>& stages, const DriverOptions& opt,
+                                   const Log* log, const std::vector<std::string>& internal_names) {
+  if (internal_names.size() > std::size_t(kMaxInternal))
+    throw std::invalid_argument("run_element_test: more internal variables than kMaxInternal");
   ElementTestResult res;
+  res.internal_names = internal_names;
   MaterialState state = initial;
   Vec6 eps = Vec6::Zero();
   double u = 0;
 
   ElementStep row0;
   row0.sigma = state.stress;
-  row0.pc = state.pc;
+  row0.internal = state.internal;
   row0.v = state.v;
   res.steps.push_back(row0);
 
@@ -251,7 +266,7 @@ ElementTestResult run_element_test(const StepFunction& material, const MaterialS
       row.stage = int(k);
       row.sigma = state.stress;
       row.eps = eps;
-      row.pc = state.pc;
+      row.internal = state.internal;
       row.v = state.v;
       row.u = u;
       row.plastic = a.result.plastic;

@@ -246,14 +246,18 @@ ElementTestSetup read_element_test(const InputFile& input) {
   const Section root = input.root();
   root.only_keys({"material", "integrator", "driver", "initial", "stages"});
 
-  ParamValues mat = root.child("material").read(mcc_param_table());
-  s.material = mcc_parameters_from(mat);
-  s.values.push_back(std::move(mat));
-
+  // The material through the registry (model.hpp): its `model` key chooses the table.
+  ParamValues mat = read_material(root.child("material"));
+  const MaterialModel& model = material_model(model_name(mat));
+  if (!model.uses_integrator && root.has("integrator"))
+    root.child("integrator")
+        .fail("", "", "not used by material.model: " + model.name, "remove the integrator section");
   ParamValues integ = root.has("integrator") ? root.child("integrator").read(integrator_param_table())
                                              : integrator_param_table().defaults();
   s.integrator = step_options_from(integ);
-  s.values.push_back(std::move(integ));
+  s.material = model.build(mat, s.integrator);
+  s.values.push_back(std::move(mat));
+  if (model.uses_integrator) s.values.push_back(std::move(integ));
 
   ParamValues drv = root.has("driver") ? root.child("driver").read(driver_param_table())
                                        : driver_param_table().defaults();
@@ -283,7 +287,7 @@ ElementTestSetup read_element_test(const InputFile& input) {
 }
 
 MaterialState initial_state(const ElementTestSetup& s) {
-  return mcc_isotropic_state(s.material, s.p0, s.pc0 / s.p0, s.e0);
+  return s.material->isotropic_state(s.p0, s.pc0, s.e0);
 }
 
 StepFunction mcc_step_function(const MccParameters& par, const StepOptions& opt) {

@@ -52,7 +52,7 @@ const std::vector<std::pair<std::string, Column>>& columns() {
       {"k0", [](const ElementStep& s) { return 0.5 * (s.sigma[1] + s.sigma[2]) / s.sigma[0]; }},
       {"e", [](const ElementStep& s) { return s.v - 1.0; }},
       {"v", [](const ElementStep& s) { return s.v; }},
-      {"pc", [](const ElementStep& s) { return s.pc; }},
+      // here: the material's internal variables (pc, breakage, ...), see element_test_series
       {"sigma_1", [](const ElementStep& s) { return principal(s.sigma, 1.0)[0]; }},
       {"sigma_2", [](const ElementStep& s) { return principal(s.sigma, 1.0)[1]; }},
       {"sigma_3", [](const ElementStep& s) { return principal(s.sigma, 1.0)[2]; }},
@@ -69,16 +69,22 @@ const std::vector<std::pair<std::string, Column>>& columns() {
 
 } // namespace
 
-const std::vector<std::string>& element_test_series_names() {
-  static const std::vector<std::string> names = [] {
-    std::vector<std::string> n;
-    for (const auto& [name, f] : columns()) n.push_back(name);
-    return n;
-  }();
-  return names;
+std::vector<std::string> element_test_series_names(const ElementTestResult& r) {
+  std::vector<std::string> n;
+  for (const auto& [name, f] : columns()) {
+    n.push_back(name);
+    if (name == "v") n.insert(n.end(), r.internal_names.begin(), r.internal_names.end());
+  }
+  return n;
 }
 
 std::vector<double> element_test_series(const ElementTestResult& r, const std::string& name) {
+  for (std::size_t k = 0; k < r.internal_names.size(); ++k) {
+    if (r.internal_names[k] != name) continue;
+    std::vector<double> out(r.steps.size());
+    for (std::size_t i = 0; i < r.steps.size(); ++i) out[i] = r.steps[i].internal[k];
+    return out;
+  }
   for (const auto& [n, f] : columns()) {
     if (n != name) continue;
     std::vector<double> out(r.steps.size());

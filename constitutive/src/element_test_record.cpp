@@ -13,7 +13,7 @@ void write_element_test_record(RecordWriter& w, const ElementTestSetup& setup,
                                const ElementTestResult& r) {
   for (const auto& v : setup.values) w.parameters(v);
 
-  for (const auto& name : element_test_series_names()) {
+  for (const auto& name : element_test_series_names(r)) {
     const std::vector<double> col = element_test_series(r, name);
     if (name == "step" || name == "stage") {
       std::vector<std::int64_t> ints(col.begin(), col.end());
@@ -53,8 +53,9 @@ void write_element_test_record(RecordWriter& w, const ElementTestSetup& setup,
 
 void write_element_test_csv(const std::string& path, const ElementTestResult& r) {
   std::vector<std::vector<double>> cols;
-  for (const auto& name : element_test_series_names()) cols.push_back(element_test_series(r, name));
-  write_csv_atomic(path, element_test_series_names(), cols);
+  const std::vector<std::string> names = element_test_series_names(r);
+  for (const auto& name : names) cols.push_back(element_test_series(r, name));
+  write_csv_atomic(path, names, cols);
 }
 
 } // namespace clastic::constitutive

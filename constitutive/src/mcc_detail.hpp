@@ -11,6 +11,7 @@
 
 #include <array>
 #include <cmath>
+#include <limits>
 
 namespace clastic::constitutive::detail {
 
@@ -147,6 +148,34 @@ inline void secant_volume_factor(double t, double& psi, double& dpsi) {
   dpsi = (em * (1 + t) - 1) / (t * t);
 }
 
+/// w(t) = (ln e_n - ln e_{n+1}) / t and w'(t), e_{n+1} = v_n e^-t - 1: the secant v / e over a
+/// step of the ln e - ln p law (Compression::LnELnP), in place of v_bar, so that
+/// kappa_e ln(p / p_n) + (lambda_e - kappa_e) ln(pc / pc_n) = ln e_n - ln e_{n+1} for any step.
+/// With A = v_n e^-t, E = A - 1, L(t) = ln e_n - ln E: L' = A / E, L'' = A / E^2,
+/// L''' = A (A + 1) / E^3, L'''' = A (A^2 + 4 A + 1) / E^4; the series below |t| = 1e-4, where
+/// (L' t - L) / t^2 cancels. False (w NaN) when the step would close the voids (e_{n+1} <= 0).
+inline bool secant_log_void_factor(double v_n, double t, double& w, double& dw) {
+  const double e_n = v_n - 1.0;
+  if (std::abs(t) < 1e-4) {
+    const double A = v_n, E = e_n;
+    const double L1 = A / E, L2 = A / (E * E), L3 = A * (A + 1) / (E * E * E),
+                 L4 = A * (A * A + 4 * A + 1) / (E * E * E * E);
+    w = L1 + L2 * t / 2 + L3 * t * t / 6 + L4 * t * t * t / 24;
+    dw = L2 / 2 + L3 * t / 3 + L4 * t * t / 8;
+    return e_n > 0.0;
+  }
+  const double x = v_n * std::expm1(-t) / e_n; // e_{n+1} / e_n - 1
+  if (!(x > -1.0) || !(e_n > 0.0)) {
+    w = dw = std::numeric_limits<double>::quiet_NaN();
+    return false;
+  }
+  const double L = -std::log1p(x);
+  const double A = v_n * std::exp(-t);
+  w = L / t;
+  dw = (A / (A - 1.0) * t - L) / (t * t);
+  return true;
+}
+
 /// phi(x) = (e^x - 1) / x and phi'(x): the secant bulk modulus of the exponential law is
 /// K_bar = p_n (v_bar / kappa) phi(v_bar d eps_v^e / kappa). Series below |x| = 1e-3.
 inline void expm1_ratio(double x, double& phi, double& dphi) {
@@ -175,6 +204,11 @@ enum Var { kU1 = 0, kDG = 1, kT = 2, kB = 3, kC = 4 };
 struct Frame {
   const MccParameters* par = nullptr;
   bool hyper = false;
+  bool log_e = false;  ///< Compression::LnELnP: w(t) of secant_log_void_factor in place of v_bar
+  bool assoc = true;   ///< M_yield == M: associated flow (MCC)
+  double M2y = 0;      ///< M_yield^2: the yield ellipse
+  double M2g = 0;      ///< M^2: the plastic potential (critical state)
+  double kap = 0, lam = 0; ///< slopes of the chosen compression law (kappa, lambda or _e)
   double v_n = 2, p_n = 1, pc_n = 1;
   double E_v0 = 0; ///< hyperelastic: tr(eps_e,n); hypoelastic 0
   Vec6 S0 = Vec6::Zero();
@@ -191,8 +225,9 @@ Frame make_frame(const MccParameters& par, const MaterialState& start, double p_
 /// (u1, dgamma, t, B, C) (N = 5: the consistent tangent, evaluated once per step).
 template <int N> struct EvalT {
   Dual<N> p, pc, G, rho, q2;
-  Dual<N> r1; ///< E_v - u1 - dgamma M^2 (2p - pc)            [strain]
-  Dual<N> f;  ///< q^2 - M^2 p (pc - p)                        [stress^2]
+  Dual<N> r1; ///< E_v - u1 - dgamma g_p: g_p = M^2 (2p - pc) (associated), M^2 p - q^2 / p
+              ///< (the potential at M through the stress, non-associated)       [strain]
+  Dual<N> f;  ///< q^2 - M_yield^2 p (pc - p)                  [stress^2]
   Dual<N> g;  ///< sqrt((p - pc/2)^2 + q^2/M^2) - pc/2: the same surface as f = 0, homogeneous
               ///< of degree one in stress, so far less curved for Newton     [stress]
   bool finite = true;
@@ -243,6 +278,19 @@ inline Eval2 reduce(const Eval& e) {
   r.finite = e.finite;
   r.pc_floored = e.pc_floored;
   return r;
+}
+
+/// The slopes of the chosen compression law.
+inline double kappa_of(const MccParameters& p) {
+  return p.compression == Compression::VLnP ? p.kappa : p.kappa_e;
+}
+inline double lambda_of(const MccParameters& p) {
+  return p.compression == Compression::VLnP ? p.lambda : p.lambda_e;
+}
+/// The factor of the volumetric laws at a state: v (v - ln p), v / e (ln e - ln p), so that
+/// d ln p = factor d eps_v^e / kappa and d ln pc = factor d eps_v^p / (lambda - kappa).
+inline double volume_factor(const MccParameters& p, double v) {
+  return p.compression == Compression::VLnP ? v : v / (v - 1.0);
 }
 
 /// Stress of a hyperelastic elastic strain (Houlsby 1985), p_bar = p_ref exp(eps_v^e / kappa*).

@@ -19,7 +19,11 @@
 // Hyperelastic states are integrated in elastic strain (eps_e -= d eps^p) with the stress
 // evaluated from the potential, so the elastic part stays exactly conservative.
 //
-// Tangent: the continuum elastoplastic tangent De - De b b^T De / (b . De b + H) at the end
+// Non-associated flow (breakage Cam Clay with M_yield != M): the plastic strain follows
+// a = dg/dsigma of the potential at M through the stress, dlambda = b . De d / (b . De a + H),
+// and the drift correction moves along De a; with M_yield == M, a is b and all is MCC.
+//
+// Tangent: the continuum elastoplastic tangent De - De a b^T De / (b . De a + H) at the end
 // state (elastic tangent of the closed form after a fully elastic step). It is not consistent
 // with the algorithm; a global Newton using it converges linearly (docs/constitutive.md).
 #include "mcc_detail.hpp"
@@ -38,8 +42,10 @@ constexpr int kMaxPegasus = 60;
 
 struct Ctx {
   const MccParameters& par;
-  double M2;
-  double lam_minus_kappa;
+  double M2;              ///< M_yield^2: the yield ellipse
+  double lam_minus_kappa; ///< of the chosen compression law
+  double M2g;             ///< M^2: the plastic potential (critical state)
+  bool assoc;             ///< M_yield == M: the flow direction is the yield normal
 };
 
 double p_of(const MaterialState& s) { return mean_stress(s.stress); }
@@ -47,22 +53,38 @@ double p_of(const MaterialState& s) { return mean_stress(s.stress); }
 /// Relative yield value f / (M pc)^2.
 double f_rel(const Ctx& c, const MaterialState& s) {
   const double p = p_of(s);
-  return mcc_yield(c.par, p, deviator_q(s.stress), s.pc) / (c.M2 * s.pc * s.pc);
+  return mcc_yield(c.par, p, deviator_q(s.stress), pc_of(s)) / (c.M2 * pc_of(s) * pc_of(s));
 }
 
 /// b = df/dsigma as an engineering-strain-like vector: (f_p / 3) m + 3 W s. It is also the
-/// plastic strain direction (associated flow).
+/// plastic strain direction when the flow is associated.
 Vec6 gradient(const Ctx& c, const MaterialState& s) {
   const double p = p_of(s);
-  const double fp = c.M2 * (2.0 * p - s.pc);
+  const double fp = c.M2 * (2.0 * p - pc_of(s));
   return (fp / 3.0) * unit_m() + 3.0 * to_engineering(stress_deviator(s.stress));
 }
 
-/// d pc / d lambda = pc v f_p / (lambda - kappa); zero once pc sits on its floor and softens.
+/// g_p, the volumetric part of the flow direction: f_p (associated) or, for the potential
+/// g = q^2 - M^2 p (p_g - p) through the stress, M^2 p - q^2 / p.
+double flow_p(const Ctx& c, const MaterialState& s) {
+  const double p = p_of(s);
+  if (c.assoc) return c.M2 * (2.0 * p - pc_of(s));
+  const double q = deviator_q(s.stress);
+  return c.M2g * p - q * q / p;
+}
+
+/// a = dg/dsigma, the plastic strain direction: b when associated.
+Vec6 flow_direction(const Ctx& c, const MaterialState& s) {
+  if (c.assoc) return gradient(c, s);
+  return (flow_p(c, s) / 3.0) * unit_m() + 3.0 * to_engineering(stress_deviator(s.stress));
+}
+
+/// d pc / d lambda = pc v g_p / (lambda - kappa) (v / e for ln e - ln p); zero once pc sits on
+/// its floor and softens.
 double pc_rate(const Ctx& c, const MaterialState& s) {
-  const double fp = c.M2 * (2.0 * p_of(s) - s.pc);
-  const double r = s.pc * s.v * fp / c.lam_minus_kappa;
-  return (s.pc <= c.par.pc_floor && r < 0.0) ? 0.0 : r;
+  const double fp = flow_p(c, s);
+  const double r = pc_of(s) * volume_factor(c.par, s.v) * fp / c.lam_minus_kappa;
+  return (pc_of(s) <= c.par.pc_floor && r < 0.0) ? 0.0 : r;
 }
 
 /// Exact elastic response from s0 to the strain d.
@@ -84,16 +106,18 @@ Euler euler(const Ctx& c, const MaterialState& s, const Vec6& d) {
   Euler e;
   const Mat6 De = mcc_elastic_tangent(c.par, s);
   const Vec6 b = gradient(c, s);
+  const Vec6 a = flow_direction(c, s);
   const Vec6 Deb = De * b;
+  const Vec6 Dea = De * a;
   const double hp = pc_rate(c, s);
-  // H = -df/dpc * dpc/dlambda, df/dpc = -M^2 p.
-  const double denom = b.dot(Deb) + c.M2 * p_of(s) * hp;
+  // H = -df/dpc * dpc/dlambda, df/dpc = -M_yield^2 p; dlambda = b De d / (b De a + H).
+  const double denom = b.dot(Dea) + c.M2 * p_of(s) * hp;
   if (!(denom > 0.0)) {
     e.ok = false;
     return e;
   }
   const double dl = std::max(Deb.dot(d) / denom, 0.0); // unloading within a substep: elastic
-  e.deps_p = dl * b;
+  e.deps_p = dl * a;
   e.dpc = dl * hp;
   if (c.par.elasticity == Elasticity::Hyperelastic)
     e.dsig = houlsby_stress(c.par, s.eps_e + d - e.deps_p) - s.stress;
@@ -110,7 +134,7 @@ MaterialState advance(const Ctx& c, const MaterialState& s, const Vec6& d, const
   n.eps_e += d - dep;
   n.stress = c.par.elasticity == Elasticity::Hyperelastic ? houlsby_stress(c.par, n.eps_e)
                                                           : Vec6(s.stress + dsig);
-  n.pc = std::max(s.pc + dpc, c.par.pc_floor);
+  pc_of(n) = std::max(pc_of(s) + dpc, c.par.pc_floor);
   n.v = s.v * std::exp(-(d[0] + d[1] + d[2]));
   return n;
 }
@@ -121,16 +145,18 @@ bool correct_drift(const Ctx& c, double ftol, MaterialState& s) {
   for (int k = 0; k < kMaxDrift; ++k) {
     const double f0 = f_rel(c, s);
     if (std::abs(f0) <= ftol) return true;
-    const double f = f0 * c.M2 * s.pc * s.pc;
+    const double f = f0 * c.M2 * pc_of(s) * pc_of(s);
     const Mat6 De = mcc_elastic_tangent(c.par, s);
     const Vec6 b = gradient(c, s);
+    const Vec6 a = flow_direction(c, s);
     const Vec6 Deb = De * b;
+    const Vec6 Dea = De * a;
     const double hp = pc_rate(c, s);
-    const double denom = b.dot(Deb) + c.M2 * p_of(s) * hp;
+    const double denom = b.dot(Dea) + c.M2 * p_of(s) * hp;
     MaterialState t = s;
     if (denom > 0.0) { // consistent correction (Sloan et al. 2001, eq. 43-45)
       const double dl = f / denom;
-      t = advance(c, s, Vec6::Zero(), dl * b, -dl * Deb, dl * hp);
+      t = advance(c, s, Vec6::Zero(), dl * a, -dl * Dea, dl * hp);
     }
     if (!(denom > 0.0) || !(std::abs(f_rel(c, t)) < std::abs(f0)) || !t.stress.allFinite()) {
       // Normal correction: along b in stress (hypoelastic) or in elastic strain (hyperelastic).
@@ -183,13 +209,14 @@ StepResult cut(const MaterialState& start, const char* why, int substeps) {
 
 StepResult explicit_step(const MccParameters& par, const StepOptions& opt,
                          const MaterialState& start, double p_start, const Vec6& d_eps) {
-  const Ctx c{par, par.M * par.M, par.lambda - par.kappa};
+  const double My = yield_ratio(par);
+  const Ctx c{par, My * My, lambda_of(par) - kappa_of(par), par.M * par.M, My == par.M};
   const double ftol = opt.drift_tolerance;
   // The start as the elastic law sees it (p raised to p_floor, pc to pc_floor).
   MaterialState s0 = start;
   if (par.elasticity != Elasticity::Hyperelastic)
     s0.stress = p_start * unit_m() + stress_deviator(start.stress);
-  s0.pc = std::max(start.pc, par.pc_floor);
+  pc_of(s0) = std::max(pc_of(start), par.pc_floor);
 
   StepResult res;
   // 1. Elastic part.
@@ -240,7 +267,7 @@ StepResult explicit_step(const MccParameters& par, const StepOptions& opt,
       const Vec6 dep = 0.5 * (e1.deps_p + e2.deps_p);
       sn = advance(c, s, d, dep, 0.5 * (e1.dsig + e2.dsig), 0.5 * (e1.dpc + e2.dpc));
       const double rs = 0.5 * (e2.dsig - e1.dsig).norm() / sn.stress.norm();
-      const double rp = 0.5 * std::abs(e2.dpc - e1.dpc) / sn.pc;
+      const double rp = 0.5 * std::abs(e2.dpc - e1.dpc) / pc_of(sn);
       R = std::max({rs, rp, 1e-16});
       if (!std::isfinite(R) || !(p_of(sn) > 0.0)) R = 1e300;
     }
@@ -267,8 +294,9 @@ StepResult explicit_step(const MccParameters& par, const StepOptions& opt,
   const Mat6 De = mcc_elastic_tangent(par, s);
   const Vec6 b = gradient(c, s);
   const Vec6 Deb = De * b;
-  const double denom = b.dot(Deb) + c.M2 * p_of(s) * pc_rate(c, s);
-  res.tangent = denom > 0.0 ? Mat6(De - Deb * Deb.transpose() / denom) : De;
+  const Vec6 Dea = De * flow_direction(c, s);
+  const double denom = b.dot(Dea) + c.M2 * p_of(s) * pc_rate(c, s);
+  res.tangent = denom > 0.0 ? Mat6(De - Dea * Deb.transpose() / denom) : De;
   return res;
 }
 

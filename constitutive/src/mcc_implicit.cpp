@@ -102,7 +102,7 @@ StepResult implicit_step(const MccParameters& par, const StepOptions& opt,
 
   // Residual scales: strain for r1 (the increment, plus round-off of the totals it subtracts),
   // pc for g. Newton itself is invariant to them; the line search and the test are not.
-  const double M2 = par.M * par.M;
+  const double M2 = fr.M2y; // the yield ellipse's M_yield^2 (M^2 for MCC)
   const double e_scale = std::max(d_eps.cwiseAbs().maxCoeff(), 1e-300);
   const double e_round = 1e-15 * (std::abs(fr.E_v) + std::abs(fr.E_v0) + e_scale);
   const double g_norm = 1.0 / fr.pc_n;
@@ -148,8 +148,8 @@ StepResult implicit_step(const MccParameters& par, const StepOptions& opt,
   if (!ok) {
     // Nested safeguarded Newton (see the header comment).
     const double v_bar = fr.v_n * (std::abs(fr.t) > 0 ? -std::expm1(-fr.t) / fr.t : 1.0);
-    const double k_el = fr.hyper ? par.kappa_star : par.kappa / v_bar;
-    const double du_max = 50.0 * std::min(k_el, (par.lambda - par.kappa) / v_bar);
+    const double k_el = fr.hyper ? par.kappa_star : fr.kap / v_bar;
+    const double du_max = 50.0 * std::min(k_el, (fr.lam - fr.kap) / v_bar);
     const double x_tol = 1e-3 * opt.tolerance * e_scale + e_round;
     double u_warm = fr.E_v;
     int n_eval = 0;

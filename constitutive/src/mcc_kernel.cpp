@@ -18,9 +18,16 @@ Frame make_frame(const MccParameters& par, const MaterialState& start, double p_
   Frame fr;
   fr.par = &par;
   fr.hyper = par.elasticity == Elasticity::Hyperelastic;
+  fr.log_e = par.compression == Compression::LnELnP;
+  const double My = yield_ratio(par);
+  fr.assoc = My == par.M;
+  fr.M2y = My * My;
+  fr.M2g = par.M * par.M;
+  fr.kap = kappa_of(par);
+  fr.lam = lambda_of(par);
   fr.v_n = start.v;
   fr.p_n = p_start;
-  fr.pc_n = std::max(start.pc, par.pc_floor);
+  fr.pc_n = std::max(pc_of(start), par.pc_floor);
   fr.d_eps = d_eps;
   fr.t = d_eps[0] + d_eps[1] + d_eps[2];
   const Vec6 de = strain_deviator_tensor(d_eps);
@@ -53,9 +60,16 @@ template <int N> EvalT<N> evaluate_t(const Frame& fr, double u1v, double dgv) {
   const D t = driver(fr.t, kT);
   const D B = driver(fr.B, kB);
   const D C = driver(fr.C, kC);
-  double psi = 1, dpsi = 0;
-  secant_volume_factor(fr.t, psi, dpsi);
-  const D vbar = t.chain(fr.v_n * psi, fr.v_n * dpsi);
+  D vbar;
+  if (fr.log_e) {
+    double w = 0, dw = 0;
+    secant_log_void_factor(fr.v_n, fr.t, w, dw); // NaN when the voids would close: not finite
+    vbar = t.chain(w, dw);
+  } else {
+    double psi = 1, dpsi = 0;
+    secant_volume_factor(fr.t, psi, dpsi);
+    vbar = t.chain(fr.v_n * psi, fr.v_n * dpsi);
+  }
   const D Ev = fr.E_v0 + t;
 
   EvalT<N> ev;
@@ -67,7 +81,7 @@ template <int N> EvalT<N> evaluate_t(const Frame& fr, double u1v, double dgv) {
     ev.G = P.g_ratio * pbar;
   } else {
     // p = p_n exp(v_bar u1 / kappa) (closed form of K = v p / kappa).
-    const D X = (1.0 / P.kappa) * (vbar * u1);
+    const D X = (1.0 / fr.kap) * (vbar * u1);
     ev.p = fr.p_n * exp(X);
     if (P.elasticity == Elasticity::ConstantPoisson) {
       // Secant moduli: K_bar = (p - p_n) / u1 and G_bar = c K_bar with the constant-Poisson
@@ -75,7 +89,7 @@ template <int N> EvalT<N> evaluate_t(const Frame& fr, double u1v, double dgv) {
       double phi = 1, dphi = 0;
       expm1_ratio(X.v, phi, dphi);
       const double c = 3.0 * (1.0 - 2.0 * P.nu) / (2.0 * (1.0 + P.nu));
-      ev.G = (c * fr.p_n / P.kappa) * (vbar * X.chain(phi, dphi));
+      ev.G = (c * fr.p_n / fr.kap) * (vbar * X.chain(phi, dphi));
     } else {
       ev.G = D::constant(P.G);
     }
@@ -86,14 +100,17 @@ template <int N> EvalT<N> evaluate_t(const Frame& fr, double u1v, double dgv) {
   const D Q = 1.5 * (D::constant(fr.A) + 4.0 * (ev.G * B) + 4.0 * (ev.G * (ev.G * C)));
   if (fr.hyper) ev.p = pbar * (1.0 + (P.g_ratio / P.kappa_star) * (ev.rho * (ev.rho * C)));
   // Hardening d ln pc = v d eps_v^p / (lambda - kappa), d eps_v^p = E_v - u1; floored.
-  ev.pc = fr.pc_n * exp((1.0 / (P.lambda - P.kappa)) * (vbar * (Ev - u1)));
+  ev.pc = fr.pc_n * exp((1.0 / (fr.lam - fr.kap)) * (vbar * (Ev - u1)));
   if (ev.pc.v < P.pc_floor) {
     ev.pc = D::constant(P.pc_floor);
     ev.pc_floored = true;
   }
   ev.q2 = ev.rho * (ev.rho * Q);
-  const double M2 = P.M * P.M;
-  ev.r1 = Ev - u1 - M2 * (dg * (2.0 * ev.p - ev.pc));
+  const double M2 = fr.M2y;
+  if (fr.assoc)
+    ev.r1 = Ev - u1 - M2 * (dg * (2.0 * ev.p - ev.pc));
+  else // the potential g = q^2 - M^2 p (p_g - p) through the stress: g_p = M^2 p - q^2 / p
+    ev.r1 = Ev - u1 - dg * (fr.M2g * ev.p - ev.q2 / ev.p);
   ev.f = ev.q2 - M2 * (ev.p * (ev.pc - ev.p));
   const D dp = ev.p - 0.5 * ev.pc;
   ev.g = sqrt(dp * dp + (1.0 / M2) * ev.q2) - 0.5 * ev.pc;
@@ -133,7 +150,7 @@ MaterialState end_state(const Frame& fr, const MaterialState& start, const Eval&
                         double dgamma, const Vec6& stress) {
   MaterialState s = start;
   s.stress = stress;
-  s.pc = ev.pc.v;
+  pc_of(s) = ev.pc.v;
   s.v = start.v * std::exp(-fr.t);
   const Vec6 m = unit_m();
   if (fr.hyper) {

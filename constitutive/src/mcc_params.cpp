@@ -2,6 +2,7 @@
 #include "clastic/constitutive/mcc.hpp"
 
 #include "clastic/core/error.hpp"
+#include "model_cam_clay.hpp"
 
 #include <limits>
 
@@ -11,51 +12,110 @@ namespace {
 constexpr double inf = std::numeric_limits<double>::infinity();
 }
 
+std::vector<ParamSpec> cam_clay_param_specs(const std::string& model, bool extended) {
+  std::vector<ParamSpec> specs = {
+      choice("model", material_model_names(), model, "material model"),
+      real("M", "-", 1.25, 0.0, 3.0,
+           extended ? "critical state stress ratio q/p in compression (the plastic potential's "
+                      "aspect ratio)"
+                    : "critical state stress ratio q/p in compression",
+           true),
+  };
+  if (extended) {
+    ParamSpec my = real("M_yield", "-", std::nullopt, 0.0, 3.0,
+                        "aspect ratio of the yield ellipse; absent: equal to M (associated "
+                        "flow, MCC); otherwise the flow follows the potential at M",
+                        true);
+    my.same_as = "M";
+    specs.push_back(my);
+    specs.push_back(choice("compression", {"v_ln_p", "ln_e_ln_p"}, "v_ln_p",
+                           "normal compression and swelling lines straight in v - ln p (lambda, "
+                           "kappa) or in ln e - ln p (lambda_e, kappa_e; McDowell & Bolton 1998)"));
+  }
+  specs.push_back(real("lambda", "-", 0.2, 0.0, 2.0,
+                       "slope of the normal compression line in v - ln p", true));
+  specs.push_back(
+      real("kappa", "-", 0.02, 0.0, 2.0, "slope of unload-reload lines in v - ln p", true));
+  if (extended) {
+    specs.push_back(real("lambda_e", "-", 0.15, 0.0, 2.0,
+                         "slope of the normal compression line in ln e - ln p (compression: "
+                         "ln_e_ln_p)",
+                         true));
+    specs.push_back(real("kappa_e", "-", 0.02, 0.0, 2.0,
+                         "slope of unload-reload lines in ln e - ln p (compression: ln_e_ln_p)",
+                         true));
+  }
+  const std::vector<ParamSpec> rest = {
+      choice("elasticity", {"constant_poisson", "constant_shear", "hyperelastic"},
+             "constant_poisson",
+             "elastic law: K = v p / kappa with constant nu or constant G, or the "
+             "energy-conserving Houlsby (1985) potential"),
+      real("nu", "-", 0.25, -1.0, 0.5, "Poisson ratio (elasticity: constant_poisson)", true, true),
+      positive("G", "Pa", 5e7, "shear modulus (elasticity: constant_shear)"),
+      positive("g_ratio", "-", 50.0,
+               "Houlsby (1985) potential: G = g_ratio p_bar, p_bar = p_ref exp(eps_v^e / "
+               "kappa*) (elasticity: hyperelastic)"),
+      positive("kappa_star", "-", 0.01,
+               "Houlsby (1985) potential: d eps_v^e / d ln p at q = 0, the unload-reload "
+               "slope in ln v - ln p (Butterfield 1979), about kappa / v (elasticity: "
+               "hyperelastic)"),
+      positive("p_floor", "Pa", 1.0,
+               "smallest mean stress carried (tension/apex policy, docs/constitutive.md)"),
+      positive("pc_floor", "Pa", 2.0,
+               "softening floor on the preconsolidation pressure; must exceed p_floor"),
+  };
+  specs.insert(specs.end(), rest.begin(), rest.end());
+  return specs;
+}
+
 const ParamTable& mcc_param_table() {
   static const ParamTable t(
       "material",
       "Modified Cam Clay (Roscoe & Burland 1968). Defaults are a crushable sand at MPa "
       "pressures: M from phi_cs = 31 deg (seed paper), lambda and kappa of the order reported "
       "for crushable sands in e - ln p.",
-      {
-          choice("model", {"mcc"}, "mcc", "material model"),
-          real("M", "-", 1.25, 0.0, 3.0, "critical state stress ratio q/p in compression", true),
-          real("lambda", "-", 0.2, 0.0, 2.0, "slope of the normal compression line in v - ln p",
-               true),
-          real("kappa", "-", 0.02, 0.0, 2.0, "slope of unload-reload lines in v - ln p", true),
-          choice("elasticity", {"constant_poisson", "constant_shear", "hyperelastic"},
-                 "constant_poisson",
-                 "elastic law: K = v p / kappa with constant nu or constant G, or the "
-                 "energy-conserving Houlsby (1985) potential"),
-          real("nu", "-", 0.25, -1.0, 0.5, "Poisson ratio (elasticity: constant_poisson)", true,
-               true),
-          positive("G", "Pa", 5e7, "shear modulus (elasticity: constant_shear)"),
-          positive("g_ratio", "-", 50.0,
-                   "Houlsby (1985) potential: G = g_ratio p_bar, p_bar = p_ref exp(eps_v^e / "
-                   "kappa*) (elasticity: hyperelastic)"),
-          positive("kappa_star", "-", 0.01,
-                   "Houlsby (1985) potential: d eps_v^e / d ln p at q = 0, the unload-reload "
-                   "slope in ln v - ln p (Butterfield 1979), about kappa / v (elasticity: "
-                   "hyperelastic)"),
-          positive("p_floor", "Pa", 1.0,
-                   "smallest mean stress carried (tension/apex policy, docs/constitutive.md)"),
-          positive("pc_floor", "Pa", 2.0,
-                   "softening floor on the preconsolidation pressure; must exceed p_floor"),
-      });
+      cam_clay_param_specs("mcc", false));
   return t;
 }
 
 MccParameters mcc_parameters_from(const ParamValues& v) {
   MccParameters p;
   p.M = v.real("M");
+  // The extended keys of breakage_cam_clay (absent from the mcc table).
+  const bool extended = v.has("compression");
+  if (extended) {
+    if (v.given("M_yield")) p.M_yield = v.real("M_yield");
+    p.compression = v.text("compression") == "v_ln_p" ? Compression::VLnP : Compression::LnELnP;
+  }
+  const bool log_e = p.compression == Compression::LnELnP;
+  const auto only_law = [&](const char* name, bool used, const char* law) {
+    v.require(!v.given(name) || used, name, "not used by compression: " + v.text("compression"),
+              std::string("remove it, or set compression: ") + law);
+  };
   p.lambda = v.real("lambda");
   p.kappa = v.real("kappa");
-  v.require(p.lambda > p.kappa, "lambda", "must exceed kappa",
-            "lambda > kappa (= " + std::to_string(p.kappa) + ")");
+  if (extended) {
+    only_law("lambda", !log_e, "v_ln_p");
+    only_law("kappa", !log_e, "v_ln_p");
+    only_law("lambda_e", log_e, "ln_e_ln_p");
+    only_law("kappa_e", log_e, "ln_e_ln_p");
+    p.lambda_e = v.real("lambda_e");
+    p.kappa_e = v.real("kappa_e");
+  }
+  if (log_e)
+    v.require(p.lambda_e > p.kappa_e, "lambda_e", "must exceed kappa_e",
+              "lambda_e > kappa_e (= " + std::to_string(p.kappa_e) + ")");
+  else
+    v.require(p.lambda > p.kappa, "lambda", "must exceed kappa",
+              "lambda > kappa (= " + std::to_string(p.kappa) + ")");
   const auto& el = v.text("elasticity");
   p.elasticity = el == "constant_poisson" ? Elasticity::ConstantPoisson
                  : el == "constant_shear" ? Elasticity::ConstantShear
                                           : Elasticity::Hyperelastic;
+  // The Houlsby potential is written in ln v (kappa*): it has no ln e - ln p form here.
+  if (log_e)
+    v.require(p.elasticity != Elasticity::Hyperelastic, "elasticity",
+              "hyperelastic has no ln e - ln p form", "constant_poisson or constant_shear");
   // A parameter that the chosen elasticity does not use is an error, never silently ignored.
   const auto only_for = [&](const char* name, Elasticity e, const char* e_name) {
     v.require(!v.given(name) || p.elasticity == e, name, "not used by elasticity: " + el,
@@ -75,6 +135,18 @@ MccParameters mcc_parameters_from(const ParamValues& v) {
   v.require(p.pc_floor > p.p_floor, "pc_floor", "must exceed p_floor",
             "pc_floor > p_floor (= " + std::to_string(p.p_floor) + ")");
   return p;
+}
+
+MaterialModel mcc_model() {
+  MaterialModel m;
+  m.name = "mcc";
+  m.doc = "Modified Cam Clay (Roscoe & Burland 1968)";
+  m.table = &mcc_param_table;
+  m.build = [](const ParamValues& v, const StepOptions& opt) -> MaterialPtr {
+    return std::make_shared<detail::CamClayMaterial>("mcc", mcc_parameters_from(v), opt,
+                                                     std::nullopt);
+  };
+  return m;
 }
 
 const ParamTable& integrator_param_table() {

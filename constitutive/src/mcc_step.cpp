@@ -11,7 +11,8 @@ namespace clastic::constitutive {
 using detail::unit_m;
 
 double mcc_yield(const MccParameters& par, double p, double q, double pc) {
-  return q * q - par.M * par.M * p * (pc - p);
+  const double M = yield_ratio(par);
+  return q * q - M * M * p * (pc - p);
 }
 
 namespace {
@@ -37,13 +38,14 @@ void apply_apex(const MccParameters& par, const MaterialState& start, const Vec6
                 StepResult& r) {
   MaterialState s = r.state;
   s.stress = par.p_floor * unit_m();
-  s.pc = std::max(s.pc, par.pc_floor);
+  pc_of(s) = std::max(pc_of(s), par.pc_floor);
   if (par.elasticity == Elasticity::Hyperelastic) {
     s.eps_e = (par.kappa_star * std::log(par.p_floor / par.p_ref) / 3.0) * unit_m();
   } else {
     // Elastic volumetric strain that takes p_n to p_floor along the swelling line.
     const double p_n = start_pressure(par, start);
-    const double ev_e = par.kappa / start.v * std::log(par.p_floor / p_n);
+    const double ev_e =
+        detail::kappa_of(par) / detail::volume_factor(par, start.v) * std::log(par.p_floor / p_n);
     s.eps_e = start.eps_e + (ev_e / 3.0) * unit_m();
   }
   s.eps_p = start.eps_p + d_eps - (s.eps_e - start.eps_e);
@@ -58,10 +60,10 @@ void apply_apex(const MccParameters& par, const MaterialState& start, const Vec6
 StepResult mcc_step(const MccParameters& par, const StepOptions& opt, const MaterialState& start,
                     const Vec6& d_eps) {
   if (!d_eps.allFinite() || !start.stress.allFinite() || !start.eps_e.allFinite() ||
-      !start.eps_p.allFinite() || !std::isfinite(start.pc) || !std::isfinite(start.v))
+      !start.eps_p.allFinite() || !std::isfinite(pc_of(start)) || !std::isfinite(start.v))
     return failed(start, "non-finite strain increment or start state");
   if (!(start.v > 0.0)) return failed(start, "specific volume v <= 0");
-  if (start.pc < 0.0) return failed(start, "preconsolidation pressure pc < 0");
+  if (pc_of(start) < 0.0) return failed(start, "preconsolidation pressure pc < 0");
   const double p_n = mean_stress(start.stress);
   if (p_n < -par.p_floor)
     return failed(start, "start state in tension (p < -p_floor): MCC carries no tension");
@@ -74,11 +76,12 @@ StepResult mcc_step(const MccParameters& par, const StepOptions& opt, const Mate
                            "state with mcc_isotropic_state or mcc_state_from_stress)");
   }
   const double p0 = start_pressure(par, start);
-  const double pc0 = std::max(start.pc, par.pc_floor);
+  const double pc0 = std::max(pc_of(start), par.pc_floor);
   // Admissible start: on or inside the yield surface (to a relative 1e-6, well above the
   // integrators' own end-of-step tolerances).
   const double q0 = deviator_q(start.stress);
-  if (mcc_yield(par, p0, q0, pc0) > 1e-6 * par.M * par.M * pc0 * pc0)
+  const double My = yield_ratio(par);
+  if (mcc_yield(par, p0, q0, pc0) > 1e-6 * My * My * pc0 * pc0)
     return failed(start, "start state outside the yield surface");
 
   StepResult r = opt.integrator == Integrator::Implicit
@@ -114,12 +117,12 @@ MaterialState mcc_state_from_stress(const MccParameters& par, const Vec6& stress
                                     double v) {
   MaterialState s;
   s.stress = stress;
-  s.pc = pc;
+  pc_of(s) = pc;
   s.v = v;
   const double p = mean_stress(stress), q = deviator_q(stress);
   if (!(p > 0.0) || !(pc > 0.0) || !(v > 0.0))
     throw Error("mcc_state_from_stress: need p > 0, pc > 0 and v > 0");
-  if (mcc_yield(par, p, q, pc) > 1e-12 * par.M * par.M * pc * pc)
+  if (mcc_yield(par, p, q, pc) > 1e-12 * yield_ratio(par) * yield_ratio(par) * pc * pc)
     throw Error("mcc_state_from_stress: the stress lies outside the yield surface");
   if (par.elasticity == Elasticity::Hyperelastic) {
     // Invert p = p_bar + q^2 / (6 g kappa* p_bar), q = 3 g p_bar eps_q^e (Houlsby 1985): the

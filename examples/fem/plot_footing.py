@@ -2,6 +2,8 @@
 """Load-settlement curve and yielded zone of the strip or circular footing (clastic fem record).
 
     python3 plot_footing.py out/footing.h5 -o fig.png [--half-width 1.0] [--circular]
+With a breakage model (material.model: breakage_cam_clay) a third panel shows the breakage B
+per cell at the end (final/breakage): where the grains crush.
 Strip: the record holds the half model (symmetry at x = 0): the mean bearing pressure under the
 full footing is the load on the half footing divided by the half width. Circular (axisymmetric
 record, x = r): the load is the total force, the mean pressure load / (pi R^2).
@@ -29,6 +31,7 @@ def main():
         pos = f["final/position"][:]
         yl = f["final/yielding"][:]
         eq = f["final/eps_q_p"][:]
+        br = f["final/breakage"][:] if "final/breakage" in f else None
         status = f.attrs["status"]
         status = status.decode() if isinstance(status, bytes) else str(status)
     b = 2 * a.half_width
@@ -36,7 +39,9 @@ def main():
         qb = load / (np.pi * a.half_width**2) / 1e3  # kPa, total force over the footing area
     else:
         qb = load / a.half_width / 1e3  # kPa, per unit length of the strip
-    fig, ax = plt.subplots(1, 2, figsize=(12, 4.5), gridspec_kw={"width_ratios": [1, 1.4]})
+    panels = 3 if br is not None else 2
+    fig, ax = plt.subplots(1, panels, figsize=(6 * panels, 4.5),
+                           gridspec_kw={"width_ratios": [1, 1.4, 1.4][:panels]})
     ax[0].plot(100 * s / b, qb, "o-", ms=3)
     ax[0].set(xlabel="settlement / B [%]", ylabel="mean bearing pressure [kPa]",
               title=f"{'circular' if a.circular else 'strip'} footing, B = {b:g} m ({status})")
@@ -48,10 +53,16 @@ def main():
               title="plastic shear strain eps_q^p, yielding points")
     fig.colorbar(sc, ax=ax[1], label="eps_q^p [-]")
     ax[1].legend(loc="lower right")
+    if br is not None:
+        sb = ax[2].scatter(pos[:, 0], pos[:, 1], c=100 * br, s=12, cmap="magma", marker="s")
+        ax[2].set(xlabel=ax[1].get_xlabel(), ylabel="y [m]", aspect="equal",
+                  title="breakage B at the end (fraction of bonds broken)")
+        fig.colorbar(sb, ax=ax[2], label="B [%]")
     fig.tight_layout()
     fig.savefig(a.output, dpi=120)
     print(f"wrote {a.output}: {len(load) - 1} steps, final bearing pressure {qb[-1]:.1f} kPa "
-          f"at s/B = {100 * s[-1] / b:.2f} %")
+          f"at s/B = {100 * s[-1] / b:.2f} %"
+          + (f", breakage {100 * br.min():.2f} to {100 * br.max():.2f} %" if br is not None else ""))
 
 
 if __name__ == "__main__":

@@ -57,7 +57,7 @@ Trace run(const MccParameters& m, Integrator integ, double ocr, std::vector<Stag
   opt.integrator = integ;
   const MaterialState s0 = start ? *start : mcc_isotropic_state(m, p0, ocr, e0);
   Trace out;
-  out.r = run_element_test(mcc_step_function(m, opt), s0, stages, DriverOptions{});
+  out.r = run_element_test(mcc_step_function(m, opt), s0, stages, DriverOptions{}, nullptr, {"pc"});
   const auto col = [&](const char* n) { return element_test_series(out.r, n); };
   out.p = col("p");
   out.q = col("q");

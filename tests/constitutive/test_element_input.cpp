@@ -52,7 +52,8 @@ void expect_error(const std::string& text, const std::string& expected) {
 TEST(ElementInput, GoodInputReads) {
   const auto in = InputFile::parse(good, "good.yaml");
   const ElementTestSetup s = read_element_test(*in);
-  EXPECT_DOUBLE_EQ(s.material.M, 1.25);
+  EXPECT_EQ(s.material->model(), "mcc");
+  EXPECT_DOUBLE_EQ(s.values[0].real("M"), 1.25);
   EXPECT_DOUBLE_EQ(s.p0, 1e6);
   EXPECT_DOUBLE_EQ(s.pc0, 1e6); // ocr defaults to 1
   ASSERT_EQ(s.stages.size(), 1u);

@@ -46,7 +46,7 @@ MaterialState start(double p = 1e6) {
   MaterialState s;
   s.stress << p, p, p, 0, 0, 0;
   s.v = 1.8;
-  s.pc = 2 * p;
+  s.internal[0] = 2 * p; // carried as an internal variable
   return s;
 }
 

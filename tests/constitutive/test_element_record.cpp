@@ -34,8 +34,8 @@ Recorded record_once() {
     Recorded x;
     const auto in = InputFile::parse(input_text, "record.yaml");
     x.setup = read_element_test(*in);
-    x.result = run_element_test(mcc_step_function(x.setup.material, x.setup.integrator),
-                                initial_state(x.setup), x.setup.stages, x.setup.driver);
+    x.result = run_element_test(*x.setup.material, initial_state(x.setup), x.setup.stages,
+                                x.setup.driver);
     fs::create_directories("element_record_test");
     x.path = "element_record_test/run.h5";
     RecordWriter w(x.path, "element_test");
@@ -55,7 +55,7 @@ TEST(ElementRecord, SeriesHaveGlossaryUnitsAndOneRowPerStep) {
   const std::size_t n = x.result.steps.size();
   EXPECT_EQ(n, 1u + 10u + 20u); // initial state + increments
   RecordReader r(x.path);
-  for (const auto& name : element_test_series_names()) {
+  for (const auto& name : element_test_series_names(x.result)) {
     ASSERT_TRUE(r.has("series/" + name)) << name;
     EXPECT_EQ(r.shape("series/" + name), std::vector<std::size_t>{n}) << name;
   }

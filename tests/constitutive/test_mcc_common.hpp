@@ -2,12 +2,17 @@
 // for each elasticity, and states on the yield surface with a full 3-D deviator.
 #pragma once
 
+#include "clastic/constitutive/breakage.hpp"
 #include "clastic/constitutive/mcc.hpp"
 
 #include <Eigen/Geometry>
 
 #include <cmath>
 #include <random>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
 
 namespace clastic::constitutive::testing {
 
@@ -72,15 +77,72 @@ inline Eigen::Matrix3d random_rotation(std::mt19937& rng) {
   return qn.toRotationMatrix();
 }
 
+/// A Cam Clay model under test: MCC itself, or breakage Cam Clay with a yield ellipse flatter
+/// than the critical state (non-associated flow) or with compression lines straight in
+/// ln e - ln p. The hard-case, random-state and tangent suites run for each.
+struct Variant {
+  const char* name = "mcc";
+  double m_yield_factor = 0; ///< M_yield = factor * M; 0: associated (M_yield = M)
+  Compression compression = Compression::VLnP;
+  bool breakage = false;
+};
+
+inline const std::vector<Variant>& variants() {
+  static const std::vector<Variant> v = {
+      {"mcc", 0, Compression::VLnP, false},
+      {"breakage_nonassociated", 0.8, Compression::VLnP, true},
+      {"breakage_ln_e_ln_p", 0, Compression::LnELnP, true},
+  };
+  return v;
+}
+
+inline std::string variant_name(const ::testing::TestParamInfo<Variant>& i) {
+  return i.param.name;
+}
+
+/// The variant's parameters on the base ones (lambda_e 0.15, kappa_e 0.03 for ln e - ln p: the
+/// slopes of sand() at e ~ 0.8 made ln e slopes, e lambda_e ~ 0.12).
+inline MccParameters with(const Variant& v, MccParameters p) {
+  if (v.m_yield_factor > 0) p.M_yield = v.m_yield_factor * p.M;
+  p.compression = v.compression;
+  p.lambda_e = 0.15;
+  p.kappa_e = 0.03;
+  return p;
+}
+
+/// The ln e - ln p law has no Houlsby form (breakage.hpp).
+inline bool supports(const Variant& v, Elasticity e) {
+  return !(v.compression == Compression::LnELnP && e == Elasticity::Hyperelastic);
+}
+
+/// One step of the variant: mcc_step, or breakage_cam_clay_step with a Weibull breakage law at
+/// the MPa scale of these tests (p_B 5 MPa).
+inline StepResult step_of(const Variant& v, const MccParameters& par, const StepOptions& o,
+                          const MaterialState& s, const Vec6& d) {
+  if (!v.breakage) return mcc_step(par, o, s, d);
+  BreakageCamClayParameters b;
+  b.cam_clay = par;
+  b.breakage = {true, 0.0, 5e6, 0.7};
+  return breakage_cam_clay_step(b, o, s, d);
+}
+
+/// |f| / (M_yield pc)^2, the integrators' measure of the distance to the yield surface.
+inline double f_rel(const MccParameters& par, const MaterialState& s) {
+  const double M = yield_ratio(par);
+  return mcc_yield(par, mean_stress(s.stress), deviator_q(s.stress), pc_of(s)) /
+         (M * M * pc_of(s) * pc_of(s));
+}
+
 /// A normally consolidated state (p0 = 1 MPa, e0 = 0.8) sheared by a general 3-D strain path
 /// until it yields: on the surface, with all six stress components non-zero.
-inline MaterialState yielded_3d_state(const MccParameters& par, double ocr = 1.0) {
+inline MaterialState yielded_3d_state(const MccParameters& par, double ocr = 1.0,
+                                      const Variant& var = Variant{}) {
   MaterialState s = mcc_isotropic_state(par, 1e6, ocr, 0.8);
   Vec6 d;
   d << 1.0e-4, -0.3e-4, 0.2e-4, 0.5e-4, -0.4e-4, 0.3e-4;
   StepOptions o = tight();
   for (int i = 0; i < 400; ++i) {
-    const StepResult r = mcc_step(par, o, s, d);
+    const StepResult r = step_of(var, par, o, s, d);
     if (r.status != StepStatus::Ok) break;
     s = r.state;
     if (r.plastic && i > 20) break;

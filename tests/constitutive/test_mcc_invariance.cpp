@@ -60,7 +60,7 @@ TEST(Invariance, RandomRotation) {
           EXPECT_EQ(a.plastic, b.plastic);
           const Vec6 ra = rotate_stress(R, a.state.stress);
           EXPECT_LT((ra - b.state.stress).norm(), tol * ra.norm()) << name_of(el);
-          EXPECT_NEAR(a.state.pc, b.state.pc, tol * a.state.pc);
+          EXPECT_NEAR(pc_of(a.state), pc_of(b.state), tol * pc_of(a.state));
           EXPECT_NEAR(a.state.v, b.state.v, 1e-14);
           // The tangent is objective too: T' (R w) = R (T w) for any strain direction w.
           Vec6 w;
@@ -81,7 +81,7 @@ TEST(Invariance, UnitsPaToKPa) {
     const MaterialState s = yielded_3d_state(par);
     MaterialState sk = s;
     sk.stress *= c;
-    sk.pc *= c; // eps_e unchanged: p_ref scales with the stresses
+    pc_of(sk) *= c; // eps_e unchanged: p_ref scales with the stresses
     for (Integrator integ : {Integrator::Implicit, Integrator::Explicit}) {
       const double tol = integ == Integrator::Implicit ? 1e-9 : 1e-7;
       for (const Vec6& d : {loading(), unloading()}) {
@@ -90,7 +90,7 @@ TEST(Invariance, UnitsPaToKPa) {
         ASSERT_EQ(a.status, StepStatus::Ok) << a.reason;
         ASSERT_EQ(b.status, StepStatus::Ok) << b.reason;
         EXPECT_LT((c * a.state.stress - b.state.stress).norm(), tol * b.state.stress.norm());
-        EXPECT_NEAR(c * a.state.pc, b.state.pc, tol * b.state.pc);
+        EXPECT_NEAR(c * pc_of(a.state), pc_of(b.state), tol * pc_of(b.state));
         EXPECT_LT((c * a.tangent - b.tangent).norm(), tol * b.tangent.norm());
         EXPECT_LT((a.state.eps_p - b.state.eps_p).norm(), 1e-9 * d.norm());
       }

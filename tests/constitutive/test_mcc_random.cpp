@@ -13,13 +13,17 @@
 using namespace clastic::constitutive;
 using namespace clastic::constitutive::testing;
 
-TEST(RandomStates, NoNanAndAValidStatus) {
+class RandomStates : public ::testing::TestWithParam<Variant> {};
+
+TEST_P(RandomStates, NoNanAndAValidStatus) {
+  const Variant& var = GetParam();
   std::mt19937 rng(2024);
   std::uniform_real_distribution<double> u(0, 1), sym(-1, 1);
   const int n = 2000;
   for (Elasticity el :
        {Elasticity::ConstantPoisson, Elasticity::ConstantShear, Elasticity::Hyperelastic}) {
-    const MccParameters par = sand(el);
+    if (!supports(var, el)) continue;
+    const MccParameters par = with(var, sand(el));
     for (Integrator integ : {Integrator::Implicit, Integrator::Explicit}) {
       StepOptions o;
       o.integrator = integ;
@@ -29,7 +33,7 @@ TEST(RandomStates, NoNanAndAValidStatus) {
       for (int k = 0; k < n; ++k) {
         const double pc = std::pow(10.0, 3 + 4 * u(rng));       // 1 kPa .. 10 MPa
         const double p = pc * (k % 10 == 0 ? 0.0 : u(rng));      // some at p = 0
-        const double qmax = par.M * std::sqrt(std::max(p * (pc - p), 0.0));
+        const double qmax = yield_ratio(par) * std::sqrt(std::max(p * (pc - p), 0.0));
         const double q = qmax * 1.2 * u(rng);                    // some outside the surface
         Vec6 dir;
         for (int i = 0; i < 6; ++i) dir[i] = sym(rng);
@@ -45,26 +49,28 @@ TEST(RandomStates, NoNanAndAValidStatus) {
         } catch (const clastic::Error&) { // p = 0, outside, or not representable (Houlsby)
           admissible = false;
           s.stress = stress;
-          s.pc = pc;
+          pc_of(s) = pc;
           s.v = 1.5;
           if (el == Elasticity::Hyperelastic) s.eps_e.setZero(); // inconsistent on purpose
         }
         Vec6 d;
         for (int i = 0; i < 6; ++i) d[i] = sym(rng);
         d *= std::pow(10.0, -8 + 7 * u(rng));
-        const StepResult r = mcc_step(par, o, s, d);
+        const StepResult r = step_of(var, par, o, s, d);
         switch (r.status) {
         case StepStatus::Ok: {
           ++n_ok;
           n_plastic += r.plastic;
           ASSERT_TRUE(r.state.stress.allFinite() && r.tangent.allFinite() &&
-                      std::isfinite(r.state.pc) && std::isfinite(r.state.v))
+                      std::isfinite(pc_of(r.state)) && std::isfinite(r.state.v))
               << "k = " << k;
           const double pe = mean_stress(r.state.stress);
           EXPECT_GE(pe, par.p_floor * (1 - 1e-12)) << "k = " << k;
-          const double fe = mcc_yield(par, pe, deviator_q(r.state.stress), r.state.pc) /
-                            (par.M * par.M * r.state.pc * r.state.pc);
-          EXPECT_LE(fe, 1e-6) << "k = " << k;
+          EXPECT_LE(f_rel(par, r.state), 1e-6) << "k = " << k;
+          if (var.breakage) {
+            EXPECT_GE(breakage_of(r.state), breakage_of(s)) << "k = " << k;
+            EXPECT_LE(breakage_of(r.state), 1.0) << "k = " << k;
+          }
           break;
         }
         case StepStatus::Cut:
@@ -81,9 +87,12 @@ TEST(RandomStates, NoNanAndAValidStatus) {
         default: FAIL() << "invalid status";
         }
       }
-      std::printf("  %-16s %-8s ok %d (plastic %d), cut %d, failed %d of %d\n", name_of(el),
+      std::printf("  %-22s %-16s %-8s ok %d (plastic %d), cut %d, failed %d of %d\n", var.name,
+                  name_of(el),
                   integ == Integrator::Implicit ? "implicit" : "explicit", n_ok, n_plastic, n_cut,
                   n_failed, n);
     }
   }
 }
+
+INSTANTIATE_TEST_SUITE_P(Models, RandomStates, ::testing::ValuesIn(variants()), variant_name);

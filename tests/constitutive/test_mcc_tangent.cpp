@@ -9,20 +9,22 @@ using namespace clastic::constitutive::testing;
 
 namespace {
 
-Vec6 stress_after(const MccParameters& par, const MaterialState& s, const Vec6& d) {
-  const StepResult r = mcc_step(par, tight(), s, d);
+Vec6 stress_after(const Variant& var, const MccParameters& par, const MaterialState& s,
+                  const Vec6& d) {
+  const StepResult r = step_of(var, par, tight(), s, d);
   EXPECT_EQ(r.status, StepStatus::Ok) << r.reason;
   return r.state.stress;
 }
 
 /// Central differences d sigma / d eps_j with step h (engineering strain components).
-Mat6 fd_tangent(const MccParameters& par, const MaterialState& s, const Vec6& d, double h) {
+Mat6 fd_tangent(const Variant& var, const MccParameters& par, const MaterialState& s,
+                const Vec6& d, double h) {
   Mat6 T;
   for (int j = 0; j < 6; ++j) {
     Vec6 dp = d, dm = d;
     dp[j] += h;
     dm[j] -= h;
-    T.col(j) = (stress_after(par, s, dp) - stress_after(par, s, dm)) / (2 * h);
+    T.col(j) = (stress_after(var, par, s, dp) - stress_after(var, par, s, dm)) / (2 * h);
   }
   return T;
 }
@@ -30,6 +32,7 @@ Mat6 fd_tangent(const MccParameters& par, const MaterialState& s, const Vec6& d,
 struct Case {
   Elasticity elasticity;
   bool plastic;
+  Variant var = {};
 };
 
 class Tangent : public ::testing::TestWithParam<Case> {};
@@ -39,18 +42,18 @@ class Tangent : public ::testing::TestWithParam<Case> {};
 // Newton at tolerance 1e-12 adds ~1e-8 |D|: 1e-5 of the largest entry is a safe, still sharp
 // bound (a missing term such as d v_bar / d eps_v would be ~1e-3 here).
 TEST_P(Tangent, MatchesCentralDifferences) {
-  const auto [el, plastic] = GetParam();
-  const MccParameters par = sand(el);
-  const MaterialState s = yielded_3d_state(par);
+  const auto [el, plastic, var] = GetParam();
+  const MccParameters par = with(var, sand(el));
+  const MaterialState s = yielded_3d_state(par, 1.0, var);
   Vec6 d;
   if (plastic) // continue loading: volumetric compression plus general shear
     d << 2.0e-3, -0.4e-3, 0.7e-3, 0.9e-3, -0.6e-3, 0.5e-3;
   else // unload: volumetric extension with shear reversal
     d << -1.0e-3, -0.6e-3, -0.8e-3, -0.3e-3, 0.2e-3, -0.1e-3;
-  const StepResult r = mcc_step(par, tight(), s, d);
+  const StepResult r = step_of(var, par, tight(), s, d);
   ASSERT_EQ(r.status, StepStatus::Ok) << r.reason;
   ASSERT_EQ(r.plastic, plastic);
-  const Mat6 fd = fd_tangent(par, s, d, 1e-6);
+  const Mat6 fd = fd_tangent(var, par, s, d, 1e-6);
   const double scale = r.tangent.cwiseAbs().maxCoeff();
   EXPECT_LT((r.tangent - fd).cwiseAbs().maxCoeff(), 1e-5 * scale)
       << "analytic\n" << r.tangent << "\nfd\n" << fd;
@@ -59,9 +62,9 @@ TEST_P(Tangent, MatchesCentralDifferences) {
 // Taylor remainder R(h) = |sigma(d + h w) - sigma(d) - h T w| = O(h^2): halving h divides it by
 // 4. A wrong tangent leaves an O(h) term and the ratio tends to 2.
 TEST_P(Tangent, TaylorRemainderIsSecondOrder) {
-  const auto [el, plastic] = GetParam();
-  const MccParameters par = sand(el);
-  const MaterialState s = yielded_3d_state(par);
+  const auto [el, plastic, var] = GetParam();
+  const MccParameters par = with(var, sand(el));
+  const MaterialState s = yielded_3d_state(par, 1.0, var);
   Vec6 d, w;
   if (plastic)
     d << 2.0e-3, -0.4e-3, 0.7e-3, 0.9e-3, -0.6e-3, 0.5e-3;
@@ -69,10 +72,10 @@ TEST_P(Tangent, TaylorRemainderIsSecondOrder) {
     d << -1.0e-3, -0.6e-3, -0.8e-3, -0.3e-3, 0.2e-3, -0.1e-3;
   w << 0.3, -0.2, 0.4, 0.4, 0.6, -0.3; // with a volumetric part: p(eps_v) is the nonlinearity
   w.normalize();
-  const StepResult r = mcc_step(par, tight(), s, d);
+  const StepResult r = step_of(var, par, tight(), s, d);
   ASSERT_EQ(r.status, StepStatus::Ok);
   const auto remainder = [&](double h) {
-    return (stress_after(par, s, d + h * w) - r.state.stress - h * r.tangent * w).norm();
+    return (stress_after(var, par, s, d + h * w) - r.state.stress - h * r.tangent * w).norm();
   };
   for (double h : {2e-4, 1e-4, 5e-5}) {
     const double ratio = remainder(h) / remainder(h / 2);
@@ -84,6 +87,15 @@ std::string case_name(const ::testing::TestParamInfo<Case>& i) {
   return std::string(name_of(i.param.elasticity)) + (i.param.plastic ? "_plastic" : "_elastic");
 }
 
+std::vector<Case> breakage_cases(const Variant& v) {
+  std::vector<Case> c;
+  for (Elasticity el :
+       {Elasticity::ConstantPoisson, Elasticity::ConstantShear, Elasticity::Hyperelastic})
+    if (supports(v, el))
+      for (bool plastic : {false, true}) c.push_back({el, plastic, v});
+  return c;
+}
+
 INSTANTIATE_TEST_SUITE_P(
     Mcc, Tangent,
     ::testing::Values(Case{Elasticity::ConstantPoisson, false},
@@ -91,6 +103,10 @@ INSTANTIATE_TEST_SUITE_P(
                       Case{Elasticity::ConstantShear, false}, Case{Elasticity::ConstantShear, true},
                       Case{Elasticity::Hyperelastic, false}, Case{Elasticity::Hyperelastic, true}),
     case_name);
+INSTANTIATE_TEST_SUITE_P(BreakageNonAssociated, Tangent,
+                         ::testing::ValuesIn(breakage_cases(variants()[1])), case_name);
+INSTANTIATE_TEST_SUITE_P(BreakageLnELnP, Tangent,
+                         ::testing::ValuesIn(breakage_cases(variants()[2])), case_name);
 
 // The elastic tangent at an isotropic state against the closed forms K = v p / kappa and
 // G = 3 K (1 - 2 nu) / (2 (1 + nu)) (Muir Wood 1990, ch. 4); Houlsby at q = 0: K = p / kappa*,

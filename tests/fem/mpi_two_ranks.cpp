@@ -52,7 +52,7 @@ TEST(FemMpi, OneRankEqualsTwoRanks) {
     EXPECT_NEAR(a.load, b.load, 1e-7 * std::abs(a.load) + 1e-9);
     EXPECT_NEAR(a.u_l2, b.u_l2, 1e-7 * a.u_l2 + 1e-15);
     EXPECT_NEAR(a.yielded_fraction, b.yielded_fraction, 1e-12);
-    EXPECT_NEAR(a.pc, b.pc, 1e-7 * a.pc);
+    EXPECT_NEAR(a.internal[0], b.internal[0], 1e-7 * a.internal[0]);
   }
   EXPECT_GT(serial.steps.back().yielded_fraction, 0.0) << "the footing should yield the soil";
 }
@@ -86,7 +86,7 @@ controls:
     const auto &a = serial.steps[i], &b = parallel.steps[i];
     EXPECT_NEAR(a.load, b.load, 1e-7 * std::abs(a.load));
     EXPECT_NEAR(a.control_pressure.at(0), b.control_pressure.at(0), 1e-7 * a.control_pressure[0]);
-    EXPECT_NEAR(a.pc, b.pc, 1e-7 * a.pc);
+    EXPECT_NEAR(a.internal[0], b.internal[0], 1e-7 * a.internal[0]);
   }
   EXPECT_GT(serial.steps.back().yielded_fraction, 0.99);
 }

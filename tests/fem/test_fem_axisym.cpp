@@ -151,7 +151,7 @@ void expect_driver(const FemReport& rep, const constitutive::Stage& stage) {
     // 1e-8 relative, as the 3-D specimen (FE Newton 1e-12, driver 1e-12).
     EXPECT_LT((rep.steps[i].stress - sig).norm() / sig.norm(), 1e-8) << "step " << i;
     EXPECT_LT((rep.steps[i].strain - eps).norm() / eps.norm(), 1e-8) << "step " << i;
-    EXPECT_NEAR(rep.steps[i].pc, ref.steps[i].pc, 1e-8 * ref.steps[i].pc) << "step " << i;
+    EXPECT_NEAR(rep.steps[i].internal[0], ref.steps[i].internal[0], 1e-8 * ref.steps[i].internal[0]) << "step " << i;
     EXPECT_LT(rep.steps[i].stress_spread, 1e-8 * p0) << "step " << i;
   }
   EXPECT_GT(rep.steps.back().yielded_fraction, 0.99);

@@ -83,7 +83,7 @@ void expect_equal(const FemReport& rep, const constitutive::ElementTestResult& r
     const auto& r = ref.steps[i];
     EXPECT_LT(rel(s.stress, r.sigma), 1e-8) << "step " << i;
     EXPECT_LT(rel(s.strain, r.eps), 1e-8) << "step " << i;
-    EXPECT_NEAR(s.pc, r.pc, 1e-8 * r.pc) << "step " << i;
+    EXPECT_NEAR(s.internal[0], r.internal[0], 1e-8 * r.internal[0]) << "step " << i;
     ASSERT_EQ(s.control_pressure.size(), 1u);
     EXPECT_NEAR(s.control_pressure[0], r.sigma[1], 1e-8 * r.sigma.norm()) << "step " << i;
     EXPECT_LT(s.stress_spread, 1e-8 * p0) << "step " << i << ": not homogeneous";

@@ -72,7 +72,7 @@ TEST(FemMcc, UndrainedSpecimenEqualsMaterialPointSequence) {
     yielded = yielded || r.plastic;
     const auto& s = rep.steps[static_cast<std::size_t>(i)];
     EXPECT_LT(rel(s.stress, state.stress), 1e-8) << "step " << i;
-    EXPECT_NEAR(s.pc, state.pc, 1e-8 * state.pc) << "step " << i;
+    EXPECT_NEAR(s.internal[0], constitutive::pc_of(state), 1e-8 * constitutive::pc_of(state)) << "step " << i;
     EXPECT_LT(s.stress_spread, 1e-8 * p0) << "step " << i << ": not homogeneous";
     EXPECT_EQ(s.cutbacks, 0);
   }
@@ -130,7 +130,7 @@ TEST(FemMcc, DrainedSpecimenEqualsElementTestDriver) {
   for (std::size_t i = 1; i < ref.steps.size(); ++i) {
     EXPECT_LT(rel(rep.steps[i].stress, ref.steps[i].sigma), 1e-8) << "step " << i;
     EXPECT_LT(rel(rep.steps[i].strain, ref.steps[i].eps), 1e-8) << "step " << i;
-    EXPECT_NEAR(rep.steps[i].pc, ref.steps[i].pc, 1e-8 * ref.steps[i].pc);
+    EXPECT_NEAR(rep.steps[i].internal[0], ref.steps[i].internal[0], 1e-8 * ref.steps[i].internal[0]);
   }
   EXPECT_GT(rep.steps.back().yielded_fraction, 0.99);
 }

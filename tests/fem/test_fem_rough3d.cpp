@@ -117,7 +117,7 @@ PlasticRun drained(bool rough) {
   EXPECT_EQ(rep.steps.size(), static_cast<std::size_t>(n + 1)) << "fixed steps, no cut-back";
   PlasticRun out;
   for (const auto& s : rep.steps) {
-    EXPECT_TRUE(std::isfinite(s.load) && std::isfinite(s.pc) && std::isfinite(s.stress.norm()));
+    EXPECT_TRUE(std::isfinite(s.load) && std::isfinite(s.internal[0]) && std::isfinite(s.stress.norm()));
     out.axial_stress.push_back(s.load / 0.25);
   }
   out.spread = rep.steps.back().stress_spread;

@@ -94,7 +94,7 @@ TEST(FemStepping, RejectedStepsAreRolledBack) {
     state = r.state;
     yielded = yielded || r.plastic;
     EXPECT_LT((s.stress - state.stress).norm(), 1e-8 * state.stress.norm()) << "step " << i;
-    EXPECT_NEAR(s.pc, state.pc, 1e-8 * state.pc) << "step " << i;
+    EXPECT_NEAR(s.internal[0], constitutive::pc_of(state), 1e-8 * constitutive::pc_of(state)) << "step " << i;
   }
   std::printf("rolled back: %zu steps, %d after cut-backs\n", rep.steps.size() - 1, cut_steps);
   EXPECT_TRUE(yielded);

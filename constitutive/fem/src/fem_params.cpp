@@ -86,24 +86,12 @@ const ParamTable& initial_stress_param_table() {
           positive("p0", "Pa", 1e5, "isotropic: mean effective stress"),
           real("ocr", "-", 1.0, 1.0, 1e6,
                "pc over the size of the yield ellipse through the initial stress"),
-          positive("e0", "-", 0.6, "initial void ratio (mcc)"),
+          positive("e0", "-", 0.6, "initial void ratio (Cam Clay models)"),
           positive("k0", "-", 1.0, "geostatic: sigma_h / sigma_v"),
           real("unit_weight", "N/m^3", 0.0, 0.0, 1e6,
                "geostatic: effective unit weight, also the body force in the balance"),
           real("surcharge", "Pa", 0.0, 0.0, inf, "geostatic: vertical stress at the top"),
       });
-  return t;
-}
-
-const ParamTable& linear_elastic_param_table() {
-  static const ParamTable t("fem.material (linear_elastic)",
-                            "`material: {model: linear_elastic}`: isotropic linear elasticity "
-                            "(verification problems: patch test, Lame).",
-                            {
-                                choice("model", {"linear_elastic"}, std::nullopt, "model"),
-                                positive("E", "Pa", 1e8, "Young's modulus"),
-                                real("nu", "-", 0.25, -1.0, 0.5, "Poisson ratio", true, true),
-                            });
   return t;
 }
 
@@ -191,9 +179,10 @@ const ParamTable& control_param_table() {
 }
 
 std::vector<const ParamTable*> fem_param_tables() {
-  return {&mesh_param_table(),    &linear_elastic_param_table(), &initial_stress_param_table(),
-          &boundary_param_table(), &control_param_table(),       &loading_param_table(),
-          &solver_param_table(),   &output_param_table()};
+  // The material tables are the registry's (constitutive/model.hpp; `clastic params` lists them).
+  return {&mesh_param_table(),    &initial_stress_param_table(), &boundary_param_table(),
+          &control_param_table(), &loading_param_table(),        &solver_param_table(),
+          &output_param_table()};
 }
 
 namespace {
@@ -360,30 +349,23 @@ FemConfig read_fem_config(const Section& root, std::vector<ParamValues>* values)
   keep(mv);
   c.mesh = read_mesh(mv);
 
-  // material: dispatch on `model` before reading against the model's own table.
-  const auto msec = root.child("material");
-  const bool elastic = msec.has("model") && msec.node()["model"].IsScalar() &&
-                       msec.node()["model"].Scalar() == "linear_elastic";
-  if (elastic) {
-    const auto v = msec.read(linear_elastic_param_table());
-    keep(v);
-    c.material.kind = MaterialKind::LinearElastic;
-    c.material.E = v.real("E");
-    c.material.nu = v.real("nu");
-    if (root.has("integrator"))
-      root.child("integrator").fail("", "", "not used by material.model: linear_elastic",
-                                    "remove the integrator section");
-  } else {
-    const auto v = msec.read(constitutive::mcc_param_table());
-    keep(v);
-    c.material.kind = MaterialKind::Mcc;
-    c.material.mcc = constitutive::mcc_parameters_from(v);
+  // material: through the registry (its `model` key chooses the table; model.hpp).
+  const auto matv = constitutive::read_material(root.child("material"));
+  keep(matv);
+  const auto& model = constitutive::material_model(constitutive::model_name(matv));
+  constitutive::StepOptions integrator;
+  if (model.uses_integrator) {
     const auto iv = root.has("integrator")
                         ? root.child("integrator").read(constitutive::integrator_param_table())
                         : constitutive::integrator_param_table().defaults();
     keep(iv);
-    c.material.integrator = constitutive::step_options_from(iv);
+    integrator = constitutive::step_options_from(iv);
+  } else if (root.has("integrator")) {
+    root.child("integrator").fail("", "", "not used by material.model: " + model.name,
+                                  "remove the integrator section");
   }
+  c.material.law = model.build(matv, integrator);
+  const bool confined = c.material.law->needs_confinement();
 
   const auto isec = root.optional_child("initial_stress");
   const auto iv = isec ? isec->read(initial_stress_param_table())
@@ -399,16 +381,18 @@ FemConfig read_fem_config(const Section& root, std::vector<ParamValues>* values)
   c.initial.k0 = iv.real("k0");
   c.initial.unit_weight = iv.real("unit_weight");
   c.initial.surcharge = iv.real("surcharge");
-  // MCC is undefined at p = 0 (Lessons: the flow direction vanishes at the origin).
+  // Cam Clay is undefined at p = 0 (the flow direction vanishes at the origin; docs/fem.md).
   if (isec)
-    iv.require(c.material.kind == MaterialKind::LinearElastic || ik != "none", "kind",
-               "material.model: mcc needs a non-zero initial stress", "isotropic or geostatic");
-  else if (c.material.kind == MaterialKind::Mcc)
-    root.fail("", "", "material.model: mcc needs an initial_stress section",
+    iv.require(!confined || ik != "none", "kind",
+               "material.model: " + model.name + " needs a non-zero initial stress",
+               "isotropic or geostatic");
+  else if (confined)
+    root.fail("", "", "material.model: " + model.name + " needs an initial_stress section",
               "initial_stress: {kind: isotropic, p0: ...}");
-  if (ik == "geostatic" && c.material.kind == MaterialKind::Mcc)
+  if (ik == "geostatic" && confined)
     iv.require(c.initial.surcharge > 0, "surcharge",
-               "mcc needs a positive stress at the top surface (p = 0 is outside its domain)",
+               model.name +
+                   " needs a positive stress at the top surface (p = 0 is outside its domain)",
                "> 0 Pa");
   if (ik == "geostatic")
     iv.require(c.mesh.shape != Shape::QuarterRing, "kind", "geostatic needs a level top face",

@@ -248,6 +248,7 @@ FemReport Solver<dim>::run(const InputFile* input,
                            const std::string& command_line) {
   const auto start = std::chrono::steady_clock::now();
   FemReport rep;
+  for (const auto& iv : law_.internals()) rep.internal_names.push_back(iv.name);
   setup();
   rep.n_dofs = static_cast<long>(dof_handler_.n_dofs());
   rep.n_cells = static_cast<long>(tria_.n_global_active_cells());

@@ -59,8 +59,10 @@ StepRecord Solver<dim>::measure(double t) const {
   const FEValuesExtractors::Vector disp(0);
   std::vector<SymmetricTensor<2, dim>> eps(quadrature_.size());
   std::vector<Tensor<1, dim>> u_q(quadrature_.size());
-  // [volume, stress(6), strain(6), pc, v, yielded volume, |u|^2]
-  std::array<double, 17> sums{};
+  // [volume, stress(6), strain(6), v, yielded volume, |u|^2, internal variables (pc, ...)]
+  constexpr int kIv = 16;
+  std::array<double, kIv + constitutive::kMaxInternal> sums{};
+  const std::size_t n_iv = law_.internals().size();
   std::array<double, 6> s_max, s_min;
   s_max.fill(-std::numeric_limits<double>::infinity());
   s_min.fill(std::numeric_limits<double>::infinity());
@@ -76,9 +78,9 @@ StepRecord Solver<dim>::measure(double t) const {
       const Vec6 e = -voigt<dim>(eps[q], axi ? u_q[q][0] / fv.quadrature_point(q)[0] : 0.0);
       sums[0] += w;
       for (int k = 0; k < 6; ++k) sums[1 + k] += w * s.stress[k], sums[7 + k] += w * e[k];
-      sums[13] += w * s.pc;
-      sums[14] += w * s.v;
-      sums[15] += data[q]->plastic_committed ? w : 0.0;
+      for (std::size_t k = 0; k < n_iv; ++k) sums[kIv + k] += w * s.internal[k];
+      sums[13] += w * s.v;
+      sums[14] += data[q]->plastic_committed ? w : 0.0;
       for (int k = 0; k < 6; ++k)
         s_max[k] = std::max(s_max[k], s.stress[k]), s_min[k] = std::min(s_min[k], s.stress[k]);
     }
@@ -93,16 +95,16 @@ StepRecord Solver<dim>::measure(double t) const {
     if (!cell->is_locally_owned()) continue;
     fvu.reinit(cell);
     fvu[disp].get_function_values(u, uf_q);
-    for (unsigned q = 0; q < fine.size(); ++q) sums[16] += weight(fvu, q, axi) * uf_q[q].norm_square();
+    for (unsigned q = 0; q < fine.size(); ++q) sums[15] += weight(fvu, q, axi) * uf_q[q].norm_square();
   }
   Utilities::MPI::sum(ArrayView<const double>(sums.data(), sums.size()), comm_,
                       ArrayView<double>(sums.data(), sums.size()));
   const double V = sums[0];
   for (int k = 0; k < 6; ++k) r.stress[k] = sums[1 + k] / V, r.strain[k] = sums[7 + k] / V;
-  r.pc = sums[13] / V;
-  r.v = sums[14] / V;
-  r.yielded_fraction = sums[15] / V;
-  r.u_l2 = std::sqrt(sums[16]);
+  for (std::size_t k = 0; k < n_iv; ++k) r.internal[k] = sums[kIv + k] / V;
+  r.v = sums[13] / V;
+  r.yielded_fraction = sums[14] / V;
+  r.u_l2 = std::sqrt(sums[15]);
   r.control_pressure = lambda_n_;
   for (int k = 0; k < 6; ++k)
     r.stress_spread = std::max(r.stress_spread, Utilities::MPI::max(s_max[k], comm_) -
@@ -165,24 +167,28 @@ void Solver<dim>::write_vtu(int step, double t) {
 
   // Cell data: averages over the cell's quadrature points.
   const auto n = tria_.n_active_cells();
-  dealii::Vector<float> p(n), q(n), pc(n), eps_p(n), eps_v_p(n), yielded(n), iters(n), rank(n);
+  dealii::Vector<float> p(n), q(n), eps_p(n), eps_v_p(n), yielded(n), iters(n), rank(n);
+  const auto& ivs = law_.internals(); // pc, breakage, ...: one cell field each, by name
+  std::vector<dealii::Vector<float>> iv(ivs.size(), dealii::Vector<float>(n));
   for (const auto& cell : tria_.active_cell_iterators()) {
     if (!cell->is_locally_owned()) continue;
     const auto data = history_.get_data(cell);
     const auto k = cell->active_cell_index();
     const double w = 1.0 / static_cast<double>(data.size());
-    double sp = 0, sq = 0, spc = 0, se = 0, sv = 0, sy = 0;
+    double sp = 0, sq = 0, se = 0, sv = 0, sy = 0;
+    std::array<double, constitutive::kMaxInternal> siv{};
     int it = 0;
     for (const auto& d : data) {
       sp += w * constitutive::mean_stress(d->committed.stress);
       sq += w * constitutive::deviator_q(d->committed.stress);
-      spc += w * d->committed.pc;
+      for (std::size_t j = 0; j < ivs.size(); ++j) siv[j] += w * d->committed.internal[j];
       se += w * constitutive::shear_strain(d->committed.eps_p);
       sv += w * constitutive::volumetric_strain(d->committed.eps_p);
       sy += w * (d->plastic_committed ? 1.0 : 0.0);
       it = std::max(it, d->iterations_committed);
     }
-    p[k] = static_cast<float>(sp), q[k] = static_cast<float>(sq), pc[k] = static_cast<float>(spc);
+    p[k] = static_cast<float>(sp), q[k] = static_cast<float>(sq);
+    for (std::size_t j = 0; j < ivs.size(); ++j) iv[j][k] = static_cast<float>(siv[j]);
     eps_p[k] = static_cast<float>(se), eps_v_p[k] = static_cast<float>(sv);
     yielded[k] = static_cast<float>(sy), iters[k] = static_cast<float>(it);
     rank[k] = static_cast<float>(tria_.locally_owned_subdomain());
@@ -196,7 +202,7 @@ void Solver<dim>::write_vtu(int step, double t) {
   out.add_data_vector(u, names, DataOut<dim>::type_dof_data, interp);
   out.add_data_vector(p, "p");
   out.add_data_vector(q, "q");
-  out.add_data_vector(pc, "pc");
+  for (std::size_t j = 0; j < ivs.size(); ++j) out.add_data_vector(iv[j], ivs[j].name);
   out.add_data_vector(eps_p, "eps_q_p");
   out.add_data_vector(eps_v_p, "eps_v_p");
   out.add_data_vector(yielded, "yielding");
@@ -218,7 +224,10 @@ template <int dim>
 void Solver<dim>::write_record(const FemReport& rep, const InputFile* input,
                                const std::vector<const ParamValues*>& parameters,
                                const std::string& command_line) {
-  // Gather the per-cell final state on rank 0 (every rank takes part).
+  // Gather the per-cell final state on rank 0 (every rank takes part): centre, yielded fraction,
+  // p, q, plastic shear strain and the material's internal variables.
+  const auto& ivs = law_.internals();
+  const std::size_t row_size = dim + 4 + ivs.size();
   std::vector<double> mine;
   for (const auto& cell : tria_.active_cell_iterators()) {
     if (!cell->is_locally_owned()) continue;
@@ -226,14 +235,17 @@ void Solver<dim>::write_record(const FemReport& rep, const InputFile* input,
     const auto c = cell->center();
     for (int d = 0; d < dim; ++d) mine.push_back(c[d]);
     double y = 0, p = 0, q = 0, e = 0;
+    std::array<double, constitutive::kMaxInternal> iv{};
     const double w = 1.0 / static_cast<double>(data.size());
     for (const auto& pd : data) {
       y += w * (pd->plastic_committed ? 1.0 : 0.0);
       p += w * constitutive::mean_stress(pd->committed.stress);
       q += w * constitutive::deviator_q(pd->committed.stress);
       e += w * constitutive::shear_strain(pd->committed.eps_p);
+      for (std::size_t k = 0; k < ivs.size(); ++k) iv[k] += w * pd->committed.internal[k];
     }
     mine.insert(mine.end(), {y, p, q, e});
+    mine.insert(mine.end(), iv.begin(), iv.begin() + static_cast<std::ptrdiff_t>(ivs.size()));
   }
   const auto all = Utilities::MPI::gather(comm_, mine, 0);
   if (!rank0_) return;
@@ -245,15 +257,17 @@ void Solver<dim>::write_record(const FemReport& rep, const InputFile* input,
   w.provenance(input, command_line);
   for (const auto* v : parameters) w.parameters(*v);
   const auto n = rep.steps.size();
-  std::vector<double> time(n), load(n), settlement(n), p(n), q(n), ev(n), eq(n), pc(n), v(n),
-      yf(n), res(n), sigma(6 * n), eps(6 * n);
+  std::vector<double> time(n), load(n), settlement(n), p(n), q(n), ev(n), eq(n), v(n), yf(n),
+      res(n), sigma(6 * n), eps(6 * n);
+  std::vector<std::vector<double>> iv(ivs.size(), std::vector<double>(n));
   std::vector<std::int64_t> iters(n), cuts(n);
   for (std::size_t i = 0; i < n; ++i) {
     const auto& s = rep.steps[i];
     time[i] = s.time, load[i] = s.load, settlement[i] = s.settlement;
     p[i] = constitutive::mean_stress(s.stress), q[i] = constitutive::deviator_q(s.stress);
     ev[i] = constitutive::volumetric_strain(s.strain), eq[i] = constitutive::shear_strain(s.strain);
-    pc[i] = s.pc, v[i] = s.v, yf[i] = s.yielded_fraction;
+    for (std::size_t k = 0; k < ivs.size(); ++k) iv[k][i] = s.internal[k];
+    v[i] = s.v, yf[i] = s.yielded_fraction;
     res[i] = s.residuals.empty() ? 0.0 : s.residuals.back();
     iters[i] = s.newton_iterations, cuts[i] = s.cutbacks;
     for (int k = 0; k < 6; ++k) sigma[6 * i + k] = s.stress[k], eps[6 * i + k] = s.strain[k];
@@ -265,7 +279,7 @@ void Solver<dim>::write_record(const FemReport& rep, const InputFile* input,
   w.write("series/q", q);
   w.write("series/eps_v", ev);
   w.write("series/eps_q", eq);
-  w.write("series/pc", pc);
+  for (std::size_t k = 0; k < ivs.size(); ++k) w.write("series/" + ivs[k].name, iv[k]);
   w.write("series/v", v);
   w.write("series/yielded_fraction", yf);
   w.write("series/residual", res);
@@ -286,18 +300,21 @@ void Solver<dim>::write_record(const FemReport& rep, const InputFile* input,
   // The last converged state per cell (centre, yielded fraction, p, q, plastic shear strain),
   // for plots of the yielded zone without a VTU reader.
   const auto& f = final_cells;
-  const std::size_t nc = f.size() / (dim + 4);
+  const std::size_t nc = f.size() / row_size;
   std::vector<double> pos(nc * dim), yl(nc), fp(nc), fq(nc), fe(nc);
+  std::vector<std::vector<double>> fiv(ivs.size(), std::vector<double>(nc));
   for (std::size_t c = 0; c < nc; ++c) {
-    const double* row = &f[c * (dim + 4)];
+    const double* row = &f[c * row_size];
     for (int d = 0; d < dim; ++d) pos[c * dim + d] = row[d];
     yl[c] = row[dim], fp[c] = row[dim + 1], fq[c] = row[dim + 2], fe[c] = row[dim + 3];
+    for (std::size_t k = 0; k < ivs.size(); ++k) fiv[k][c] = row[dim + 4 + k];
   }
   w.write("final/position", pos, nc, dim);
   w.write("final/yielding", yl);
   w.write("final/p", fp);
   w.write("final/q", fq);
   w.write("final/eps_q_p", fe);
+  for (std::size_t k = 0; k < ivs.size(); ++k) w.write("final/" + ivs[k].name, fiv[k]);
   w.attribute("/", "status", rep.status == RunStatus::Completed ? "completed" : "failed");
   w.attribute("/", "message", rep.message);
   w.attribute("/", "dofs", static_cast<double>(rep.n_dofs));

@@ -31,6 +31,8 @@ class Log;
 
 namespace clastic::constitutive {
 
+class Material;
+
 /// The material as the driver sees it: the pure step function of material.hpp.
 using StepFunction = std::function<StepResult(const MaterialState&, const Vec6&)>;
 
@@ -99,7 +101,8 @@ struct ElementStep {
   int stage = -1; ///< stage index, -1 for the initial state
   Vec6 sigma = Vec6::Zero();
   Vec6 eps = Vec6::Zero(); ///< total strain since the start of the test
-  double pc = 0, v = 0;
+  std::array<double, kMaxInternal> internal{}; ///< the material's internal variables (pc, ...)
+  double v = 0;
   double u = 0; ///< excess pore pressure generated in an undrained stage (0 when drained)
   bool plastic = false;
   int iterations = 0; ///< driver Newton iterations (material calls) of the accepted try
@@ -119,6 +122,7 @@ struct StageReport {
 };
 
 struct ElementTestResult {
+  std::vector<std::string> internal_names; ///< glossary names of ElementStep::internal[0..]
   std::vector<ElementStep> steps;
   std::vector<StageReport> stages;
   MaterialState final_state;
@@ -128,15 +132,22 @@ struct ElementTestResult {
 
 /// Runs the stages in order from `initial`; a stage that cannot go on ends the run (later stages
 /// are not attempted) and its report says why. Never throws for material trouble; `log` (may be
-/// null) gets a progress line.
+/// null) gets a progress line. `internal_names` name the state's internal variables that the
+/// rows carry as series (at most kMaxInternal).
 ElementTestResult run_element_test(const StepFunction& material, const MaterialState& initial,
+                                   const std::vector<Stage>& stages, const DriverOptions& options,
+                                   const Log* log = nullptr,
+                                   const std::vector<std::string>& internal_names = {});
+/// The same with a material of the registry (model.hpp): its internal variables become series.
+ElementTestResult run_element_test(const Material& material, const MaterialState& initial,
                                    const std::vector<Stage>& stages, const DriverOptions& options,
                                    const Log* log = nullptr);
 
 /// Output columns by glossary name (p, q, eta, u, eps_v, eps_q, eps_a, eps_r, sigma_a, sigma_r,
-/// k0, e, v, pc, sigma_1..3 and eps_1..3 (principal values, descending), yielding, iterations,
-/// substeps, cuts, step, stage); std::invalid_argument for other names.
-const std::vector<std::string>& element_test_series_names();
+/// k0, e, v, the material's internal variables (pc, breakage, ...), sigma_1..3 and eps_1..3
+/// (principal values, descending), yielding, iterations, substeps, cuts, step, stage) of a
+/// result; element_test_series throws std::invalid_argument for other names.
+std::vector<std::string> element_test_series_names(const ElementTestResult& r);
 std::vector<double> element_test_series(const ElementTestResult& r, const std::string& name);
 
 } // namespace clastic::constitutive

@@ -5,6 +5,7 @@
 
 #include "clastic/constitutive/element_test.hpp"
 #include "clastic/constitutive/mcc.hpp"
+#include "clastic/constitutive/model.hpp"
 #include "clastic/core/params.hpp"
 
 #include <string>
@@ -19,7 +20,7 @@ namespace clastic::constitutive {
 
 /// An element test as read from an input file.
 struct ElementTestSetup {
-  MccParameters material;
+  MaterialPtr material; ///< built through the registry from the `material` section
   StepOptions integrator;
   DriverOptions driver;
   double p0 = 0, pc0 = 0, e0 = 0; ///< isotropic initial state
@@ -42,8 +43,9 @@ ElementTestSetup read_element_test(const InputFile& input);
 /// probe).
 const std::string& element_test_demo_input();
 
-/// The initial material state of a setup, and the MCC step function it runs.
+/// The initial material state of a setup (the material's isotropic state at p0, pc0, e0).
 MaterialState initial_state(const ElementTestSetup& setup);
+/// MCC's step function (for drivers and tests that build MccParameters themselves).
 StepFunction mcc_step_function(const MccParameters& par, const StepOptions& opt);
 
 /// Series (/series/<glossary name>, tensors sigma and eps as steps x 6), stage reports

@@ -19,18 +19,26 @@
 
 #include <Eigen/Core>
 
+#include <array>
+
 namespace clastic::constitutive {
 
 using Vec6 = Eigen::Matrix<double, 6, 1>;
 using Mat6 = Eigen::Matrix<double, 6, 6>;
+
+/// Room for a model's internal variables in MaterialState (model.hpp names them).
+inline constexpr int kMaxInternal = 4;
 
 /// History carried from step to step at a material point.
 struct MaterialState {
   Vec6 stress = Vec6::Zero(); ///< effective stress [Pa]
   Vec6 eps_e = Vec6::Zero();  ///< elastic strain (hyperelastic form derives stress from it)
   Vec6 eps_p = Vec6::Zero();  ///< accumulated plastic strain
-  double pc = 0;              ///< preconsolidation pressure [Pa]
-  double v = 2;               ///< specific volume 1 + e
+  /// The model's internal variables in the order of its Material::internals() (model.hpp):
+  /// pc for MCC, pc and breakage for breakage Cam Clay; unused slots stay 0. Drivers and the FE
+  /// history carry them without knowing what they mean.
+  std::array<double, kMaxInternal> internal{};
+  double v = 2; ///< specific volume 1 + e
 };
 
 enum class StepStatus {

@@ -7,7 +7,7 @@
 // about the y axis (x = r, y = z; Voigt xx = rr, yy = zz, zz = hoop theta-theta, xy = rz).
 #pragma once
 
-#include "clastic/constitutive/mcc.hpp"
+#include "clastic/constitutive/model.hpp"
 #include "clastic/core/error.hpp"
 
 #include <array>
@@ -92,13 +92,9 @@ struct InitialConfig {
   double surcharge = 0;   ///< Geostatic: vertical stress at the top surface [Pa]
 };
 
-enum class MaterialKind { LinearElastic, Mcc };
-
 struct MaterialConfig {
-  MaterialKind kind = MaterialKind::Mcc;
-  double E = 1e8, nu = 0.25;            ///< LinearElastic [Pa, -]
-  constitutive::MccParameters mcc;      ///< Mcc
-  constitutive::StepOptions integrator; ///< Mcc
+  /// Built through the registry (model.hpp) from the `material` section (and `integrator`).
+  constitutive::MaterialPtr law;
 };
 
 struct LoadingConfig {

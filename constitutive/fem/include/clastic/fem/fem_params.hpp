@@ -1,6 +1,7 @@
 // Declared parameters of a `clastic fem` input file (docs/fem.md) and reading them into a
 // FemConfig. Sections of the file:
-//   mesh, material (model: mcc | linear_elastic), integrator (mcc only), initial_stress,
+//   mesh, material (model: any registered one, constitutive/model.hpp), integrator (models
+//   that use one), initial_stress,
 //   boundary (a list), controls (a list), loading, solver, output.
 #pragma once
 
@@ -16,7 +17,6 @@ const ParamTable& mesh_param_table();
 const ParamTable& boundary_param_table();
 const ParamTable& control_param_table();
 const ParamTable& initial_stress_param_table();
-const ParamTable& linear_elastic_param_table();
 const ParamTable& loading_param_table();
 const ParamTable& solver_param_table();
 const ParamTable& output_param_table();

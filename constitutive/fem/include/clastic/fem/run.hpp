@@ -30,7 +30,8 @@ struct StepRecord {
   // Volume averages over the body (homogeneous specimens: the material-point values).
   constitutive::Vec6 stress = constitutive::Vec6::Zero(); ///< [Pa], compression positive
   constitutive::Vec6 strain = constitutive::Vec6::Zero(); ///< engineering shear
-  double pc = 0;
+  /// The material's internal variables (FemReport::internal_names), volume averages.
+  std::array<double, constitutive::kMaxInternal> internal{};
   double v = 0;
   double yielded_fraction = 0;     ///< volume fraction of quadrature points on the yield surface
   double stress_spread = 0;        ///< max over components of (max - min) over all points [Pa]
@@ -42,6 +43,7 @@ enum class RunStatus { Completed, Failed };
 
 struct FemReport {
   RunStatus status = RunStatus::Completed;
+  std::vector<std::string> internal_names; ///< glossary names of StepRecord::internal[0..]
   std::string message;             ///< why it stopped (Failed), empty otherwise
   std::vector<StepRecord> steps;   ///< step 0 is the initial state
   long n_dofs = 0;
