@@ -42,7 +42,10 @@ def main():
 
     with h5py.File(a.record, "r") as f:
         s = {k: f["series"][k][:] for k in ("p", "q", "eps_q", "eps_v", "e", "pc", "stage")}
-        M = float(f["parameters"].attrs["material.M"])
+        attrs = f["parameters"].attrs
+        M = float(attrs["material.M"])
+        # The yield ellipse's own aspect ratio (breakage_cam_clay's M_yield; MCC: M).
+        My = float(attrs["material.M_yield"]) if "material.M_yield" in attrs else M
         types = [t.decode() if isinstance(t, bytes) else str(t) for t in f["stages/stage_type"][:]]
         status = f["stages/stage_status"][:]
         source = f.attrs["input_file"]
@@ -62,13 +65,13 @@ def main():
     drawn = []
     for i in starts:
         if all(abs(pc[i] - d) > 1e-3 * pc[i] for d in drawn + [pc[0], pc[-1]]):
-            ep, eqq = ellipse(M, pc[i])
+            ep, eqq = ellipse(My, pc[i])
             a_pq.plot(ep, eqq, ":", color="0.6", lw=0.8)
             if extension:
                 a_pq.plot(ep, -eqq, ":", color="0.6", lw=0.8)
             drawn.append(pc[i])
     for pcv, style, label in ((pc[0], "--", "initial yield surface"), (pc[-1], "-", "final yield surface")):
-        ep, eqq = ellipse(M, pcv)
+        ep, eqq = ellipse(My, pcv)
         a_pq.plot(ep, eqq, style, color="0.35", lw=1.0, label=label)
         if extension:
             a_pq.plot(ep, -eqq, style, color="0.35", lw=1.0)
