@@ -328,6 +328,28 @@ std::vector<std::int64_t> RecordReader::integers(const std::string& path) const 
   return out;
 }
 
+std::vector<std::string> RecordReader::strings(const std::string& path) const {
+  if (!has(path)) throw IoError(fmt::format("{}: no dataset '{}'", path_, path));
+  std::size_t n = 1;
+  for (auto x : shape(path)) n *= x;
+  std::vector<char*> raw(n, nullptr);
+  hid_t d = checked(H5Dopen2(file_, path.c_str(), H5P_DEFAULT), "open " + path, path_);
+  hid_t type = H5Tcopy(H5T_C_S1);
+  H5Tset_size(type, H5T_VARIABLE);
+  H5Tset_cset(type, H5T_CSET_UTF8);
+  if (n) check(H5Dread(d, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, raw.data()), "read " + path, path_);
+  std::vector<std::string> out;
+  for (char* s : raw) out.emplace_back(s ? s : "");
+  if (n) {
+    hid_t space = H5Dget_space(d);
+    H5Dvlen_reclaim(type, space, H5P_DEFAULT, raw.data());
+    H5Sclose(space);
+  }
+  H5Tclose(type);
+  H5Dclose(d);
+  return out;
+}
+
 std::string RecordReader::attribute(const std::string& object, const std::string& name) const {
   hid_t o = checked(H5Oopen(file_, object.c_str(), H5P_DEFAULT), "open " + object, path_);
   if (H5Aexists(o, name.c_str()) <= 0) {

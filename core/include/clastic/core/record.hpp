@@ -69,6 +69,8 @@ public:
   [[nodiscard]] bool has(const std::string& path) const;
   [[nodiscard]] std::vector<double> reals(const std::string& path) const;
   [[nodiscard]] std::vector<std::int64_t> integers(const std::string& path) const;
+  /// A 1-D dataset of (variable-length) strings.
+  [[nodiscard]] std::vector<std::string> strings(const std::string& path) const;
   [[nodiscard]] std::vector<std::size_t> shape(const std::string& path) const;
   [[nodiscard]] std::string attribute(const std::string& object, const std::string& name) const;
   [[nodiscard]] double real_attribute(const std::string& object, const std::string& name) const;
