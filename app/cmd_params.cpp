@@ -15,6 +15,9 @@
 #ifdef CLASTIC_HAVE_FEM
 #include "clastic/fem/fem_params.hpp"
 #endif
+#ifdef CLASTIC_HAVE_CALIBRATION
+#include "clastic/calibration/io.hpp"
+#endif
 
 #include <fmt/format.h>
 
@@ -38,6 +41,9 @@ std::vector<const ParamTable*> all_param_tables() {
   for (const auto* t : dem::lab_param_tables()) tables.push_back(t); // clastic lab
 #ifdef CLASTIC_HAVE_FEM
   for (const auto* t : fem::fem_param_tables()) tables.push_back(t); // clastic fem
+#endif
+#ifdef CLASTIC_HAVE_CALIBRATION
+  for (const auto* t : calibration::calibration_param_tables()) tables.push_back(t); // calibrate
 #endif
   return tables;
 }

@@ -34,6 +34,9 @@ int main(int argc, char** argv) {
   app::add_lab_command(cli);
   app::add_prepare_command(cli);
   app::add_bench_command(cli);
+#ifdef CLASTIC_HAVE_CALIBRATION
+  app::add_calibrate_command(cli);
+#endif
 #ifdef CLASTIC_HAVE_FEM
   app::add_fem_command(cli);
 #endif

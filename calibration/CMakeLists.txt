@@ -15,6 +15,7 @@ target_include_directories(clastic_calibration PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(clastic_calibration PUBLIC clastic::core clastic::constitutive
                                           PRIVATE NLopt::nlopt)
+target_compile_definitions(clastic_calibration PUBLIC CLASTIC_HAVE_CALIBRATION)
 set_target_properties(clastic_calibration PROPERTIES EXPORT_NAME calibration)
 clastic_warnings(clastic_calibration)
 install(TARGETS clastic_calibration EXPORT ClasticTargets)

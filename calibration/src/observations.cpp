@@ -28,24 +28,24 @@ std::string joined(const std::vector<std::string>& v) {
   return s.empty() ? "(none)" : s;
 }
 
-[[noreturn]] void bad(const std::string& where, const std::string& key, const std::string& value,
+[[noreturn]] void bad(const SourceLocation& where, const std::string& key, const std::string& value,
                       const std::string& problem, const std::string& allowed) {
-  throw InputError({where, 0, 0}, key, value, problem, allowed);
+  throw InputError(where, key, value, problem, allowed);
 }
 
 void check_kind(const RecordReader& r, const std::string& file, const std::string& kind,
-                const std::string& where) {
+                const SourceLocation& where) {
   const std::string k = r.attribute("/", "kind");
   if (k != kind)
     bad(where, "record", file, "a record of kind '" + k + "'", "a record of kind '" + kind + "'");
 }
 
-void check_exists(const std::string& file, const std::string& where) {
+void check_exists(const std::string& file, const SourceLocation& where) {
   if (!std::filesystem::exists(file)) bad(where, "record", file, "no such file", "an HDF5 record");
 }
 
 std::vector<double> need(const RecordReader& r, const std::string& path, const std::string& file,
-                         const std::string& where) {
+                         const SourceLocation& where) {
   if (!r.has(path)) bad(where, "record", file, "has no dataset " + path, "a complete record");
   return r.reals(path);
 }
@@ -80,7 +80,7 @@ void start_state(Path& path, double p_max_before) {
   path.p_max_before = std::max(p_max_before, path.p0);
 }
 
-void check_rows(const Path& path, const std::string& where) {
+void check_rows(const Path& path, const SourceLocation& where) {
   if (path.rows.size() < 2)
     bad(where, "data", path.name, "no rows in the window (p_min, breakage_stop)",
         "a path with at least one row after its start");
@@ -89,7 +89,7 @@ void check_rows(const Path& path, const std::string& where) {
 } // namespace
 
 std::vector<Path> read_lab_record(const std::string& file, const Selection& sel,
-                                  const std::string& where) {
+                                  const SourceLocation& where) {
   check_exists(file, where);
   const RecordReader r(file);
   check_kind(r, file, "lab", where);
@@ -164,7 +164,7 @@ std::vector<Path> read_lab_record(const std::string& file, const Selection& sel,
 }
 
 std::vector<Path> read_element_test_record(const std::string& file, const Selection& sel,
-                                           const std::string& where) {
+                                           const SourceLocation& where) {
   check_exists(file, where);
   const RecordReader r(file);
   check_kind(r, file, "element_test", where);

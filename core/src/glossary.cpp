@@ -132,7 +132,17 @@ const std::vector<GlossaryEntry>& glossary() {
       // --- calibration
       {"objective", "-", "objective function value"},
       {"theta", "-", "fitted parameter vector"},
-      {"covariance", "-", "covariance of the fitted parameters"},
+      {"covariance", "-", "covariance of the fitted parameters (their units squared)"},
+      {"parameter_name", "-", "name of a fitted parameter (as in the material table)"},
+      {"estimate", "-", "fitted value of a parameter (its own unit)"},
+      {"lower", "-", "lower end of a 95 % interval (the parameter's unit)"},
+      {"upper", "-", "upper end of a 95 % interval (the parameter's unit)"},
+      {"standard_error", "-", "standard error of a fitted parameter (its unit)"},
+      {"correlation", "-", "correlation matrix of the fitted parameters"},
+      {"start_value", "-", "free parameter values where a local optimisation started (fractions for fraction_of parameters)"},
+      {"evaluations", "-", "objective evaluations (forward runs over all paths)"},
+      {"method", "-", "optimisation method of a start (bobyqa, sbplx, crs2+bobyqa)"},
+      {"warning", "-", "what the data cannot pin, in words"},
   };
   return g;
 }

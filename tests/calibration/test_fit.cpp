@@ -4,6 +4,9 @@
 #include "synthetic.hpp"
 
 #include "clastic/calibration/fit.hpp"
+#include "clastic/calibration/io.hpp"
+#include "clastic/constitutive/element_test_io.hpp"
+#include "clastic/core/input.hpp"
 
 #include <gtest/gtest.h>
 
@@ -59,7 +62,7 @@ CalibrationSetup setup_for(const std::string& record, bool probes) {
   Selection sel;
   sel.stages = {"load", "unload"};
   if (probes) sel.probes = {"a", "b", "c", "d", "e", "f", "g", "h"};
-  s.paths = read_lab_record(record, sel, "test");
+  s.paths = read_lab_record(record, sel, {"test", 0, 0});
   s.forward = forward_options();
   s.optimiser.starts = 4;
   s.optimiser.threads = 2;
@@ -105,4 +108,77 @@ TEST(Calibration, IsotropicDataAloneDoNotIdentifyM) {
   EXPECT_TRUE(said) << "warnings: " << ::testing::PrintToString(r.warnings);
   EXPECT_TRUE(std::isinf(r.upper[2]));
   std::filesystem::remove(rec);
+}
+
+// The README main job's DEM laboratory record (27 grains; reduced to the calibration's columns,
+// every 4th row, by examples/calibration/reduce_lab_record.py) calibrates end to end from a
+// YAML input: the fit lies inside its bounds with finite intervals around it, and the emitted
+// material block is accepted by the element-test input as it is.
+TEST(Calibration, MainJobLabRecordEndToEnd) {
+  const std::string dir = CLASTIC_TEST_DATA_DIR;
+  const auto in = InputFile::parse(
+      "material: {model: mcc, M: 1.2, lambda: 0.1, kappa: 0.02, nu: 0.25}\n"
+      "free:\n"
+      "  - {name: lambda, lo: 0.005, hi: 1.0}\n"
+      "  - {name: kappa, fraction_of: lambda, lo: 0.01, hi: 0.9}\n"
+      "  - {name: M, lo: 0.3, hi: 2.5}\n"
+      "data:\n"
+      "  - {record: " + dir + "/lab_demo.h5, stages: [load, unload], probes: [a, f, g]}\n"
+      "forward: {increments: 100}\n"
+      "optimiser: {starts: 2, global_check: false, threads: 2}\n",
+      "demo.yaml");
+  const CalibrationInput ci = read_calibration(*in);
+  ASSERT_EQ(ci.setup.paths.size(), 5u);
+  const FitResult r = calibrate(ci.setup);
+  ASSERT_TRUE(std::isfinite(r.objective));
+  for (std::size_t i = 0; i < r.names.size(); ++i) {
+    EXPECT_TRUE(std::isfinite(r.lower[i]) && std::isfinite(r.upper[i])) << r.names[i];
+    EXPECT_LT(r.lower[i], r.estimate[i]) << r.names[i];
+    EXPECT_GT(r.upper[i], r.estimate[i]) << r.names[i];
+  }
+  EXPECT_GT(r.estimate[2], 0.8); // M of a granular soil, far from the bounds
+  EXPECT_LT(r.estimate[2], 2.0);
+  for (const auto& w : r.warnings) ADD_FAILURE() << "unexpected warning: " << w;
+  const std::string mat = fitted_material_yaml(ci, r);
+  const auto et = InputFile::parse(mat + "initial: {p0: 1.0e6, e0: 0.5}\n"
+                                         "stages:\n  - {type: isotropic, until: p, value: 2.0e6}\n",
+                                   "emitted.yaml");
+  const constitutive::ElementTestSetup es = constitutive::read_element_test(*et);
+  EXPECT_EQ(es.material->model(), "mcc");
+  EXPECT_DOUBLE_EQ(es.values[0].real("M"), r.estimate[2]);
+}
+
+// Input errors name the file, line, key and what is allowed.
+TEST(Calibration, BadInputs) {
+  const std::string dir = CLASTIC_TEST_DATA_DIR;
+  const std::string head = "material: {model: mcc}\n";
+  const std::string data = "data:\n  - {record: " + dir + "/lab_demo.h5, stages: [load]}\n";
+  const auto error_of = [](const std::string& text) {
+    try {
+      (void)read_calibration(*InputFile::parse(text, "cal.yaml"));
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  const auto expect = [&](const std::string& text, const std::vector<std::string>& parts) {
+    const std::string msg = error_of(text);
+    ASSERT_FALSE(msg.empty()) << text;
+    for (const auto& p : parts) EXPECT_NE(msg.find(p), std::string::npos) << p << " in: " << msg;
+  };
+  expect(head + "free:\n  - {name: Mx, lo: 1, hi: 2}\n" + data,
+         {"cal.yaml:3", "free[0].name", "Mx", "lambda"});
+  expect(head + "free:\n  - {name: M, lo: 0.5, hi: 5}\n" + data,
+         {"cal.yaml:3", "free[0].hi", "outside the declared bounds", "(0, 3]"});
+  expect(head + "free:\n  - {name: M, lo: 2, hi: 1}\n" + data, {"cal.yaml:3", "must be below hi"});
+  expect(head + "free:\n  - {name: M, lo: 0.5, hi: 2}\ndata:\n  - {record: " + dir +
+             "/lab_demo.h5, stages: [loads]}\n",
+         {"cal.yaml:5", "loads", "pack, load, unload"});
+  expect(head + "free:\n  - {name: M, lo: 0.5, hi: 2}\ndata:\n  - {record: " + dir +
+             "/lab_demo.h5, probes: [z]}\n",
+         {"cal.yaml:5", "z", "a, f, g, h"});
+  expect(head + "free:\n  - {name: M, lo: 0.5, hi: 2}\ndata:\n  - {record: nowhere.h5, stages: [load]}\n",
+         {"cal.yaml:5", "no such file"});
+  expect(head + "free:\n  - {name: kappa, fraction_of: lambdaa, lo: 0.1, hi: 0.5}\n" + data,
+         {"cal.yaml:3", "fraction_of", "lambdaa"});
 }

@@ -11,6 +11,8 @@
 //  - the DEM's void ratio is e_macro (grains as solid spheres of their bounding diameter).
 #pragma once
 
+#include "clastic/core/error.hpp"
+
 #include <string>
 #include <vector>
 
@@ -55,11 +57,11 @@ struct Selection {
 /// key) for an unknown stage or probe name (listing the record's), a record of another kind,
 /// missing datasets or a path with no rows in its window.
 std::vector<Path> read_lab_record(const std::string& file, const Selection& sel,
-                                  const std::string& where);
+                                  const SourceLocation& where);
 
 /// Paths of an element-test record (kind `element_test`), one per selected stage (by stage
 /// index name "stage_<k>" or its type when unique); same errors.
 std::vector<Path> read_element_test_record(const std::string& file, const Selection& sel,
-                                           const std::string& where);
+                                           const SourceLocation& where);
 
 } // namespace clastic::calibration

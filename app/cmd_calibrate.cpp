@@ -1,0 +1,81 @@
+// `clastic calibrate FILE.yaml [-o record.h5] [--emit-material FILE]`: fit a registered material
+// model to DEM laboratory (or element-test) records with NLopt (docs/calibration.md).
+#include "commands.hpp"
+
+#include "clastic/calibration/io.hpp"
+#include "clastic/core/error.hpp"
+#include "clastic/core/files.hpp"
+#include "clastic/core/input.hpp"
+#include "clastic/core/log.hpp"
+#include "clastic/core/record.hpp"
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <filesystem>
+
+namespace clastic::app {
+
+void add_calibrate_command(CLI::App& app) {
+  auto* cmd = app.add_subcommand(
+      "calibrate",
+      "Fit a material model (mcc, breakage_cam_clay, ...) to DEM laboratory records with NLopt: "
+      "parameters with 95 % intervals, correlations and what the data cannot pin");
+  static std::string file, output, emit;
+  static int threads = 0;
+  static bool quiet = false;
+  cmd->add_option("file", file, "YAML input (docs/calibration.md)")->required();
+  cmd->add_option("-o,--output", output, "HDF5 record (default: <input stem>.h5)");
+  cmd->add_option("--emit-material", emit,
+                  "also write the fitted material as a YAML block for element-test and fem");
+  cmd->add_option("-t,--threads", threads, "threads for the starts (default: the input's)")
+      ->check(CLI::Range(1, 1024));
+  cmd->add_flag("-q,--quiet", quiet, "no summary");
+  cmd->callback([] {
+    using namespace calibration;
+    const Log log(quiet ? Verbosity::Quiet : Verbosity::Normal);
+    const auto input = InputFile::load(file);
+    CalibrationInput in = read_calibration(*input);
+    if (threads > 0) in.setup.optimiser.threads = threads;
+    if (output.empty()) output = std::filesystem::path(file).stem().string() + ".h5";
+    std::size_t rows = 0;
+    for (const auto& p : in.setup.paths) rows += p.rows.size() - 1;
+    log.info(fmt::format("calibrate: model {}, {} free parameter(s), {} path(s), {} rows; {} "
+                         "starts on {} thread(s){}",
+                         in.setup.model, in.setup.free.size(), in.setup.paths.size(), rows,
+                         in.setup.optimiser.starts, in.setup.optimiser.threads,
+                         in.setup.optimiser.global_check ? ", CRS2 cross-check" : ""));
+    const auto t0 = std::chrono::steady_clock::now();
+    const FitResult r = calibrate(in.setup);
+    const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+    RecordWriter w(output, "calibration");
+    w.provenance(input.get(), command_line());
+    write_calibration_record(w, in, r);
+    w.attribute("/", "run_seconds", secs);
+    w.commit();
+    if (!emit.empty()) write_text_atomic(emit, fitted_material_yaml(in, r));
+
+    log.info(fmt::format("  objective {:.6g} ({} residuals, residual variance {:.4g}), {} "
+                         "evaluations in {:.3g} s; {} of {} starts at the optimum; condition "
+                         "number {:.3g}",
+                         r.objective, r.n_residuals, r.residual_variance, r.evaluations, secs,
+                         r.starts_at_optimum, r.starts.size(), r.condition_number));
+    for (std::size_t i = 0; i < r.names.size(); ++i)
+      log.info(fmt::format("  {:<10} {:.6g}  95 % [{:.6g}, {:.6g}]", r.names[i], r.estimate[i],
+                           r.lower[i], r.upper[i]));
+    for (const auto& p : r.paths) {
+      std::string q;
+      for (const auto& [name, v] : p.rms) q += fmt::format(" {} {:.3g}", name, v);
+      log.info(fmt::format("  path {:<10} {:>5} rows, rms (in scales):{}{}", p.name, p.rows, q,
+                           p.replay.reached < 1 ? fmt::format(" (replay reached {:.0f} %: {})",
+                                                              100 * p.replay.reached,
+                                                              p.replay.message)
+                                                : ""));
+    }
+    for (const auto& wmsg : r.warnings) log.warn(wmsg);
+    log.info("record: " + output + (emit.empty() ? "" : ", material: " + emit));
+  });
+}
+
+} // namespace clastic::app
