@@ -352,8 +352,17 @@ FitResult calibrate(const CalibrationSetup& setup) {
   const double emin = std::max(eig.eigenvalues().minCoeff(), 0.0);
   res.condition_number = emin > 0 ? eig.eigenvalues().maxCoeff() / emin
                                   : std::numeric_limits<double>::infinity();
-  const Eigen::MatrixXd cov_y =
-      res.residual_variance * A.completeOrthogonalDecomposition().pseudoInverse();
+  // Heteroscedasticity-consistent (sandwich) covariance, HC1 (White 1980; MacKinnon & White
+  // 1985): (J^T J)^+ J^T diag(r^2) J (J^T J)^+ n / (n - k). The quantities of a path (void ratio,
+  // strains, breakage) carry errors of different size in their scales, so one pooled residual
+  // variance s^2 (J^T J)^+ would give some intervals too narrow and others too wide.
+  const Eigen::MatrixXd Ainv = A.completeOrthogonalDecomposition().pseudoInverse();
+  Eigen::MatrixXd meat = Eigen::MatrixXd::Zero(A.rows(), A.cols());
+  for (std::size_t j = 0; j < n; ++j) {
+    const Eigen::VectorXd g = J.row(static_cast<Eigen::Index>(j)).transpose();
+    meat += (r0[j] * r0[j]) * (g * g.transpose());
+  }
+  const Eigen::MatrixXd cov_y = (double(n) / dof) * (Ainv * meat * Ainv);
   const boost::math::students_t t_dist(dof);
   const double t95 = boost::math::quantile(t_dist, 0.975);
   res.names.clear();
@@ -420,6 +429,78 @@ FitResult calibrate(const CalibrationSetup& setup) {
     res.warnings.push_back(fmt::format("only {} of {} starts reached the best objective: the "
                                        "objective has other minima in the box",
                                        res.starts_at_optimum, res.starts.size()));
+  if (setup.optimiser.profiles && k > 0) {
+    // Profiles: along each variable, the others re-optimised (BOBYQA from the optimum's values).
+    // s^2 floored at 1e-14 (residuals of 1e-7 of their scales): noise-free data have s^2 near
+    // zero, where differences of round-off would count as significant.
+    const double s2 = std::max(res.residual_variance, 1e-14);
+    for (std::size_t i = 0; i < k; ++i) {
+      Profile pr;
+      std::vector<double> ys;
+      for (int side : {-1, 1})
+        for (double frac : {1.0 / 32, 1.0 / 16, 1.0 / 8, 1.0 / 4, 1.0 / 2, 1.0})
+          ys.push_back(y_best[i] + frac * ((side < 0 ? lo[i] : hi[i]) - y_best[i]));
+      std::sort(ys.begin(), ys.end());
+      for (double yi : ys) {
+        double f = kPenalty;
+        if (k == 1) {
+          std::vector<double> x = x_best;
+          x[0] = from_var(setup.free[0], yi);
+          f = objective(setup, x);
+          ++evals;
+        } else {
+          // The sub-problem over the others: a setup whose free list lacks i, with i fixed.
+          CalibrationSetup sub = setup;
+          sub.free.erase(sub.free.begin() + static_cast<std::ptrdiff_t>(i));
+          const FreeParameter& fi = setup.free[i];
+          std::vector<double> y0s, los, his;
+          for (std::size_t j = 0; j < k; ++j)
+            if (j != i) {
+              y0s.push_back(y_best[j]);
+              los.push_back(lo[j]);
+              his.push_back(hi[j]);
+            }
+          // Fixed: the free one's value (a fraction keeps its reference free or fixed).
+          std::map<std::string, double> fixed = setup.fixed;
+          const double xi = from_var(fi, yi);
+          if (fi.fraction_of.empty()) {
+            fixed[fi.name] = xi;
+          } else {
+            // Express the fixed fraction through a pseudo-reference: keep it as a fraction by
+            // turning the others' values into fixed ones where needed.
+            fixed[fi.name] = xi * values_at(setup, x_best).at(fi.fraction_of);
+          }
+          sub.fixed = fixed;
+          sub.optimiser.max_evaluations = std::min(setup.optimiser.max_evaluations, 500);
+          const StartResult r = local(sub, y0s, los, his, evals);
+          f = r.objective;
+        }
+        pr.value.push_back(from_var(setup.free[i], yi) *
+                           (setup.free[i].fraction_of.empty()
+                                ? 1.0
+                                : values_at(setup, x_best).at(setup.free[i].fraction_of)));
+        pr.objective.push_back(f);
+        pr.delta.push_back((f - res.objective) / s2);
+      }
+      const std::size_t half = pr.delta.size() / 2;
+      double below = 0, above = 0;
+      for (std::size_t j = 0; j < half; ++j) below = std::max(below, pr.delta[j]);
+      for (std::size_t j = half; j < pr.delta.size(); ++j) above = std::max(above, pr.delta[j]);
+      pr.bounded_below = below >= 3.84;
+      pr.bounded_above = above >= 3.84;
+      if (!insensitive[i] && (!pr.bounded_below || !pr.bounded_above))
+        res.warnings.push_back(fmt::format(
+            "{}: the profile of the objective stays within the 95 % level (chi^2_1 = 3.84) up "
+            "to the {} bound{}: the data do not bound it there",
+            setup.free[i].name,
+            !pr.bounded_below && !pr.bounded_above ? "lower and the upper"
+            : !pr.bounded_below                    ? "lower"
+                                                   : "upper",
+            !pr.bounded_below && !pr.bounded_above ? "s" : ""));
+      res.profiles.push_back(std::move(pr));
+    }
+  }
+  res.evaluations = evals.load();
   res.values = values_at(setup, x_best);
   return res;
 }

@@ -82,6 +82,8 @@ const ParamTable& optimiser_param_table() {
           integer("max_evaluations", 4000, 10, 100000000, "objective evaluations per start"),
           real("tolerance", "-", 1e-12, 1e-16, 1e-2, "relative tolerance on variables and objective"),
           boolean("global_check", true, "cross-check with CRS2 over the whole box"),
+          boolean("profiles", true,
+                  "profile the objective along each free parameter (the others re-optimised)"),
           integer("threads", 1, 1, 1024, "starts run on this many threads"),
       });
   return t;
@@ -240,6 +242,7 @@ CalibrationInput read_calibration(const InputFile& input) {
   s.optimiser.max_evaluations = static_cast<int>(op.integer("max_evaluations"));
   s.optimiser.tolerance = op.real("tolerance");
   s.optimiser.global_check = op.boolean("global_check");
+  s.optimiser.profiles = op.boolean("profiles");
   s.optimiser.threads = static_cast<int>(op.integer("threads"));
   return in;
 }
@@ -284,6 +287,14 @@ void write_calibration_record(RecordWriter& w, const CalibrationInput& in, const
   w.write("starts/objective", obj);
   w.write("starts/evaluations", ev);
   w.write("starts/method", method);
+  // Profiles of the objective along each free parameter.
+  for (std::size_t i = 0; i < r.profiles.size() && i < k; ++i) {
+    const std::string g = "profiles/" + r.names[i];
+    w.write(g + "/estimate", r.profiles[i].value);
+    w.write(g + "/objective", r.profiles[i].objective);
+    w.attribute("/" + g, "bounded_below", r.profiles[i].bounded_below ? "true" : "false");
+    w.attribute("/" + g, "bounded_above", r.profiles[i].bounded_above ? "true" : "false");
+  }
   // Every path, observed and replayed at the optimum.
   for (std::size_t i = 0; i < r.paths.size() && i < in.setup.paths.size(); ++i) {
     const Path& p = in.setup.paths[i];

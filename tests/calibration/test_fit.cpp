@@ -67,6 +67,7 @@ CalibrationSetup setup_for(const std::string& record, bool probes) {
   s.optimiser.starts = 4;
   s.optimiser.threads = 2;
   s.optimiser.global_check = false;
+  s.optimiser.profiles = false;
   return s;
 }
 
@@ -100,7 +101,15 @@ TEST(Calibration, IsotropicDataAloneDoNotIdentifyM) {
   const Truth truth;
   const std::string rec = make_record(truth.values, false);
   CalibrationSetup s = setup_for(rec, false);
+  s.optimiser.profiles = true;
   const FitResult r = calibrate(s);
+  // Profiles: 12 points each, none below the optimum, lambda bounded on both sides.
+  ASSERT_EQ(r.profiles.size(), 3u);
+  for (const auto& pr : r.profiles) {
+    ASSERT_EQ(pr.value.size(), 12u);
+    for (double d : pr.delta) EXPECT_GE(d, -1e-6);
+  }
+  EXPECT_TRUE(r.profiles[0].bounded_below && r.profiles[0].bounded_above);
   EXPECT_NEAR(r.estimate[0], 0.2, 1e-6 * 0.2);
   EXPECT_NEAR(r.estimate[1], 0.02, 1e-6 * 0.02);
   bool said = false;
@@ -125,7 +134,7 @@ TEST(Calibration, MainJobLabRecordEndToEnd) {
       "data:\n"
       "  - {record: " + dir + "/lab_demo.h5, stages: [load, unload], probes: [a, f, g]}\n"
       "forward: {increments: 100}\n"
-      "optimiser: {starts: 2, global_check: false, threads: 2}\n",
+      "optimiser: {starts: 2, global_check: false, profiles: false, threads: 2}\n",
       "demo.yaml");
   const CalibrationInput ci = read_calibration(*in);
   ASSERT_EQ(ci.setup.paths.size(), 5u);
@@ -181,4 +190,34 @@ TEST(Calibration, BadInputs) {
          {"cal.yaml:5", "no such file"});
   expect(head + "free:\n  - {name: kappa, fraction_of: lambdaa, lo: 0.1, hi: 0.5}\n" + data,
          {"cal.yaml:3", "fraction_of", "lambdaa"});
+}
+
+// 1 % multiplicative noise on every measured quantity of the synthetic fan, 20 seeds: M,
+// lambda and kappa within 2 % of the truth, and the 95 % intervals cover the truth in 85-99 % of
+// the 60 (seed, parameter) cases.
+TEST(Calibration, NoisyFanRecoversTheTruthAndIntervalsCover) {
+  const Truth truth;
+  const std::string rec = make_record(truth.values, true);
+  const CalibrationSetup clean = setup_for(rec, true);
+  const std::vector<double> t = {0.2, 0.02, 1.25};
+  int covered = 0, cases = 0;
+  double worst = 0;
+  for (unsigned seed = 1; seed <= 20; ++seed) {
+    CalibrationSetup s = clean;
+    std::mt19937 rng(seed);
+    for (auto& p : s.paths) add_noise(p, 0.01, rng);
+    s.optimiser.starts = 1;
+    s.optimiser.threads = 1;
+    const FitResult r = calibrate(s);
+    for (std::size_t i = 0; i < 3; ++i) {
+      worst = std::max(worst, std::abs(r.estimate[i] - t[i]) / t[i]);
+      covered += r.lower[i] <= t[i] && t[i] <= r.upper[i];
+      ++cases;
+    }
+  }
+  std::printf("  worst relative error %.3g, coverage %d of %d\n", worst, covered, cases);
+  EXPECT_LT(worst, 0.02);
+  EXPECT_GE(covered, int(0.85 * cases));
+  EXPECT_LE(covered, int(0.99 * cases));
+  std::filesystem::remove(rec);
 }

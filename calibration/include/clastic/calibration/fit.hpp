@@ -36,6 +36,7 @@ struct OptimiserOptions {
   int max_evaluations = 4000; ///< per start
   double tolerance = 1e-12;   ///< relative change of the variables and of the objective
   bool global_check = true;   ///< CRS2 from the whole box, polished by BOBYQA
+  bool profiles = true;       ///< profile the objective along each free parameter
   int threads = 1;
 };
 
@@ -66,6 +67,14 @@ struct StartResult {
   std::string method; ///< "bobyqa", "sbplx", "crs2+bobyqa"
 };
 
+/// The objective along one free parameter, the others re-optimised at each point: points from
+/// the optimum towards each bound at 1/32, 1/16, ..., 1 of the way (in the optimisation
+/// variable). `delta` = (objective - optimum) / s^2, to compare with chi^2_1(0.95) = 3.84.
+struct Profile {
+  std::vector<double> value, objective, delta;
+  bool bounded_below = true, bounded_above = true; ///< delta reaches 3.84 on that side
+};
+
 struct FitResult {
   std::vector<std::string> names;
   std::vector<double> estimate, lower, upper, standard_error;
@@ -78,6 +87,7 @@ struct FitResult {
   std::vector<StartResult> starts;
   std::size_t starts_at_optimum = 0; ///< starts within 1e-6 (relative) of the best objective
   std::vector<PathFit> paths;
+  std::vector<Profile> profiles;     ///< one per free parameter (empty if not asked)
   std::vector<std::string> warnings; ///< identifiability in words
   std::map<std::string, double> values; ///< every real value of the fitted material
 };
