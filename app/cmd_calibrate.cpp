@@ -45,6 +45,8 @@ void add_calibrate_command(CLI::App& app) {
                          in.setup.model, in.setup.free.size(), in.setup.paths.size(), rows,
                          in.setup.optimiser.starts, in.setup.optimiser.threads,
                          in.setup.optimiser.global_check ? ", CRS2 cross-check" : ""));
+    for (const auto& [name, v] : in.staged.values)
+      log.info(fmt::format("  staged estimate {:<8} {:.6g}  ({})", name, v, in.staged.notes.at(name)));
     const auto t0 = std::chrono::steady_clock::now();
     const FitResult r = calibrate(in.setup);
     const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

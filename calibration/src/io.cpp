@@ -225,6 +225,23 @@ CalibrationInput read_calibration(const InputFile& input) {
     in.values.push_back(v);
   }
 
+  // The staged estimate: reported, and the start of each free parameter the file gives no
+  // value for (inside its bounds; a fraction's start from the staged values of both).
+  in.staged = staged_estimate(s.paths);
+  const auto staged_or = [&](const std::string& name) {
+    const auto it = in.staged.values.find(name);
+    return it != in.staged.values.end() && !mat.given(name) ? it->second : s.fixed.at(name);
+  };
+  std::map<std::string, double> start = s.fixed;
+  for (const auto& f : s.free)
+    if (f.fraction_of.empty()) start[f.name] = std::clamp(staged_or(f.name), f.lo, f.hi);
+  for (const auto& f : s.free)
+    if (!f.fraction_of.empty()) {
+      const double ref = start.count(f.fraction_of) ? start.at(f.fraction_of) : s.fixed.at(f.fraction_of);
+      start[f.name] = std::clamp(staged_or(f.name) / ref, f.lo, f.hi) * ref;
+    }
+  s.fixed = start;
+
   const auto optional = [&](const char* key, const ParamTable& t) {
     ParamValues v = root.has(key) ? root.child(key).read(t) : t.defaults();
     in.values.push_back(v);
@@ -287,6 +304,16 @@ void write_calibration_record(RecordWriter& w, const CalibrationInput& in, const
   w.write("starts/objective", obj);
   w.write("starts/evaluations", ev);
   w.write("starts/method", method);
+  // The staged estimate.
+  std::vector<std::string> sn;
+  std::vector<double> sv;
+  for (const auto& [name, v] : in.staged.values) {
+    sn.push_back(name);
+    sv.push_back(v);
+  }
+  w.write("staged/parameter_name", sn);
+  w.write("staged/estimate", sv);
+  for (const auto& [name, note] : in.staged.notes) w.attribute("/staged", "note_" + name, note);
   // Profiles of the objective along each free parameter.
   for (std::size_t i = 0; i < r.profiles.size() && i < k; ++i) {
     const std::string g = "profiles/" + r.names[i];

@@ -221,3 +221,46 @@ TEST(Calibration, NoisyFanRecoversTheTruthAndIntervalsCover) {
   EXPECT_LE(covered, int(0.99 * cases));
   std::filesystem::remove(rec);
 }
+
+// Invariance: the same noisy observations in MPa instead of Pa (stress scales and the model's
+// pressure floors with them), and with one path decimated tenfold (its weight 1/sqrt(rows)
+// keeps its share), move the optimum by less than 0.5 %.
+TEST(Calibration, OptimumInvariantToUnitsAndDecimation) {
+  const Truth truth;
+  const std::string rec = make_record(truth.values, true);
+  CalibrationSetup base = setup_for(rec, true);
+  std::mt19937 rng(7);
+  for (auto& p : base.paths) add_noise(p, 0.01, rng);
+  base.optimiser.starts = 1;
+  const FitResult r0 = calibrate(base);
+
+  CalibrationSetup mpa = base;
+  const double c = 1e-6;
+  for (auto& p : mpa.paths) {
+    p.p0 *= c, p.q0 *= c, p.p_max_before *= c;
+    for (auto& x : p.rows.p) x *= c;
+    for (auto& x : p.rows.q) x *= c;
+  }
+  mpa.scales.p *= c;
+  mpa.scales.q *= c;
+  mpa.fixed["p_floor"] = 1.0 * c;
+  mpa.fixed["pc_floor"] = 2.0 * c;
+  const FitResult r1 = calibrate(mpa);
+
+  CalibrationSetup dec = base;
+  Path& g = dec.paths[8]; // probe g
+  Rows kept;
+  for (std::size_t i = 0; i < g.rows.size(); i += 10) {
+    kept.p.push_back(g.rows.p[i]), kept.q.push_back(g.rows.q[i]);
+    kept.eps_a.push_back(g.rows.eps_a[i]), kept.eps_v.push_back(g.rows.eps_v[i]);
+    kept.eps_q.push_back(g.rows.eps_q[i]), kept.e.push_back(g.rows.e[i]);
+    kept.breakage.push_back(g.rows.breakage[i]);
+  }
+  g.rows = kept;
+  const FitResult r2 = calibrate(dec);
+  for (std::size_t i = 0; i < 3; ++i) {
+    EXPECT_LT(std::abs(r1.estimate[i] - r0.estimate[i]) / r0.estimate[i], 0.005) << r0.names[i] << " MPa";
+    EXPECT_LT(std::abs(r2.estimate[i] - r0.estimate[i]) / r0.estimate[i], 0.005) << r0.names[i] << " decimated";
+  }
+  std::filesystem::remove(rec);
+}

@@ -4,6 +4,7 @@
 #pragma once
 
 #include "clastic/calibration/fit.hpp"
+#include "clastic/calibration/staged.hpp"
 #include "clastic/core/params.hpp"
 
 #include <string>
@@ -28,6 +29,7 @@ struct CalibrationInput {
   CalibrationSetup setup;
   std::vector<ParamValues> values; ///< every section read, for the record's /parameters
   std::vector<std::string> given;  ///< material keys the file gave (the emitted block keeps them)
+  StagedEstimate staged;           ///< the classical constructions (start where none is given)
 };
 
 /// Reads and checks a calibration input: sections material (required: model, fixed values and
