@@ -15,6 +15,9 @@ void add_bench_command(CLI::App& app) {
 #ifdef CLASTIC_HAVE_FEM
   add_bench_fem(*bench);
 #endif
+#ifdef CLASTIC_HAVE_CALIBRATION
+  add_bench_calibrate(*bench);
+#endif
 }
 
 } // namespace clastic::app

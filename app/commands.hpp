@@ -37,5 +37,6 @@ void add_bench_dem_bonded(CLI::App& bench); // bench_dem_bonded.cpp
 void add_bench_dem_effects(CLI::App& bench); // bench_dem_effects.cpp
 void add_bench_crush(CLI::App& bench);      // bench_crush.cpp
 void add_bench_fem(CLI::App& bench); // bench_fem.cpp, only with CLASTIC_HAVE_FEM
+void add_bench_calibrate(CLI::App& bench); // bench_calibrate.cpp, only with CLASTIC_HAVE_CALIBRATION
 
 } // namespace clastic::app

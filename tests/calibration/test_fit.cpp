@@ -1,7 +1,7 @@
 // The calibration against synthetic truths: observations made by the forward model from known
 // parameters along the seed paper's protocol and written in the DEM record layout; the fit must
 // find the parameters back, and say so when the data cannot pin one.
-#include "synthetic.hpp"
+#include "clastic/calibration/synthetic.hpp"
 
 #include "clastic/calibration/fit.hpp"
 #include "clastic/calibration/io.hpp"
@@ -15,7 +15,7 @@
 
 using namespace clastic;
 using namespace clastic::calibration;
-using namespace clastic::calibration::testing;
+using namespace clastic::calibration::synthetic;
 
 namespace {
 

@@ -2,7 +2,7 @@
 // of MCC are straight in v - ln p (lambda, kappa exactly), the breakage of breakage Cam Clay is
 // its Weibull law of pc = p on isotropic loading (n_B, p_B exactly), and the shear probes'
 // plateaus approach M from below (at 30 % axial strain at constant p: reached).
-#include "synthetic.hpp"
+#include "clastic/calibration/synthetic.hpp"
 
 #include "clastic/calibration/staged.hpp"
 
@@ -10,7 +10,7 @@
 
 using namespace clastic;
 using namespace clastic::calibration;
-using namespace clastic::calibration::testing;
+using namespace clastic::calibration::synthetic;
 
 TEST(StagedEstimate, ClassicalConstructionsOnSyntheticPaths) {
   const auto mat = constitutive::build_material(constitutive::material_values(

@@ -1,7 +1,9 @@
-// Synthetic observations for the calibration tests: the DEM laboratory protocol of the seed
-// paper (isotropic loading, unloading to OCR 2, probes from the unloaded state) replayed by the
-// forward model with known parameters, written in the DEM record layout (kind `lab`: z axial,
-// natural strains from each path's start, e_macro, breakage) and read back as a user's record.
+// Synthetic observations (docs/calibration.md): the DEM laboratory protocol of the seed paper
+// (isotropic loading, unloading to OCR 2, probes from the unloaded state) replayed by the forward
+// model with known parameters, optionally with noise, and written in the DEM record layout (kind
+// `lab`: z axial, natural strains from each path's start, e_macro, breakage) to be read back as a
+// user's record. The tests' and `clastic bench calibrate`'s synthetic truths; a user can ask the
+// same of a planned programme: which parameters would these paths pin?
 #pragma once
 
 #include "clastic/calibration/forward.hpp"
@@ -13,7 +15,7 @@
 #include <string>
 #include <vector>
 
-namespace clastic::calibration::testing {
+namespace clastic::calibration::synthetic {
 
 struct Probe {
   std::string name;
@@ -136,4 +138,4 @@ inline void write_lab_record(const std::string& file, const Path& load, const Pa
   w.commit();
 }
 
-} // namespace clastic::calibration::testing
+} // namespace clastic::calibration::synthetic
