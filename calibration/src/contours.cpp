@@ -76,6 +76,12 @@ bool evaluate(const std::vector<std::vector<ContourPoint>>& levels, const Eigen:
   return true;
 }
 
+/// The Jacobian's column norms: J diag(1/d) has unit columns (the parameters' scales differ by
+/// seven orders: M ~ 1, pc ~ 1e7 Pa).
+Eigen::VectorXd column_norms(const Eigen::MatrixXd& J) {
+  return J.colwise().norm().transpose().cwiseMax(1e-300);
+}
+
 struct Solution {
   Eigen::VectorXd theta, r;
   Eigen::MatrixXd J;
@@ -94,7 +100,7 @@ Solution levenberg_marquardt(const std::vector<std::vector<ContourPoint>>& level
   double ss = r.squaredNorm(), lambda = 1e-3;
   int it = 0;
   for (; it < opt.max_iterations && ss > 0; ++it) {
-    const Eigen::VectorXd d = J.colwise().norm().transpose().cwiseMax(1e-300);
+    const Eigen::VectorXd d = column_norms(J);
     const Eigen::MatrixXd Js = J * d.cwiseInverse().asDiagonal();
     const Eigen::MatrixXd A = Js.transpose() * Js;
     const Eigen::VectorXd g = Js.transpose() * r;
@@ -256,7 +262,7 @@ EllipseFit fit_rays(const std::vector<std::vector<ContourPoint>>& levels,
   const double dof = double(n - (L + 1));
   fit.residual_variance = best.ss / dof;
   fit.residuals.assign(best.r.data(), best.r.data() + n);
-  const Eigen::VectorXd d = best.J.colwise().norm().transpose().cwiseMax(1e-300);
+  const Eigen::VectorXd d = column_norms(best.J);
   const Eigen::MatrixXd Js = best.J * d.cwiseInverse().asDiagonal();
   const Eigen::MatrixXd A = Js.transpose() * Js;
   const Eigen::VectorXd ev = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(A).eigenvalues();

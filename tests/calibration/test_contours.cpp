@@ -26,10 +26,10 @@ const std::vector<std::pair<double, double>>& paper_directions() {
   return d;
 }
 
-/// Where the ray from (kP0, 0) along (dp, dq) (unit) leaves q^2 = M^2 p (pc - p), by bisection.
-double bisected_length(double M, double pc, double dp, double dq) {
+/// Where the ray from (kP0, q0) along (dp, dq) (unit) leaves q^2 = M^2 p (pc - p), by bisection.
+double bisected_length(double M, double pc, double dp, double dq, double q0 = 0) {
   const auto outside = [&](double t) {
-    const double p = kP0 + t * dp, q = t * dq;
+    const double p = kP0 + t * dp, q = q0 + t * dq;
     return p <= 0 || q * q > M * M * p * (pc - p);
   };
   double lo = 0, hi = 1e6;
@@ -117,7 +117,7 @@ std::vector<Path> field_probes(double M, double b0, double reach, double extent,
 
 } // namespace
 
-TEST(Contours, RayLengthIsTheBisectedCrossing) {
+TEST(Contours, RayLengthIsTheBisectedCrossingFromAnyBranchPoint) {
   for (const double M : {0.6, 1.0, 1.4})
     for (const double pc : {25e6, 45e6, 90e6})
       for (auto [dp, dq] : paper_directions()) {
@@ -125,6 +125,24 @@ TEST(Contours, RayLengthIsTheBisectedCrossing) {
         const double t = bisected_length(M, pc, dp / len, dq / len);
         EXPECT_NEAR(ray_length(M, pc, kP0, 0, dp / len, dq / len), t, 1e-9 * t);
       }
+  // A branch point off the p axis, (20, 8) MPa: ray lengths, and the fit through its rays.
+  std::vector<ContourPoint> pts;
+  for (auto [dp, dq] : paper_directions()) {
+    const double len = std::hypot(dp, dq);
+    ContourPoint c;
+    c.p0 = kP0;
+    c.q0 = 8e6;
+    c.dp = dp / len;
+    c.dq = dq / len;
+    c.t = bisected_length(0.9, 45e6, c.dp, c.dq, c.q0);
+    EXPECT_NEAR(ray_length(0.9, 45e6, c.p0, c.q0, c.dp, c.dq), c.t, 1e-9 * c.t);
+    c.p = c.p0 + c.t * c.dp;
+    c.q = c.q0 + c.t * c.dq;
+    pts.push_back(c);
+  }
+  const EllipseFit f = fit_rays({pts});
+  EXPECT_NEAR(f.M.value, 0.9, 1e-8);
+  EXPECT_NEAR(f.pc[0].value, 45e6, 1e-8 * 45e6);
   EXPECT_TRUE(std::isnan(ray_length(1.0, 15e6, kP0, 0, 1, 0))); // start outside the ellipse
 }
 
@@ -164,6 +182,27 @@ TEST(Contours, NoisyFitIsTheLeastSquaresAlongTheRays) {
   EXPECT_NEAR(f.residual_variance, ss / 6, 1e-6 * ss);
   EXPECT_GT(f.M.upper, f.M.value);
   EXPECT_LT(f.pc[0].lower, f.pc[0].value);
+}
+
+TEST(Contours, UnitsAndScaleDoNotMoveTheFit) {
+  std::mt19937_64 rng(11);
+  const auto pa = ellipse_points(0.9, 45e6, 0.02, noise(rng, 0.01));
+  auto mpa = pa;
+  for (ContourPoint& c : mpa)
+    for (double* v : {&c.p, &c.q, &c.p0, &c.q0, &c.t})
+      *v *= 1e-6;
+  const EllipseFit f = fit_rays({pa});
+  const EllipseFit g = fit_rays({mpa});
+  ContourOptions scaled;
+  scaled.scale = 1e6;
+  const EllipseFit h = fit_rays({pa}, scaled);
+  EXPECT_NEAR(g.M.value, f.M.value, 1e-9);
+  EXPECT_NEAR(g.pc[0].value * 1e6, f.pc[0].value, 1e-9 * f.pc[0].value);
+  EXPECT_NEAR(g.M.standard_error, f.M.standard_error, 1e-6 * f.M.standard_error);
+  EXPECT_NEAR(h.M.value, f.M.value, 1e-9);
+  EXPECT_NEAR(h.pc[0].upper, f.pc[0].upper, 1e-9 * f.pc[0].upper);
+  EXPECT_NEAR(h.residual_variance * 1e12, f.residual_variance, 1e-6 * f.residual_variance);
+  EXPECT_NEAR(h.covariance[0][1], f.covariance[0][1], 1e-6 * std::abs(f.covariance[0][1]));
 }
 
 TEST(Contours, OnePercentNoiseUnbiasedWithCoveringIntervals) {
