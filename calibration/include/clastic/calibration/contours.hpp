@@ -71,8 +71,10 @@ struct AlgebraicFit {
   bool valid = false;
 };
 
-/// Ray fit of a shared M and one pc per point set. Throws InputError for a set of fewer than
-/// 3 points or a ray origin not at p0 > 0, NumericalError where no admissible fit is found.
+/// Ray fit of a shared M and one pc per point set (Levenberg-Marquardt from two deterministic
+/// starts). Throws InputError for a set of fewer than 3 points or a ray origin not at p0 > 0,
+/// NumericalError where no admissible fit is found or the points do not pin both M and pc
+/// (e.g. all on one ray).
 EllipseFit fit_rays(const std::vector<std::vector<ContourPoint>>& levels,
                     const ContourOptions& opt = {});
 
@@ -86,7 +88,7 @@ AlgebraicFit fit_algebraic(const std::vector<ContourPoint>& points);
 /// (n - 2 levels)) with F(levels - 1, n - 2 levels).
 struct ContourComparison {
   std::vector<double> levels;
-  BreakageBasis basis = BreakageBasis::Intact;
+  BreakageBasis basis = BreakageBasis::Intact;   ///< as given to fit_contours
   std::vector<std::vector<ContourPoint>> points; ///< per level
   EllipseFit shared;                             ///< one M, one pc per level
   std::vector<EllipseFit> separate;              ///< one (M, pc) per level
