@@ -184,6 +184,23 @@ TEST(Contours, NoisyFitIsTheLeastSquaresAlongTheRays) {
   EXPECT_LT(f.pc[0].lower, f.pc[0].value);
 }
 
+TEST(Contours, FitsWhereTheAlgebraicFitGivesNoEllipse) {
+  // Four probes (a..d) at 30 % scatter: the first set whose algebraic fit has no ellipse.
+  std::vector<ContourPoint> pts;
+  for (unsigned s = 0; s < 100 && (pts.empty() || fit_algebraic(pts).valid); ++s) {
+    std::mt19937_64 rng(s);
+    pts = ellipse_points(0.9, 45e6, 0.02, noise(rng, 0.3));
+    pts.resize(4);
+  }
+  ASSERT_FALSE(fit_algebraic(pts).valid);
+  const EllipseFit f = fit_rays({pts}); // from the enclosing start alone
+  const double ss = sum_squares(f.M.value, f.pc[0].value, pts);
+  for (const double h : {-1e-4, 1e-4}) {
+    EXPECT_GT(sum_squares(f.M.value * (1 + h), f.pc[0].value, pts), ss);
+    EXPECT_GT(sum_squares(f.M.value, f.pc[0].value * (1 + h), pts), ss);
+  }
+}
+
 TEST(Contours, UnitsAndScaleDoNotMoveTheFit) {
   std::mt19937_64 rng(11);
   const auto pa = ellipse_points(0.9, 45e6, 0.02, noise(rng, 0.01));
