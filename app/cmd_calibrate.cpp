@@ -13,6 +13,7 @@
 
 #include <chrono>
 #include <filesystem>
+#include <optional>
 
 namespace clastic::app {
 
@@ -47,6 +48,15 @@ void add_calibrate_command(CLI::App& app) {
                          in.setup.optimiser.global_check ? ", CRS2 cross-check" : ""));
     for (const auto& [name, v] : in.staged.values)
       log.info(fmt::format("  staged estimate {:<8} {:.6g}  ({})", name, v, in.staged.notes.at(name)));
+    // The breakage contours first (their input errors before the long fit).
+    std::optional<ContourComparison> contours;
+    if (!in.contour_levels.empty()) {
+      std::vector<Path> probes;
+      for (const auto& p : in.setup.paths)
+        if (p.control == Control::ProbeStress || p.control == Control::ProbeStrain)
+          probes.push_back(p);
+      contours = fit_contours(probes, in.contour_levels, in.contour_basis);
+    }
     const auto t0 = std::chrono::steady_clock::now();
     const FitResult r = calibrate(in.setup);
     const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -54,6 +64,21 @@ void add_calibrate_command(CLI::App& app) {
     RecordWriter w(output, "calibration");
     w.provenance(input.get(), command_line());
     write_calibration_record(w, in, r);
+    if (contours) {
+      const ContourComparison& c = *contours;
+      write_contours(w, in, r, c);
+      const auto model = model_yield_at_levels(in, r, c);
+      log.info(fmt::format("  breakage contours ({} basis): shared M {:.4g} [{:.4g}, {:.4g}]; "
+                           "AICc prefers {}",
+                           basis_name(c.basis), c.shared.M.value, c.shared.M.lower,
+                           c.shared.M.upper, c.shared_preferred ? "one shared M" : "one M per level"));
+      for (std::size_t i = 0; i < c.levels.size(); ++i)
+        log.info(fmt::format("    level {:.4g}: {} points, pc {:.4g} [{:.4g}, {:.4g}] (own M "
+                             "{:.3g}); algebraic M {:.3g}, pc {:.4g}; model M_yield {:.3g}, pc {:.4g}",
+                             c.levels[i], c.points[i].size(), c.shared.pc[i].value,
+                             c.shared.pc[i].lower, c.shared.pc[i].upper, c.separate[i].M.value,
+                             c.algebraic[i].M, c.algebraic[i].pc, model[i].first, model[i].second));
+    }
     w.attribute("/", "run_seconds", secs);
     w.commit();
     if (!emit.empty()) write_text_atomic(emit, fitted_material_yaml(in, r));

@@ -89,9 +89,21 @@ const ParamTable& optimiser_param_table() {
   return t;
 }
 
+const ParamTable& contours_param_table() {
+  static const ParamTable t(
+      "contours",
+      "Yield surfaces from the probes' breakage contours (`levels: [...]`, fractions; "
+      "docs/calibration-contours.md).",
+      {
+          choice("basis", {"intact", "points"}, "intact",
+                 "levels as fractions of the bonds intact at the probe's start, or of all bonds"),
+      });
+  return t;
+}
+
 std::vector<const ParamTable*> calibration_param_tables() {
   return {&free_param_table(), &data_param_table(), &scales_param_table(), &forward_param_table(),
-          &optimiser_param_table()};
+          &optimiser_param_table(), &contours_param_table()};
 }
 
 namespace {
@@ -118,7 +130,7 @@ CalibrationInput read_calibration(const InputFile& input) {
   CalibrationInput in;
   CalibrationSetup& s = in.setup;
   const Section root = input.root();
-  root.only_keys({"material", "free", "data", "scales", "forward", "optimiser"});
+  root.only_keys({"material", "free", "data", "scales", "forward", "optimiser", "contours"});
 
   // The material: its model, the values it gives (fixed ones and the free ones' starts).
   const Section msec = root.child("material");
@@ -261,6 +273,21 @@ CalibrationInput read_calibration(const InputFile& input) {
   s.optimiser.global_check = op.boolean("global_check");
   s.optimiser.profiles = op.boolean("profiles");
   s.optimiser.threads = static_cast<int>(op.integer("threads"));
+  if (root.has("contours")) {
+    const Section cs = root.child("contours");
+    const ParamValues cv = cs.read(contours_param_table(), {"levels"});
+    in.contour_basis = cv.text("basis") == "intact" ? BreakageBasis::Intact : BreakageBasis::Points;
+    in.contour_levels = cs.reals("levels");
+    for (double l : in.contour_levels)
+      cv.require(l > 0 && l < 1, "basis", fmt::format("level {} outside (0, 1)", l),
+                 "levels: fractions in (0, 1)");
+    const bool probes = std::any_of(s.paths.begin(), s.paths.end(), [](const Path& p) {
+      return p.control == Control::ProbeStress || p.control == Control::ProbeStrain;
+    });
+    cv.require(probes, "basis", "contours asked for but no probes in the data",
+               "data with probes: [...]");
+    in.values.push_back(cv);
+  }
   return in;
 }
 
@@ -348,6 +375,81 @@ void write_calibration_record(RecordWriter& w, const CalibrationInput& in, const
     w.attribute("/" + g, "message", f.replay.message);
     for (const auto& [q, v] : f.rms) w.attribute("/" + g, "rms_" + q, v);
   }
+}
+
+std::vector<std::pair<double, double>> model_yield_at_levels(const CalibrationInput& in,
+                                                             const FitResult& r,
+                                                             const ContourComparison& c) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  std::vector<std::pair<double, double>> out(c.levels.size(), {nan, nan});
+  if (in.setup.model != "breakage_cam_clay") return out;
+  const auto it = in.setup.texts.find("breakage_law");
+  if (it != in.setup.texts.end() && it->second == "none") return out;
+  const auto& table = constitutive::material_model(in.setup.model).table();
+  const auto get = [&](const char* k) {
+    return r.values.count(k) ? r.values.at(k) : *table.find(k)->default_value;
+  };
+  const double B0 = get("B0"), pB = get("p_B"), nB = get("n_B"), M = get("M");
+  const double My = r.values.count("M_yield") ? r.values.at("M_yield") : M;
+  // The breakage at the branch point: the probes' start.
+  double Bb = 0;
+  for (const auto& p : in.setup.paths)
+    if (p.control == Control::ProbeStress || p.control == Control::ProbeStrain) Bb = p.b0;
+  for (std::size_t i = 0; i < c.levels.size(); ++i) {
+    const double B = c.basis == BreakageBasis::Intact ? Bb + c.levels[i] * (1 - Bb) : Bb + c.levels[i];
+    const double x = (B - B0) / (1 - B0); // B_ncl(pc) = B0 + (1 - B0)(1 - exp(-(pc/p_B)^n_B))
+    if (x > 0 && x < 1) out[i] = {My, pB * std::pow(-std::log(1 - x), 1 / nB)};
+  }
+  return out;
+}
+
+void write_contours(RecordWriter& w, const CalibrationInput& in, const FitResult& r,
+                    const ContourComparison& c) {
+  std::vector<double> pc, pc_lo, pc_hi, m_sep, m_sep_lo, m_sep_hi, pc_sep, m_alg, pc_alg, npts,
+      m_model, pc_model;
+  for (std::size_t i = 0; i < c.levels.size(); ++i) {
+    pc.push_back(c.shared.pc[i].value);
+    pc_lo.push_back(c.shared.pc[i].lower);
+    pc_hi.push_back(c.shared.pc[i].upper);
+    m_sep.push_back(c.separate[i].M.value);
+    m_sep_lo.push_back(c.separate[i].M.lower);
+    m_sep_hi.push_back(c.separate[i].M.upper);
+    pc_sep.push_back(c.separate[i].pc[0].value);
+    m_alg.push_back(c.algebraic[i].valid ? c.algebraic[i].M : std::nan(""));
+    pc_alg.push_back(c.algebraic[i].valid ? c.algebraic[i].pc : std::nan(""));
+    npts.push_back(double(c.points[i].size()));
+  }
+  for (const auto& [m, p] : model_yield_at_levels(in, r, c)) {
+    m_model.push_back(m);
+    pc_model.push_back(p);
+  }
+  const std::string g = "contours";
+  w.write(g + "/breakage", c.levels);
+  w.write(g + "/pc", pc);
+  w.write(g + "/lower", pc_lo);
+  w.write(g + "/upper", pc_hi);
+  w.write(g + "/separate/estimate", m_sep);
+  w.write(g + "/separate/lower", m_sep_lo);
+  w.write(g + "/separate/upper", m_sep_hi);
+  w.write(g + "/separate/pc", pc_sep);
+  w.write(g + "/algebraic/estimate", m_alg);
+  w.write(g + "/algebraic/pc", pc_alg);
+  w.write(g + "/model/estimate", m_model);
+  w.write(g + "/model/pc", pc_model);
+  w.write(g + "/evaluations", npts);
+  w.attribute("/" + g, "basis", basis_name(c.basis));
+  w.attribute("/" + g, "shared_M", c.shared.M.value);
+  w.attribute("/" + g, "shared_M_lower", c.shared.M.lower);
+  w.attribute("/" + g, "shared_M_upper", c.shared.M.upper);
+  w.attribute("/" + g, "aicc_shared", c.aicc_shared);
+  w.attribute("/" + g, "aicc_separate", c.aicc_separate);
+  w.attribute("/" + g, "p_value_f", c.p_value_f);
+  w.attribute("/" + g, "preferred", c.shared_preferred ? "shared M" : "one M per level");
+  w.attribute("/" + g, "note",
+              "per level (breakage): pc, lower, upper of the shared-M ray fit; separate/: the "
+              "ray fit of one (M = estimate, pc) per level; algebraic/: q^2 = M^2 p (pc - p) by "
+              "linear least squares (biased); model/: the fitted model's (M_yield = estimate, pc) "
+              "at the same breakage; evaluations: contour points per level");
 }
 
 std::string fitted_material_yaml(const CalibrationInput& in, const FitResult& r) {
