@@ -20,16 +20,15 @@ void add_crush_command(CLI::App& app) {
       "crush", "Crush grains one by one between rigid platens and fit Weibull statistics to "
                "their strengths; writes an HDF5 record");
   static std::string file, output;
-  static long grains = 0;
-  static int threads = -1;
-  static double speed = 0;
+  // Overrides are read as text and checked against their declarations (cli_checks.cpp).
+  static std::string grains, threads, speed;
+  static CLI::Option *grains_opt = nullptr, *threads_opt = nullptr, *speed_opt = nullptr;
   static bool quiet = false;
   cmd->add_option("file", file, "YAML input with sections grain, bond_strength, crush")->required();
   cmd->add_option("-o,--output", output, "HDF5 record (default: <input stem>.h5)");
-  cmd->add_option("-n,--grains", grains, "override crush.n_grains");
-  cmd->add_option("-t,--threads", threads, "override crush.threads");
-  cmd->add_option("--platen-speed", speed, "override crush.platen_speed [m/s]")
-      ->check(CLI::PositiveNumber);
+  grains_opt = cmd->add_option("-n,--grains", grains, "override crush.n_grains");
+  threads_opt = cmd->add_option("-t,--threads", threads, "override crush.threads");
+  speed_opt = cmd->add_option("--platen-speed", speed, "override crush.platen_speed [m/s]");
   cmd->add_flag("-q,--quiet", quiet, "no summary");
   cmd->callback([] {
     // Under mpirun the grains are shared round-robin by the ranks (crush_population); every
@@ -39,10 +38,18 @@ void add_crush_command(CLI::App& app) {
     const Log log(quiet || !root ? Verbosity::Quiet : Verbosity::Normal);
     const auto input = InputFile::load(file);
     dem::CrushSetup setup = dem::read_crush_setup(*input);
-    if (grains > 0) setup.n_grains = static_cast<std::size_t>(grains);
-    if (threads >= 0) setup.threads = threads;
-    if (speed > 0) setup.platen.speed = speed;
+    const ParamTable& table = dem::crush_param_table();
+    if (grains_opt->count())
+      setup.n_grains = static_cast<std::size_t>(
+          checked_option("--grains", grains, declared(table, "n_grains"), "crush.n_grains"));
+    if (threads_opt->count())
+      setup.threads =
+          int(checked_option("--threads", threads, declared(table, "threads"), "crush.threads"));
+    if (speed_opt->count())
+      setup.platen.speed = checked_option("--platen-speed", speed, declared(table, "platen_speed"),
+                                          "crush.platen_speed");
     if (output.empty()) output = std::filesystem::path(file).stem().string() + ".h5";
+    if (root) check_writable_file(output, "record (-o)");
     log.info(fmt::format("crush: {} grains ({} lattice, cutoff {} d), platen speed {} m/s, "
                          "{} MPI rank(s)",
                          setup.n_grains, dem::lattice_name(setup.grain.lattice),

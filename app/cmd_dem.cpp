@@ -24,8 +24,7 @@ void add_dem_command(CLI::App& app) {
   auto* dem = app.add_subcommand("dem", "DEM simulations");
   dem->require_subcommand(1);
   auto* cmd = dem->add_subcommand("run", "Run a DEM scene (YAML) and write its HDF5 record");
-  static std::string scene_file, output, resume, checkpoint, snapshots;
-  static int threads = 0;
+  static std::string scene_file, output, resume, checkpoint, snapshots, threads_text;
   static bool quiet = false;
   cmd->add_option("scene", scene_file, "YAML scene (docs/dem-scenes.md)")->required();
   cmd->add_option("-o,--output", output, "HDF5 record (default: <scene stem>.h5)");
@@ -35,16 +34,18 @@ void add_dem_command(CLI::App& app) {
                   "(default: <record>.ckpt)");
   cmd->add_option("--snapshots", snapshots,
                   "folder of ParaView snapshots on run.snapshot_every (default: <record stem>_vtk)");
-  cmd->add_option("-t,--threads", threads, "OpenMP threads (0: the default)");
+  cmd->add_option("-t,--threads", threads_text, "OpenMP threads (0: the default)");
   cmd->add_flag("-q,--quiet", quiet, "no progress or summary");
   cmd->callback([] {
     const Log log(quiet ? Verbosity::Quiet : Verbosity::Normal);
+    const int threads = threads_text.empty() ? 0 : checked_threads("--threads", threads_text);
 #ifdef _OPENMP
     if (threads > 0) omp_set_num_threads(threads);
 #endif
     const auto input = InputFile::load(scene_file);
     dem::Scene sc = dem::read_scene(*input);
     if (output.empty()) output = std::filesystem::path(scene_file).stem().string() + ".h5";
+    check_writable_file(output, "record (-o)");
     const std::string stem = std::filesystem::path(output).stem().string();
     dem::RunOutput out;
     out.stem = stem;
@@ -53,13 +54,15 @@ void add_dem_command(CLI::App& app) {
     out.snapshot_dir = snapshots.empty()
                            ? (std::filesystem::path(output).parent_path() / (stem + "_vtk")).string()
                            : snapshots;
+    if (!out.checkpoint.empty()) check_writable_file(out.checkpoint, "checkpoint (--checkpoint)");
+    if (sc.run.snapshot_every > 0) check_writable_folder(out.snapshot_dir, "snapshot folder");
     dem::RunState state;
     if (!resume.empty()) {
       dem::read_checkpoint(resume, sc, state);
       log.info(fmt::format("dem run: resumed {} at step {} (t = {:.6g} s)", resume,
                            sc.system.step_count(), sc.system.time()));
     } else {
-      sc.system.init();
+      dem::init_scene(sc);
     }
     const auto& s = sc.system;
     log.info(fmt::format("dem run: {} balls, {} bonds, {} walls, dt = {:.4g} s, {} steps{}",

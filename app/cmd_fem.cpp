@@ -32,6 +32,10 @@ void add_fem_command(CLI::App& app) {
     const auto input = InputFile::load(file);
     std::vector<ParamValues> values;
     const auto cfg = fem::read_fem_config(input->root(), &values);
+    // The output folder is checked writable on every rank before the run (an unwritable one
+    // would otherwise surface as a deal.II exception after the first step).
+    if (cfg.output.vtu || cfg.output.record)
+      check_writable_folder(cfg.output.directory, "fem output folder (output.directory)");
     std::vector<const ParamValues*> pv;
     for (const auto& v : values) pv.push_back(&v);
     const auto rep = fem::run_fem(cfg, MPI_COMM_WORLD, log, input.get(), pv, command_line());

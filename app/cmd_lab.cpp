@@ -23,14 +23,15 @@ void add_lab_command(CLI::App& app) {
   auto* cmd = app.add_subcommand(
       "lab", "Laboratory tests on a DEM soil sample (1D, isotropic, stress-path probes, probe "
              "fans); writes an HDF5 record");
-  static std::string file, output, snapshots, save_sample, resume, checkpoint;
-  static int threads = -1;
+  static std::string file, output, snapshots, save_sample, resume, checkpoint, threads;
+  static CLI::Option* threads_opt = nullptr;
   static long stop_at_step = -1;
   static bool quiet = false;
   cmd->add_option("file", file, "YAML input with sections sample, grain, bond_strength, lab, stages")
       ->required();
   cmd->add_option("-o,--output", output, "HDF5 record (default: <input stem>.h5)");
-  cmd->add_option("-t,--threads", threads, "override lab.threads (OpenMP threads of a fan)");
+  threads_opt =
+      cmd->add_option("-t,--threads", threads, "override lab.threads (OpenMP threads of a fan)");
   cmd->add_option("-s,--snapshots", snapshots,
                   "folder of ParaView snapshots every lab.snapshot_every rows (default: "
                   "<output stem>_vtk when snapshot_every > 0)");
@@ -53,12 +54,28 @@ void add_lab_command(CLI::App& app) {
     const Log log(quiet || !root ? Verbosity::Quiet : Verbosity::Normal);
     const auto input = InputFile::load(file);
     dem::LabSetup setup = dem::read_lab_setup(*input);
-    if (threads >= 0) setup.threads = threads;
+    if (threads_opt->count()) {
+      const ParamTable* lab = nullptr;
+      for (const auto* t : dem::lab_param_tables())
+        if (t->section() == "lab") lab = t;
+      if (!lab) throw std::logic_error("no 'lab' table among lab_param_tables()");
+      setup.threads =
+          int(checked_option("--threads", threads, declared(*lab, "threads"), "lab.threads"));
+    }
     if (output.empty()) output = std::filesystem::path(file).stem().string() + ".h5";
     if (setup.control.snapshot_every > 0)
       setup.control.snapshot_dir =
           snapshots.empty() ? std::filesystem::path(output).replace_extension().string() + "_vtk"
                             : snapshots;
+    // Every output is checked writable before the run, not found unwritable after it.
+    if (root) {
+      check_writable_file(output, "record (-o)");
+      check_writable_file(save_sample, "sample file (--save-sample)");
+      check_writable_folder(setup.control.snapshot_dir, "snapshot folder");
+      if (setup.checkpoint_every > 0 || setup.checkpoint_minutes > 0)
+        check_writable_file(checkpoint.empty() ? output + ".ckpt" : checkpoint,
+                            "checkpoint (--checkpoint)");
+    }
     const auto t0 = std::chrono::steady_clock::now();
     dem::Sample sample = dem::lab_sample(setup);
     log.info(fmt::format("lab: {} grains, {} balls, {} bonds ({}), e = {:.4f}; {} stages{}",

@@ -23,25 +23,29 @@ void add_prepare_command(CLI::App& app) {
   auto* cmd = app.add_subcommand(
       "prepare", "Prepare a soil sample of crushable grains in a walled box (exo-spheres, "
                  "agglomerates, initial stress); writes the sample file and an HDF5 record");
-  static std::string file, output, record, vtk;
-  static int threads = 0;
+  static std::string file, output, record, vtk, threads_text;
   static bool quiet = false;
   cmd->add_option("file", file, "YAML input with sections grain, bond_strength, sample")
       ->required();
   cmd->add_option("-o,--output", output, "sample file (default: <input stem>.sample)");
   cmd->add_option("-r,--record", record, "HDF5 record (default: <input stem>.h5)");
   cmd->add_option("--vtk", vtk, "also write a ParaView snapshot (.vtp) of the prepared sample");
-  cmd->add_option("-t,--threads", threads, "OpenMP threads (0: the default); the sample does "
+  cmd->add_option("-t,--threads", threads_text, "OpenMP threads (0: the default); the sample does "
                                            "not depend on it");
   cmd->add_flag("-q,--quiet", quiet, "no progress or summary");
   cmd->callback([] {
     const Log log(quiet ? Verbosity::Quiet : Verbosity::Normal);
+    const int threads = threads_text.empty() ? 0 : checked_threads("--threads", threads_text);
     if (threads > 0) omp_set_num_threads(threads);
     const auto input = InputFile::load(file);
     const dem::PrepareSetup setup = dem::read_prepare_setup(*input);
     const std::string stem = std::filesystem::path(file).stem().string();
     if (output.empty()) output = stem + ".sample";
     if (record.empty()) record = stem + ".h5";
+    // Every output is checked writable before the preparation, not found unwritable after it.
+    check_writable_file(output, "sample file (-o)");
+    check_writable_file(record, "record (-r)");
+    check_writable_file(vtk, "snapshot (--vtk)");
     const auto& sp = setup.sample;
     log.info(fmt::format("prepare: {} grains ({} lattice, d = {:g} m), e0 = {}, exo_ratio {}, "
                          "initial stress {:g} Pa, seed {}",

@@ -16,6 +16,21 @@ int& exit_code();
 /// The command line as typed, for record provenance.
 const std::string& command_line();
 
+/// The declaration of `name` in `table` (logic_error when it has none).
+const ParamSpec& declared(const ParamTable& table, const std::string& name);
+/// A command-line value overriding a declared parameter, checked as the input file's value
+/// would be (finite, integer where declared so, within the bounds): InputError naming the
+/// option, the value and what is allowed, `overrides` (e.g. "crush.n_grains") among it.
+double checked_option(const std::string& option, const std::string& raw, const ParamSpec& spec,
+                      const std::string& overrides);
+/// An OpenMP thread count given on the command line: an integer in [0, 4096].
+int checked_threads(const std::string& option, const std::string& raw);
+/// Before a run: IoError naming the path and the OS's reason unless a file can be written at
+/// `path` or in folder `dir` (a missing folder: unless it can be created). Nothing is created;
+/// empty paths are not checked.
+void check_writable_file(const std::string& path, const std::string& what);
+void check_writable_folder(const std::string& dir, const std::string& what);
+
 /// Every declared parameter table, in documentation order (for `clastic params`).
 std::vector<const ParamTable*> all_param_tables();
 

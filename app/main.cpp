@@ -8,11 +8,19 @@
 #include <fmt/format.h>
 
 #include <exception>
+#include <filesystem>
+#include <new>
 
 namespace clastic::app {
 namespace {
 std::string g_command_line;
+
+// A message is cut after 2000 characters (a huge value must not flood the terminal).
+std::string clip(const std::string& m) {
+  constexpr std::size_t kMax = 2000;
+  return m.size() <= kMax ? m : m.substr(0, kMax) + fmt::format("... ({} characters)", m.size());
 }
+} // namespace
 int& exit_code() {
   static int code = 0;
   return code;
@@ -41,15 +49,27 @@ int main(int argc, char** argv) {
   try {
     cli.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return cli.exit(e);
+    // --help and --version are "errors" with exit code 0; every other parse error is bad
+    // input (exit 2), whatever CLI11's own code for it.
+    if (e.get_exit_code() == 0) return cli.exit(e);
+    fmt::print(stderr, "error: {}\nRun with --help for more information.\n", app::clip(e.what()));
+    return 2;
   } catch (const InputError& e) {
-    fmt::print(stderr, "error: {}\n", e.what());
+    fmt::print(stderr, "error: {}\n", app::clip(e.what()));
     return 2;
   } catch (const Error& e) {
-    fmt::print(stderr, "error: {}\n", e.what());
+    fmt::print(stderr, "error: {}\n", app::clip(e.what()));
+    return 1;
+  } catch (const std::filesystem::filesystem_error& e) {
+    // A file-system failure the library did not wrap: still an I/O error naming the path.
+    fmt::print(stderr, "error: {}: {}\n", app::clip(e.path1().string()), e.code().message());
+    return 1;
+  } catch (const std::bad_alloc&) {
+    fmt::print(stderr, "error: out of memory (the input asks for more than this machine has: "
+                       "fewer balls, grains or cells)\n");
     return 1;
   } catch (const std::exception& e) {
-    fmt::print(stderr, "internal error: {}\n", e.what());
+    fmt::print(stderr, "internal error: {}\n", app::clip(e.what()));
     return 1;
   }
   return app::exit_code();

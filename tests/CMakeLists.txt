@@ -7,7 +7,8 @@ function(clastic_test name)
                        DISCOVERY_TIMEOUT 60)
 endfunction()
 
-clastic_test(test_core core/test_params.cpp core/test_record.cpp core/test_progress.cpp)
+clastic_test(test_core core/test_params.cpp core/test_record.cpp core/test_progress.cpp
+             core/test_input.cpp)
 target_link_libraries(test_core PRIVATE clastic::core clastic::hdf5)
 
 # MPI batches: the same test on 1, 2 and 3 ranks (3 does not divide the item counts evenly).

@@ -11,11 +11,19 @@ std::string SourceLocation::str() const {
 }
 
 namespace {
+// A value or key echoed in a message is cut to its first 160 characters: a 10 MB scalar must
+// not become a 10 MB message.
+std::string clip(const std::string& s) {
+  constexpr std::size_t kMax = 160;
+  if (s.size() <= kMax) return s;
+  return fmt::format("{}... ({} characters)", s.substr(0, kMax), s.size());
+}
+
 std::string compose(const SourceLocation& where, const std::string& key, const std::string& value,
                     const std::string& problem, const std::string& allowed) {
-  std::string msg = where.str() + ": ";
-  if (!key.empty()) msg += key;
-  if (!value.empty()) msg += fmt::format(" = '{}'", value);
+  std::string msg = clip(where.str()) + ": ";
+  if (!key.empty()) msg += clip(key);
+  if (!value.empty()) msg += fmt::format(" = '{}'", clip(value));
   if (!key.empty() || !value.empty()) msg += ": ";
   msg += problem;
   if (!allowed.empty()) msg += "; allowed: " + allowed;

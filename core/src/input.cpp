@@ -3,10 +3,52 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <sstream>
+#include <unordered_map>
 
 namespace clastic {
+
+namespace {
+
+// Every mapping key must be a scalar (the readers look keys up by name), and no key may appear
+// twice in one mapping: yaml-cpp keeps both pairs and looks up the first, so a repeated key
+// would otherwise be silently ignored (YAML 1.2, sec. 3.2.1.1: mapping keys are unique).
+// Aliases make the node graph a DAG whose tree can be exponentially large, hence the budget.
+void check_keys(const YAML::Node& n, const std::string& name, const std::string& path,
+                std::size_t& budget) {
+  if (budget == 0)
+    throw InputError({name, 0, 0}, "", "", "more than 10^7 YAML nodes (counting aliases once per "
+                                           "use)", "a smaller input");
+  --budget;
+  if (n.IsSequence()) {
+    std::size_t i = 0;
+    for (const auto& it : n) check_keys(it, name, fmt::format("{}[{}]", path, i++), budget);
+    return;
+  }
+  if (!n.IsMap()) return;
+  std::unordered_map<std::string, int> seen;
+  for (const auto& kv : n) {
+    const auto m = kv.first.Mark();
+    const int line = m.line < 0 ? 0 : m.line + 1, col = m.column < 0 ? 0 : m.column + 1;
+    if (!kv.first.IsScalar() && !kv.first.IsNull())
+      throw InputError({name, line, col}, path, kv.first.IsMap() ? "<mapping>" : "<list>",
+                       "a mapping key must be a scalar", "a plain name such as 'kn:'");
+    const std::string key = kv.first.IsScalar() ? kv.first.Scalar() : std::string("~");
+    const std::string key_path = path.empty() ? key : path + "." + key;
+    const auto [it, fresh] = seen.emplace(key, line);
+    if (!fresh)
+      throw InputError({name, line, col}, key_path, "",
+                       it->second > 0 ? fmt::format("duplicate key (first given at line {})",
+                                                    it->second)
+                                      : std::string("duplicate key"),
+                       "each key once per mapping");
+    check_keys(kv.second, name, key_path, budget);
+  }
+}
+
+} // namespace
 
 std::shared_ptr<InputFile> InputFile::load(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -27,6 +69,8 @@ std::shared_ptr<InputFile> InputFile::parse(const std::string& text, const std::
                      "YAML syntax error: " + e.msg, "a well-formed YAML document");
   }
   if (f->root_.IsNull()) f->root_ = YAML::Node(YAML::NodeType::Map);
+  std::size_t budget = 10000000;
+  check_keys(f->root_, name, "", budget);
   if (!f->root_.IsMap())
     throw InputError({name, 1, 1}, "", "", "the document must be a mapping of sections",
                      "key: value pairs at top level");
@@ -123,12 +167,17 @@ std::vector<double> Section::reals(const std::string& key, std::size_t n) const 
          n ? fmt::format("a list of {} numbers", n) : "a list of numbers");
   std::vector<double> out;
   for (const auto& it : c.node()) {
+    double x = 0;
     try {
-      out.push_back(it.as<double>());
+      x = it.as<double>();
     } catch (const YAML::Exception&) {
       throw InputError(where(it), key_path(key), it.IsScalar() ? it.Scalar() : "<node>",
-                       "not a number", "real numbers");
+                       "not a number", "finite real numbers");
     }
+    if (!std::isfinite(x))
+      throw InputError(where(it), key_path(key), it.Scalar(), "not a finite number",
+                       "finite real numbers");
+    out.push_back(x);
   }
   if (n && out.size() != n)
     fail(key, fmt::format("<{} numbers>", out.size()), "wrong number of entries",

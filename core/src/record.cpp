@@ -1,10 +1,15 @@
 #include "clastic/core/record.hpp"
 
+#include "clastic/core/files.hpp"
 #include "clastic/core/glossary.hpp"
 #include "clastic/core/input.hpp"
 #include "clastic/core/version.hpp"
 
 #include <fmt/format.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
 #include <hdf5.h>
 
 #include <chrono>
@@ -99,10 +104,19 @@ RecordWriter::RecordWriter(std::string final_path, std::string kind)
     fs::create_directories(p.parent_path(), ec);
     if (ec) throw IoError(fmt::format("{}: cannot create directory: {}", final_, ec.message()));
   }
+  remove_stale_parts_once(p.parent_path().string());
   tmp_ = (p.parent_path() / ("." + p.filename().string() + fmt::format(".part-{}", getpid())))
              .string();
   file_ = H5Fcreate(tmp_.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
-  if (file_ < 0) throw IoError(fmt::format("{}: cannot create the HDF5 file", tmp_));
+  if (file_ < 0) {
+    // HDF5 does not say why; the OS does, when asked to create the same file.
+    errno = 0;
+    std::FILE* f = std::fopen(tmp_.c_str(), "wb");
+    const int e = errno;
+    if (f) std::fclose(f), std::remove(tmp_.c_str());
+    throw IoError(fmt::format("{}: cannot create the HDF5 file ({}){}", final_, tmp_,
+                              f ? "" : std::string(": ") + std::strerror(e)));
+  }
   attribute("/", "clastic_version", std::string(version_string()));
   attribute("/", "kind", kind);
   attribute("/", "created_utc", utc_now());

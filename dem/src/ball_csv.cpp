@@ -2,7 +2,10 @@
 
 #include "clastic/core/error.hpp"
 
+#include <fmt/format.h>
+
 #include <charconv>
+#include <cmath>
 #include <fstream>
 #include <sstream>
 #include <vector>
@@ -10,6 +13,8 @@
 namespace clastic::dem {
 
 namespace {
+constexpr const char* kColumns[9] = {"id", "x", "y", "z", "radius", "density", "vx", "vy", "vz"};
+
 std::vector<std::string> split(const std::string& s, char sep) {
   std::vector<std::string> out;
   std::string cur;
@@ -40,6 +45,15 @@ BallFile read_ball_csv(const std::string& path) {
         if (!(ss >> c))
           throw InputError({path, ln, 1}, "box", line, "malformed box line",
                            "# box xlo xhi ylo yhi zlo zhi [periodic xyz]");
+      for (int k = 0; k < 6; ++k)
+        if (!std::isfinite(b[k]))
+          throw InputError({path, ln, 1}, "box", line, "a box corner is not a finite number",
+                           "finite xlo xhi ylo yhi zlo zhi");
+      for (int a = 0; a < 3; ++a)
+        if (!(b[2 * a + 1] > b[2 * a]))
+          throw InputError({path, ln, 1}, "box", line,
+                           fmt::format("{}hi is not above {}lo", "xyz"[a], "xyz"[a]),
+                           "xhi > xlo, yhi > ylo, zhi > zlo");
       out.box.lo = {b[0], b[2], b[4]};
       out.box.hi = {b[1], b[3], b[5]};
       std::string per, axes;
@@ -68,9 +82,14 @@ BallFile read_ball_csv(const std::string& path) {
       const auto& s = f[k];
       const auto r = std::from_chars(s.data(), s.data() + s.size(), v[k]);
       if (r.ec != std::errc() || r.ptr != s.data() + s.size())
-        throw InputError({path, ln, 1}, "field " + std::to_string(k + 1), s, "not a number",
-                         "a decimal number");
+        throw InputError({path, ln, 1}, kColumns[k], s, "not a number", "a decimal number");
+      // from_chars reads nan and inf: no column of the format allows them.
+      if (!std::isfinite(v[k]))
+        throw InputError({path, ln, 1}, kColumns[k], s, "not a finite number",
+                         "a finite decimal number");
     }
+    if (v[0] != std::floor(v[0]) || std::abs(v[0]) > 9.0e15)
+      throw InputError({path, ln, 1}, "id", f[0], "not an integer id", "an integer, |id| <= 9e15");
     if (!(v[4] > 0) || !(v[5] > 0))
       throw InputError({path, ln, 1}, "radius/density", line, "must be positive", "(0, inf)");
     out.balls.add(static_cast<std::int64_t>(v[0]), {v[1], v[2], v[3]}, v[4], v[5],

@@ -12,7 +12,7 @@ namespace clastic::dem {
 
 namespace {
 constexpr char kMagic[] = "clastic-dem-checkpoint";
-constexpr std::uint32_t kVersion = 2; // 2: wall stress beside Love-Weber in the series
+constexpr std::uint32_t kVersion = 3; // 2: wall stress beside Love-Weber in the series; 3: checksum
 
 void put_series(StateWriter& o, const RunState& st) {
   for (const auto& c : st.series.col) o.put(c);
@@ -41,7 +41,7 @@ void write_checkpoint(const std::string& path, const Scene& sc, const RunState& 
   o.put(sc.text);
   sc.system.save_state(o);
   put_series(o, state);
-  write_text_atomic(path, o.bytes());
+  write_text_atomic(path, o.sealed_bytes());
 }
 
 void read_checkpoint(const std::string& path, Scene& sc, RunState& state) {
@@ -49,13 +49,14 @@ void read_checkpoint(const std::string& path, Scene& sc, RunState& state) {
   if (!f) throw IoError(fmt::format("{}: cannot open the checkpoint", path));
   std::stringstream ss;
   ss << f.rdbuf();
-  const std::string bytes = ss.str();
-  StateReader in(bytes, path);
-  std::string magic, text;
-  std::uint32_t version = 0;
+  std::string bytes = ss.str();
   if (bytes.size() < sizeof(std::uint64_t) + sizeof(kMagic) - 1 ||
       bytes.compare(sizeof(std::uint64_t), sizeof(kMagic) - 1, kMagic) != 0)
     throw IoError(fmt::format("{}: not a clastic DEM checkpoint", path));
+  unseal(bytes, path, "checkpoint", version_hint(bytes, sizeof(kMagic) - 1, kVersion));
+  StateReader in(bytes, path);
+  std::string magic, text;
+  std::uint32_t version = 0;
   in.get(magic);
   in.get(version);
   if (version != kVersion)

@@ -18,7 +18,7 @@ namespace clastic::dem {
 namespace {
 
 constexpr char kMagic[] = "clastic-lab-checkpoint";
-constexpr std::uint32_t kVersion = 1;
+constexpr std::uint32_t kVersion = 2; // 2: checksum at the end
 constexpr std::uint8_t kRun = 0, kProbe = 1;
 
 static_assert(std::is_trivially_copyable_v<StageCursor>);
@@ -93,12 +93,19 @@ std::string first_difference(const std::string& here, const std::string& there, 
   return "the texts differ in their line ends";
 }
 
+// The checkpoint's bytes, its checksum verified and removed (a file that is not a lab
+// checkpoint at all is named as such first).
 std::string read_file(const std::string& path) {
   std::ifstream f(path, std::ios::binary);
   if (!f) throw IoError(fmt::format("{}: cannot open the checkpoint", path));
   std::stringstream ss;
   ss << f.rdbuf();
-  return ss.str();
+  std::string bytes = ss.str();
+  if (bytes.size() < sizeof(std::uint64_t) + sizeof(kMagic) - 1 ||
+      bytes.compare(sizeof(std::uint64_t), sizeof(kMagic) - 1, kMagic) != 0)
+    throw IoError(fmt::format("{}: not a clastic lab checkpoint", path));
+  unseal(bytes, path, "checkpoint", version_hint(bytes, sizeof(kMagic) - 1, kVersion));
+  return bytes;
 }
 
 /// Check magic, version, kind, input and sample; leaves `in` at the body.
@@ -163,7 +170,7 @@ void write_lab_checkpoint(const LabCheckpoints& ck, const Sample& sample, const 
   for (const auto& r : p.stages) put_stage(o, r);
   put_entries(o, p.snapshots);
   sample.system.save_state(o);
-  write_text_atomic(ck.path, o.bytes());
+  write_text_atomic(ck.path, o.sealed_bytes());
 }
 
 void read_lab_checkpoint(const std::string& path, const LabCheckpoints& ck, Sample& sample,
@@ -203,7 +210,7 @@ void write_probe_checkpoint(const std::string& path, const LabCheckpoints& ck,
     put_entries(o, p.snapshots);
     sample.system.save_state(o);
   }
-  write_text_atomic(path, o.bytes());
+  write_text_atomic(path, o.sealed_bytes());
 }
 
 bool read_probe_checkpoint(const std::string& path, const LabCheckpoints& ck,

@@ -19,8 +19,26 @@
 
 namespace clastic::dem {
 
+namespace {
+// A ball further outside the walls' box than one box edge on any axis has escaped through a
+// wall: it stops the run naming it (System::set_escape_bounds) instead of running on without it.
+void bound_by_walls(System& s) {
+  Vec3 lo, hi;
+  for (int a = 0; a < 3; ++a) {
+    lo[a] = s.walls[std::size_t(2 * a)].point[a];
+    hi[a] = s.walls[std::size_t(2 * a + 1)].point[a];
+  }
+  const Vec3 len = hi - lo;
+  s.set_escape_bounds(lo - len, hi + len);
+}
+} // namespace
+
 Sample lab_sample(const LabSetup& setup) {
-  if (setup.sample_file.empty()) return grid_sample(setup.grid, setup.control.walls);
+  if (setup.sample_file.empty()) {
+    Sample g = grid_sample(setup.grid, setup.control.walls);
+    bound_by_walls(g.system);
+    return g;
+  }
   Sample s = read_sample(setup.sample_file);
   if (s.system.walls.size() != 6)
     throw IoError(fmt::format("{}: {} walls, not the six of a sample box", setup.sample_file,
@@ -39,6 +57,7 @@ Sample lab_sample(const LabSetup& setup) {
       s.system.set_time_step_auto(sv.real("dt_safety"));
     }
   }
+  bound_by_walls(s.system);
   return s;
 }
 

@@ -44,12 +44,29 @@ void NeighborSearch::bin(Particles& p, const Box& box, Vec3& lo, Vec3& cs) {
       if (n == 0) lo[k] = hi[k] = 0;
     }
     const double ext = hi[k] - lo[k];
+    if (!(ext >= 0 && ext <= std::numeric_limits<double>::max()))
+      throw NumericalError(fmt::format("neighbour grid: the balls span {:g} m along {} (a "
+                                       "position is not finite)", ext, "xyz"[k]));
     nc_[k] = std::max(1, int(std::min(ext / cut, 1024.0)));
     if (periodic_[k] && nc_[k] < 3)
       throw NumericalError(fmt::format(
           "periodic box edge {} = {:g} m is shorter than three neighbour cells of {:g} m "
           "(largest contact reach plus skin): make the box larger or the skin smaller",
           "xyz"[k], ext, cut));
+  }
+  // Bounded grid: at most 16 cells per ball plus 4096 (and 2^27 in all), whatever the balls'
+  // span (a ball far from the others would otherwise ask for 1024^3 cells). Fewer cells are
+  // only wider than the cutoff, so the list is the same (each ball's pairs are sorted by j).
+  const double cap = std::min(16.0 * double(n) + 4096.0, double(1 << 27));
+  while (double(nc_[0]) * nc_[1] * nc_[2] > cap) {
+    int k = -1;
+    for (int a = 0; a < 3; ++a)
+      if (nc_[a] > (periodic_[a] ? 3 : 1) && (k < 0 || nc_[a] > nc_[k])) k = a;
+    if (k < 0) break;
+    nc_[k] = std::max(periodic_[k] ? 3 : 1, nc_[k] / 2);
+  }
+  for (int k = 0; k < 3; ++k) {
+    const double ext = hi[k] - lo[k];
     cs[k] = nc_[k] > 1 ? ext / nc_[k] : std::max(ext, cut);
   }
   const int ncell = nc_[0] * nc_[1] * nc_[2];

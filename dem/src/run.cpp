@@ -69,7 +69,13 @@ bool run_scene(Scene& sc, RunState& st, const RunOutput& out, const Log& log) {
   System& s = sc.system;
   const RunControl& ctl = sc.run;
   const bool snapshots = ctl.snapshot_every > 0 && !out.snapshot_dir.empty();
-  if (snapshots) std::filesystem::create_directories(out.snapshot_dir);
+  if (snapshots) {
+    std::error_code ec;
+    std::filesystem::create_directories(out.snapshot_dir, ec);
+    if (ec || !std::filesystem::is_directory(out.snapshot_dir))
+      throw IoError(fmt::format("{}: cannot create the snapshot folder: {}", out.snapshot_dir,
+                                ec ? ec.message() : "not a folder"));
+  }
   if (st.series.rows() == 0) {
     // A fresh run: the initial state is row 0 and snapshot 0.
     measure_row(s, st.series);

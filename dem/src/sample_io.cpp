@@ -18,7 +18,7 @@ namespace clastic::dem {
 
 namespace {
 constexpr char kMagic[] = "clastic-dem-sample";
-constexpr std::uint32_t kVersion = 1;
+constexpr std::uint32_t kVersion = 2; // 2: checksum at the end
 } // namespace
 
 double ball_void_ratio(const System& s) {
@@ -38,7 +38,7 @@ void write_sample(const std::string& path, const Sample& s) {
   o.put(s.n_grains), o.put(s.grain_diameter), o.put(s.ball_diameter), o.put(s.seed);
   o.put(s.input);
   s.system.save_state(o);
-  write_text_atomic(path, o.bytes());
+  write_text_atomic(path, o.sealed_bytes());
 }
 
 Sample read_sample(const std::string& path) {
@@ -46,11 +46,12 @@ Sample read_sample(const std::string& path) {
   if (!f) throw IoError(fmt::format("{}: cannot open the sample file", path));
   std::stringstream ss;
   ss << f.rdbuf();
-  const std::string bytes = ss.str();
+  std::string bytes = ss.str();
   // The file starts with the magic string, itself preceded by its 64-bit length.
   if (bytes.size() < sizeof(std::uint64_t) + sizeof(kMagic) - 1 ||
       bytes.compare(sizeof(std::uint64_t), sizeof(kMagic) - 1, kMagic) != 0)
     throw IoError(fmt::format("{}: not a clastic sample file (clastic prepare writes them)", path));
+  unseal(bytes, path, "sample file", version_hint(bytes, sizeof(kMagic) - 1, kVersion));
   StateReader in(bytes, path);
   std::string magic;
   std::uint32_t version = 0;

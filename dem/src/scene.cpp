@@ -51,10 +51,18 @@ void read_particles(const Section& root, const Section& sec, Scene& sc) {
   } else {
     s.box.lo = vec3_at(sec, "lo");
     s.box.hi = vec3_at(sec, "hi");
-    for (int a = 0; a < 3; ++a)
+    for (int a = 0; a < 3; ++a) {
+      for (const char* key : {"lo", "hi"}) {
+        const double c = key[0] == 'l' ? s.box.lo[a] : s.box.hi[a];
+        if (std::abs(c) > kMaxCoordinate)
+          sec.fail(key, fmt::format("{:g}", c), fmt::format("box corner too far from the origin "
+                                                           "along {}", "xyz"[a]),
+                   fmt::format("|coordinate| <= {:g} m", kMaxCoordinate));
+      }
       if (!(s.box.hi[a] > s.box.lo[a]))
         sec.fail("hi", fmt::format("{:g}", s.box.hi[a]), fmt::format("not above lo along {}", "xyz"[a]),
                  "hi > lo on every axis");
+    }
     if (sec.has("balls")) {
       const Section list = sec.child("balls");
       std::int64_t id = 0;
@@ -69,6 +77,14 @@ void read_particles(const Section& root, const Section& sec, Scene& sc) {
           throw InputError(it.where(), list.path() + fmt::format("[{}]", id), "<item>",
                            "not a ball", "[x, y, z, radius] or [x, y, z, radius, vx, vy, vz] "
                                          "with radius > 0 (SI units)");
+        for (std::size_t k = 0; k < b.size(); ++k)
+          if (!std::isfinite(b[k]))
+            throw InputError(it.where(it.node()[k]), list.path() + fmt::format("[{}][{}]", id, k),
+                             it.node()[k].Scalar(),
+                             fmt::format("{} of ball {} is not a finite number",
+                                         k < 3 ? "centre coordinate" : k == 3 ? "radius" : "velocity",
+                                         id),
+                             "finite numbers (no .nan, .inf)");
         const Vec3 vel = b.size() == 7 ? Vec3{b[4], b[5], b[6]} : Vec3{};
         s.balls.add(id++, {b[0], b[1], b[2]}, b[3], pv.real("density"), vel);
       }
@@ -100,7 +116,17 @@ void read_particles(const Section& root, const Section& sec, Scene& sc) {
     }
   }
   if (s.balls.size() == 0) sec.fail("balls", "[]", "no balls", "at least one ball");
+  // Finiteness and extent before any grid is built (docs/input-checks.md).
+  const double margin = pv.real("escape_margin");
+  check_geometry(s.balls, s.box, margin, sec);
   check_overlaps(s.balls, s.box, pv.real("max_overlap"), sec);
+  // A ball further out than the margin during the run stops it (System::set_escape_bounds).
+  Vec3 elo = s.box.lo, ehi = s.box.hi;
+  for (int a = 0; a < 3; ++a) {
+    elo[a] -= margin * s.box.length()[a];
+    ehi[a] += margin * s.box.length()[a];
+  }
+  s.set_escape_bounds(elo, ehi);
 }
 
 void read_bonds(const Section& sec, Scene& sc) {
@@ -168,6 +194,21 @@ void read_periodic(const Section& sec, Scene& sc) {
 
 } // namespace
 
+void init_scene(Scene& sc) {
+  System& s = sc.system;
+  s.init();
+  if (!(sc.fixed_dt.dt > 0) || sc.fixed_dt.allow_unstable) return;
+  // The critical step of the initial state, its contacts, bonds and walls included (a ball
+  // without contacts counts one of stiffness kn): above it velocity Verlet is unstable.
+  const double crit = s.critical_time_step();
+  if (sc.fixed_dt.dt > crit)
+    throw InputError(sc.fixed_dt.where, sc.fixed_dt.key, fmt::format("{:g}", sc.fixed_dt.dt),
+                     fmt::format("above the critical time step {:.4g} s of the initial state "
+                                 "(the run would diverge)", crit),
+                     fmt::format("dt <= {:.4g} s, dt: 0 (automatic), density_scaling: true, or "
+                                 "allow_unstable_dt: true (stated in the record)", crit));
+}
+
 Scene read_scene(const InputFile& input) {
   const Section root = input.root();
   root.only_keys({"particles", "contact", "bonds", "walls", "periodic", "damping", "gravity",
@@ -220,6 +261,7 @@ Scene read_scene(const InputFile& input) {
     s.set_density_scaling(tv.real("dt_safety"));
   } else if (dt > 0) {
     s.set_time_step(dt);
+    sc.fixed_dt = {dt, tv.boolean("allow_unstable_dt"), tv.where("dt"), tv.key_path("dt")};
   } else {
     s.set_time_step_auto(tv.real("dt_safety"));
   }

@@ -183,6 +183,44 @@ std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs_within_gap(const Part
   return out;
 }
 
+void check_geometry(const Particles& p, const Box& box, double margin, const Section& sec) {
+  const Vec3 len = box.length();
+  auto finite = [](const Vec3& v) {
+    return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+  };
+  auto vec = [](const Vec3& v) { return fmt::format("({:g}, {:g}, {:g})", v.x, v.y, v.z); };
+  for (std::size_t b = 0; b < p.size(); ++b) {
+    const std::string who = fmt::format("ball {}", p.id[b]);
+    auto fail = [&](const std::string& problem, const std::string& allowed) {
+      throw InputError(sec.where(), sec.path(), who, problem, allowed);
+    };
+    if (!finite(p.x[b]) || !std::isfinite(p.r[b]) || !finite(p.v[b]))
+      fail(fmt::format("{}: centre {}, radius {:g}, velocity {}: not finite", who, vec(p.x[b]),
+                       p.r[b], vec(p.v[b])),
+           "finite numbers (no nan or inf)");
+    for (int a = 0; a < 3; ++a)
+      if (std::abs(p.x[b][a]) > kMaxCoordinate)
+        fail(fmt::format("{}: centre {} is too far from the origin", who, vec(p.x[b])),
+             fmt::format("|coordinate| <= {:g} m", kMaxCoordinate));
+    if (!(p.r[b] > 0) || p.r[b] > kMaxCoordinate)
+      fail(fmt::format("{}: radius {:g}", who, p.r[b]),
+           fmt::format("0 < radius <= {:g} m", kMaxCoordinate));
+    if (!(std::isfinite(p.m[b]) && p.m[b] > 0 && std::isfinite(p.inv_m[b]) &&
+          std::isfinite(p.inv_i[b])))
+      fail(fmt::format("{}: mass {:g} kg from its radius and density", who, p.m[b]),
+           "a finite positive mass (density x 4/3 pi r^3) and a finite inverse");
+    for (int a = 0; a < 3; ++a) {
+      if (box.periodic[a]) continue;
+      const double lo = box.lo[a] - margin * len[a], hi = box.hi[a] + margin * len[a];
+      if (p.x[b][a] < lo || p.x[b][a] > hi)
+        fail(fmt::format("{}: centre {} lies outside the box along {} by more than "
+                         "particles.escape_margin = {:g} x the box edge",
+                         who, vec(p.x[b]), "xyz"[a], margin),
+             fmt::format("{} in [{:g}, {:g}]", "xyz"[a], lo, hi));
+    }
+  }
+}
+
 void check_overlaps(const Particles& p, const Box& box, double max_overlap, const Section& sec) {
   for (std::size_t b = 0; b < p.size(); ++b)
     for (int a = 0; a < 3; ++a)

@@ -15,6 +15,9 @@ const ParamTable& scene_particles_param_table() {
           positive("density", "kg/m^3", 2650.0, "density of inline and generated balls"),
           real("max_overlap", "-", 0.0, 0.0, 0.5,
                "largest initial overlap allowed, as a fraction of the smaller radius"),
+          real("escape_margin", "-", 1.0, 0.0, 1000.0,
+               "a ball centre further outside the box on an open axis than this x the box edge "
+               "is an input error at the start and stops the run (names the ball)"),
       });
   return t;
 }
@@ -128,6 +131,9 @@ const ParamTable& scene_time_param_table() {
           boolean("density_scaling", false,
                   "scale inertial masses so that the fixed dt is dt_safety x critical (quasi-static)"),
           positive("skin_factor", "-", 0.1, "Verlet skin / largest ball diameter"),
+          boolean("allow_unstable_dt", false,
+                  "accept a fixed dt above the critical step of the initial state (refused "
+                  "otherwise; the record's /parameters states it)"),
       });
   return t;
 }

@@ -905,20 +905,33 @@ void System::step() {
   const Vec3 lo = box.lo;
   const Vec3 ratio = ns_.ratio(box.length());
   prepare_split(par ? std::max(1, omp_get_max_threads()) : 1);
+  // Runaway guard: every new position inside the escape bounds (any finite value on periodic
+  // axes) and every spin finite; a NaN fails every comparison, so it is caught too. A velocity
+  // that is not finite makes the position so in the same step.
+  constexpr double big = std::numeric_limits<double>::max();
+  Vec3 elo = escape_lo_, ehi = escape_hi_;
+  for (int a = 0; a < 3; ++a)
+    if (box.periodic[a]) elo[a] = -big, ehi[a] = big;
   double dmax2 = 0;
-#pragma omp parallel reduction(max : dmax2) if (par)
+  int bad = 0;
+#pragma omp parallel reduction(max : dmax2) reduction(| : bad) if (par)
   {
     std::size_t b0, b1;
     ball_range(omp_get_num_threads(), omp_get_thread_num(), b0, b1);
-#pragma omp simd reduction(max : dmax2)
+#pragma omp simd reduction(max : dmax2) reduction(| : bad)
     for (std::size_t b = b0; b < b1; ++b) {
       v[b] += (h * inv_m[b]) * f[b];
       w[b] += (h * inv_i[b]) * t[b];
       x[b] += dt * v[b];
       const Vec3 d = ns_.displacement(x[b], b, lo, ratio);
       dmax2 = std::max(dmax2, dot(d, d));
+      const Vec3 xb = x[b], wb = w[b];
+      bad |= int(!(xb.x >= elo.x && xb.x <= ehi.x && xb.y >= elo.y && xb.y <= ehi.y &&
+                   xb.z >= elo.z && xb.z <= ehi.z &&
+                   std::abs(wb.x) + std::abs(wb.y) + std::abs(wb.z) <= big));
     }
   }
+  if (bad) fail_runaway();
   double dmax = std::sqrt(dmax2);
   if (fx_.walls) {
     // Walls move relative to the balls too: their travel since the rebuild adds up.
@@ -931,6 +944,42 @@ void System::step() {
   deform();
   ++step_;
   time_ += dt;
+}
+
+void System::fail_runaway() const {
+  auto finite = [](const Vec3& a) {
+    return std::isfinite(a.x) && std::isfinite(a.y) && std::isfinite(a.z);
+  };
+  auto vec = [](const Vec3& a) { return fmt::format("({:.6g}, {:.6g}, {:.6g})", a.x, a.y, a.z); };
+  const long step = step_ + 1;
+  // The first ball in ball order with a non-finite quantity; then the first one out of bounds.
+  for (std::size_t b = 0; b < balls.size(); ++b) {
+    std::string what;
+    const std::pair<const char*, Vec3> q[] = {{"force", balls.f[b]}, {"torque", balls.t[b]},
+                                              {"velocity", balls.v[b]}, {"spin", balls.w[b]},
+                                              {"position", balls.x[b]}};
+    for (const auto& [name, val] : q)
+      if (!finite(val)) what += fmt::format("{}{} {}", what.empty() ? "" : ", ", name, vec(val));
+    if (!what.empty())
+      throw NumericalError(fmt::format(
+          "the run went non-finite in step {} (t = {:.6g} s): ball {} (index {}) has {}; the "
+          "time step {:.4g} s may be above the critical one or an input out of its physical "
+          "range",
+          step, time_, balls.id[b], b, what, dt_));
+  }
+  for (std::size_t b = 0; b < balls.size(); ++b)
+    for (int a = 0; a < 3; ++a) {
+      if (box.periodic[a]) continue;
+      const double c = balls.x[b][a];
+      if (c >= escape_lo_[a] && c <= escape_hi_[a]) continue;
+      throw NumericalError(fmt::format(
+          "ball {} (index {}) left the domain in step {} (t = {:.6g} s): position {}, velocity "
+          "{} m/s; along {} it must stay in [{:.6g}, {:.6g}] m (the box and its escape margin); "
+          "a wall missing, too soft, or a time step too large",
+          balls.id[b], b, step, time_, vec(balls.x[b]), vec(balls.v[b]), "xyz"[a],
+          escape_lo_[a], escape_hi_[a]));
+    }
+  throw NumericalError(fmt::format("step {}: the runaway guard fired without a ball to name", step));
 }
 
 void System::set_cell_stress_control(int axis, double target, double max_rate, double alpha) {

@@ -77,3 +77,49 @@ if(TARGET clastic_dem)
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/lab_resume.cmake)
   set_tests_properties(app.lab_resume_bitwise PROPERTIES TIMEOUT 600 PROCESSORS 2)
 endif()
+
+# Bad command lines, inputs and output paths (docs/input-checks.md): exit code 2 for bad input,
+# 1 for I/O, each with a message naming the option or file, the value and what is allowed.
+function(clastic_expect_failure name rc expect)
+  add_test(NAME ${name}
+           COMMAND ${CMAKE_COMMAND} -DEXE=${CLASTIC_EXE} -DEXPECT_RC=${rc} "-DEXPECT=${expect}"
+                   "-DARGS=${ARGN}" -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_failure.cmake
+           WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+endfunction()
+set(CLASTIC_INPUTS ${CMAKE_CURRENT_SOURCE_DIR}/inputs)
+clastic_expect_failure(app.cli_parse_error_exit_2 2 "--bogus" params --bogus)
+clastic_expect_failure(app.yaml_duplicate_key 2
+  "duplicate_key.yaml:9: contact.kn: duplicate key (first given at line 8)"
+  dem run ${CLASTIC_INPUTS}/duplicate_key.yaml -q)
+if(TARGET clastic_dem)
+  set(CRUSH_INPUT ${PROJECT_SOURCE_DIR}/examples/crush_flaws.yaml)
+  set(N_GRAINS "allowed: [1, 1000000] (integer) (the bounds of crush.n_grains)")
+  clastic_expect_failure(app.cli_crush_grains_negative 2
+    "command line: --grains = '-5': out of range; ${N_GRAINS}" crush ${CRUSH_INPUT} -n -5)
+  clastic_expect_failure(app.cli_crush_grains_zero 2
+    "command line: --grains = '0': out of range; ${N_GRAINS}" crush ${CRUSH_INPUT} -n 0)
+  clastic_expect_failure(app.cli_crush_grains_too_many 2
+    "command line: --grains = '2000000': out of range; ${N_GRAINS}" crush ${CRUSH_INPUT} -n 2000000)
+  clastic_expect_failure(app.cli_crush_speed_nan 2
+    "command line: --platen-speed = 'nan': not a finite number; allowed: (0, inf)"
+    crush ${CRUSH_INPUT} --platen-speed nan)
+  clastic_expect_failure(app.cli_crush_threads_negative 2
+    "command line: --threads = '-1': out of range; allowed: [0, 4096] (integer)"
+    crush ${CRUSH_INPUT} -t -1)
+  clastic_expect_failure(app.cli_dem_threads_not_a_number 2
+    "command line: --threads = 'two': not a number"
+    dem run ${CLASTIC_INPUTS}/two_balls.yaml -t two)
+  clastic_expect_failure(app.dem_fixed_dt_above_critical 2
+    "deposition_dt_too_large.yaml:18: time.dt = '6e-05': above the critical time step"
+    dem run ${CLASTIC_INPUTS}/deposition_dt_too_large.yaml -q -o dt.h5)
+  # /dev/null is a file: no process, root included, can make a folder under it.
+  clastic_expect_failure(app.dem_unwritable_output 1
+    "/dev/null/x.h5: cannot create the folder of the record (-o) (/dev/null): "
+    dem run ${CLASTIC_INPUTS}/two_balls.yaml -q -o /dev/null/x.h5)
+  clastic_expect_failure(app.dem_unwritable_snapshots 1
+    "/dev/null/snap: cannot create the snapshot folder: "
+    dem run ${CLASTIC_INPUTS}/two_balls.yaml -q -o snap.h5 --snapshots /dev/null/snap)
+  clastic_expect_failure(app.lab_unwritable_save_sample 1
+    "/dev/null/s.sample: cannot create the folder of the sample file (--save-sample) (/dev/null): "
+    lab ${CMAKE_CURRENT_SOURCE_DIR}/lab_resume.yaml -q -o lab.h5 --save-sample /dev/null/s.sample)
+endif()

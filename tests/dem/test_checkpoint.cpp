@@ -8,6 +8,7 @@
 
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <string>
 
 using namespace clastic;
@@ -120,5 +121,46 @@ TEST(Checkpoint, ForeignSceneAndCorruptFilesRejected) {
   Scene b = read_scene(*input);
   EXPECT_THROW(read_checkpoint(ckpt, b, so), IoError);
   EXPECT_THROW(read_checkpoint((dir / "missing.ckpt").string(), b, so), IoError);
+  std::filesystem::remove_all(dir);
+}
+
+// Integrity (docs/input-checks.md): one flipped bit anywhere, in the scene text, in the middle
+// of the state's doubles, in its last byte or in the checksum itself, is an IoError naming the
+// file, never a silently different state.
+TEST(Checkpoint, AFlippedByteAnywhereIsAnIoErrorNamingTheFile) {
+  const auto input = InputFile::parse(scene_text(), "cube.yaml");
+  const auto dir = std::filesystem::temp_directory_path() / "clastic_test_checkpoint3";
+  std::filesystem::create_directories(dir);
+  const std::string ckpt = (dir / "run.ckpt").string();
+  Scene a = read_scene(*input);
+  a.system.init();
+  a.system.run(50);
+  RunState st;
+  write_checkpoint(ckpt, a, st);
+  std::string bytes;
+  {
+    std::ifstream in(ckpt, std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  ASSERT_GT(bytes.size(), 1000u);
+  {
+    Scene b = read_scene(*input);
+    RunState sb;
+    ASSERT_NO_THROW(read_checkpoint(ckpt, b, sb)); // the intact file loads
+  }
+  for (const std::size_t at : {std::size_t(60), bytes.size() / 2, bytes.size() - 9, bytes.size() - 1}) {
+    std::string bad = bytes;
+    bad[at] = char(bad[at] ^ 0x04);
+    std::ofstream(ckpt, std::ios::binary | std::ios::trunc) << bad;
+    Scene b = read_scene(*input);
+    RunState sb;
+    try {
+      read_checkpoint(ckpt, b, sb);
+      ADD_FAILURE() << "a checkpoint with byte " << at << " flipped was accepted";
+    } catch (const IoError& e) {
+      const std::string m = e.what();
+      EXPECT_NE(m.find(ckpt + ": checkpoint corrupt (FNV-1a 64 checksum"), std::string::npos) << m;
+    }
+  }
   std::filesystem::remove_all(dir);
 }

@@ -184,6 +184,36 @@ TEST(LabCheckpoint, RefusesTruncatedAndForeignFiles) {
   std::filesystem::remove(path);
 }
 
+// Integrity (docs/input-checks.md): a flipped bit in the state, where no length or count
+// check could see it, is an IoError naming the file (a resumed record once had sigma_wall
+// 6.66e8 where 1.89e6 belongs).
+TEST(LabCheckpoint, AFlippedByteIsAnIoErrorNamingTheFile) {
+  const auto& ps = packed_sample();
+  const std::string path = temp("clastic_lab_flipped.ckpt");
+  const LabCheckpoints ck = checkpoints(path);
+  write_lab_checkpoint(ck, ps.sample, LabProgress{});
+  std::string bytes;
+  {
+    std::ifstream in(path, std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  for (const std::size_t at : {bytes.size() / 2, bytes.size() - 20}) {
+    std::string bad = bytes;
+    bad[at] = char(bad[at] ^ 0x40);
+    std::ofstream(path, std::ios::binary | std::ios::trunc) << bad;
+    Sample s = ps.sample;
+    LabProgress p;
+    try {
+      read_lab_checkpoint(path, ck, s, p);
+      ADD_FAILURE() << "a checkpoint with byte " << at << " flipped was accepted";
+    } catch (const IoError& e) {
+      EXPECT_NE(std::string(e.what()).find(path + ": checkpoint corrupt"), std::string::npos)
+          << e.what();
+    }
+  }
+  std::filesystem::remove(path);
+}
+
 TEST(LabCheckpoint, AFinishedProbeRoundTripsAndBelongsToItsProbeAndBranch) {
   const auto& ps = packed_sample();
   const std::string path = temp("clastic_lab_probe.ckpt");

@@ -79,3 +79,31 @@ TEST(SampleIo, MissingForeignAndTruncatedFilesAreIoErrors) {
   EXPECT_THROW((void)read_sample(path), IoError);
   std::filesystem::remove(path);
 }
+
+// Integrity (docs/input-checks.md): one flipped bit in a sample file, in its header, in the
+// middle of the state or in the checksum, is an IoError naming the file (a sample with a
+// flipped byte once gave a wholly different run with exit 0).
+TEST(SampleIo, AFlippedByteIsAnIoErrorNamingTheFile) {
+  const std::string path = temp_path("flipped.sample");
+  write_sample(path, sample_test::quick_sample(22).sample);
+  std::string bytes;
+  {
+    std::ifstream in(path, std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  ASSERT_GT(bytes.size(), 1000u);
+  ASSERT_NO_THROW((void)read_sample(path));
+  for (const std::size_t at : {std::size_t(30), bytes.size() / 2, bytes.size() - 1}) {
+    std::string bad = bytes;
+    bad[at] = char(bad[at] ^ 0x10);
+    std::ofstream(path, std::ios::binary | std::ios::trunc) << bad;
+    try {
+      (void)read_sample(path);
+      ADD_FAILURE() << "a sample with byte " << at << " flipped was accepted";
+    } catch (const IoError& e) {
+      const std::string m = e.what();
+      EXPECT_NE(m.find(path + ": sample file corrupt (FNV-1a 64 checksum"), std::string::npos) << m;
+    }
+  }
+  std::filesystem::remove(path);
+}

@@ -29,4 +29,9 @@ if(TARGET clastic_fem AND TARGET clastic)
                    -DARGS=fem\;-q\;${CMAKE_CURRENT_SOURCE_DIR}/cli/softening.yaml
                    -P ${PROJECT_SOURCE_DIR}/tests/app/expect_failure.cmake
            WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  add_test(NAME fem.cli_unwritable_output
+           COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:clastic> -DEXPECT_RC=1
+                   "-DEXPECT=/dev/null/fem_out: cannot create the fem output folder (output.directory): "
+                   -DARGS=fem\;-q\;${CMAKE_CURRENT_SOURCE_DIR}/cli/unwritable_output.yaml
+                   -P ${PROJECT_SOURCE_DIR}/tests/app/expect_failure.cmake)
 endif()

@@ -2,17 +2,75 @@
 // them, in a fixed order, so that a restored System is bitwise the one that was saved (doubles
 // are copied, never printed and parsed: LAMMPS users lost bond reference states in text
 // restarts, lessons.md). The layout is that of the machine that wrote it (same build).
+// Integrity: every file ends with the 64-bit FNV-1a hash of all bytes before it (Fowler, Noll
+// and Vo; IETF draft-eastlake-fnv), little-endian; a reader verifies it before parsing, so a
+// flipped byte anywhere is an IoError naming the file (docs/input-checks.md).
 #pragma once
 
 #include "clastic/core/error.hpp"
 
+#include <fmt/format.h>
+
 #include <cstdint>
 #include <cstring>
 #include <string>
+#include <string_view>
 #include <type_traits>
 #include <vector>
 
 namespace clastic::dem {
+
+/// FNV-1a, 64 bits: offset basis 14695981039346656037, prime 1099511628211.
+inline std::uint64_t fnv1a64(std::string_view s) {
+  std::uint64_t h = 14695981039346656037ull;
+  for (const unsigned char c : s) {
+    h ^= c;
+    h *= 1099511628211ull;
+  }
+  return h;
+}
+
+/// `content` followed by its FNV-1a 64 hash (8 bytes, little-endian).
+inline std::string sealed(const std::string& content) {
+  std::string out;
+  out.reserve(content.size() + 8);
+  out = content;
+  const std::uint64_t h = fnv1a64(content);
+  for (int k = 0; k < 8; ++k) out.push_back(char((h >> (8 * k)) & 0xffu));
+  return out;
+}
+
+/// Check and remove the hash that sealed() appended; IoError naming `path` and `what` (e.g.
+/// "checkpoint") when it is missing or does not match. `version_hint` is added to the message
+/// (a file of an older format, written without the hash, fails here too).
+inline void unseal(std::string& bytes, const std::string& path, const std::string& what,
+                   const std::string& version_hint = "") {
+  if (bytes.size() < 8)
+    throw IoError(fmt::format("{}: {} corrupt (shorter than its checksum)", path, what));
+  const std::size_t n = bytes.size() - 8;
+  std::uint64_t stored = 0;
+  for (int k = 0; k < 8; ++k)
+    stored |= std::uint64_t(static_cast<unsigned char>(bytes[n + std::size_t(k)])) << (8 * k);
+  const std::uint64_t actual = fnv1a64(std::string_view(bytes.data(), n));
+  if (stored != actual)
+    throw IoError(fmt::format("{}: {} corrupt (FNV-1a 64 checksum {:016x}, content hashes to "
+                              "{:016x}: truncated, altered or damaged){}",
+                              path, what, stored, actual, version_hint));
+  bytes.resize(n);
+}
+
+/// For unseal()'s message: the version field that follows the magic string (of `magic_len`
+/// characters, preceded by its 64-bit length) when it differs from `current`.
+inline std::string version_hint(const std::string& bytes, std::size_t magic_len,
+                                std::uint32_t current) {
+  std::uint32_t v = 0;
+  const std::size_t at = sizeof(std::uint64_t) + magic_len;
+  if (bytes.size() < at + sizeof v) return "";
+  std::memcpy(&v, bytes.data() + at, sizeof v);
+  if (v == current) return "";
+  return fmt::format("; its version field reads {}, this build reads {} (a file of another "
+                     "build?)", v, current);
+}
 
 class StateWriter {
 public:
@@ -35,6 +93,8 @@ public:
     for (const auto& e : v) put(e);
   }
   [[nodiscard]] const std::string& bytes() const { return buf_; }
+  /// The bytes with their checksum, as written to disk.
+  [[nodiscard]] std::string sealed_bytes() const { return sealed(buf_); }
 
 private:
   std::string buf_;

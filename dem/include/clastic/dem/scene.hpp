@@ -39,10 +39,21 @@ struct Scene {
   std::vector<ParamValues> values; ///< every table read, for the record's /parameters
   std::string name;                ///< input file name
   std::string text;                ///< input text (checkpoints check they resume the same scene)
+  /// A fixed time step (time.dt > 0 without density scaling), checked by init_scene().
+  struct FixedStep {
+    double dt = 0; ///< 0: automatic or density scaling
+    bool allow_unstable = false;
+    SourceLocation where;
+    std::string key;
+  } fixed_dt;
 };
 
 /// Read and check a scene; throws InputError with file:line, key, value and what is allowed.
 [[nodiscard]] Scene read_scene(const InputFile& input);
+
+/// sc.system.init(), then refuse a fixed time step above the initial state's critical step
+/// (InputError at time.dt) unless time.allow_unstable_dt is set. A resumed run skips this.
+void init_scene(Scene& sc);
 
 /// The declared tables of a scene, for `clastic params`.
 const ParamTable& scene_particles_param_table();

@@ -34,6 +34,16 @@ void generate_balls(const GenerateSpec& spec, const Box& box, Particles& out);
 [[nodiscard]] std::vector<std::pair<std::uint32_t, std::uint32_t>>
 pairs_within_gap(const Particles& p, const Box& box, double gap);
 
+/// Largest |coordinate| of a box corner or ball centre and largest radius [m]: far beyond any
+/// granular sample, small enough that differences and cell counts stay finite.
+inline constexpr double kMaxCoordinate = 1e12;
+
+/// Checks made before any grid is built (docs/input-checks.md). Throws InputError at `sec`
+/// naming the first ball (user id) whose centre, radius or velocity is not finite, whose centre
+/// or radius exceeds kMaxCoordinate, whose mass is not finite and positive, or whose centre
+/// lies outside the box on an open axis by more than `margin` x the box edge along it.
+void check_geometry(const Particles& p, const Box& box, double margin, const Section& sec);
+
 /// Throws InputError at `sec` naming the first overlapping balls (user ids) whose overlap
 /// exceeds `max_overlap` x the smaller radius, and balls outside a periodic box.
 void check_overlaps(const Particles& p, const Box& box, double max_overlap, const Section& sec);

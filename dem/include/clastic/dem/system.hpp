@@ -24,6 +24,7 @@
 #include "clastic/dem/walls.hpp"
 
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 namespace clastic::dem {
@@ -90,6 +91,14 @@ public:
   void set_box_velocity(Vec3 v) { box_velocity_ = v; }
   [[nodiscard]] Vec3 box_velocity() const { return box_velocity_; }
 
+  /// A ball whose centre leaves [lo, hi] on an open axis stops the run (NumericalError naming
+  /// the step, the ball, its position and velocity); unbounded by default. Independently of
+  /// it, a position, velocity or spin that is no longer finite stops the run at once, naming
+  /// the step, the ball and the quantity.
+  void set_escape_bounds(Vec3 lo, Vec3 hi) {
+    escape_lo_ = lo;
+    escape_hi_ = hi;
+  }
   /// Time step from the critical one: dt = safety * dt_crit, re-evaluated at every rebuild.
   void set_time_step_auto(double safety) {
     fx_.auto_dt = true;
@@ -157,6 +166,11 @@ public:
 private:
   LinearContact law_;
   Effects fx_;
+  Vec3 escape_lo_{-std::numeric_limits<double>::max(), -std::numeric_limits<double>::max(),
+                  -std::numeric_limits<double>::max()};
+  Vec3 escape_hi_{std::numeric_limits<double>::max(), std::numeric_limits<double>::max(),
+                  std::numeric_limits<double>::max()};
+  [[noreturn]] void fail_runaway() const;
   double dt_ = 0;
   long step_ = 0;
   double time_ = 0;

@@ -1,0 +1,19 @@
+# examples/dem/deposition.yaml with a fixed time step of 6e-5 s, above the critical step
+# sqrt(m_min / kn) = 2.4e-5 s of its smallest ball (test app.dem_fixed_dt_above_critical): once
+# a 4 GB runaway in the neighbour binning, now an input error before the first step.
+particles:
+  lo: [0, 0, 0]
+  hi: [0.02, 0.02, 0.06]
+  density: 2650
+  generate: {n: 300, radius_min: 0.0008, radius_max: 0.001, seed: 7}
+contact: {kn: 1.0e4, kt: 1.0e4, mu: 0.5}
+walls:
+  - {point: [0, 0, 0], normal: [0, 0, 1], kn: 1.0e4, kt: 1.0e4, mu: 0.5}
+  - {point: [0, 0, 0], normal: [1, 0, 0], kn: 1.0e4}
+  - {point: [0.02, 0, 0], normal: [-1, 0, 0], kn: 1.0e4}
+  - {point: [0, 0, 0], normal: [0, 1, 0], kn: 1.0e4}
+  - {point: [0, 0.02, 0], normal: [0, -1, 0], kn: 1.0e4}
+gravity: {gz: -9.81}
+damping: {alpha: 0.3}
+time: {dt: 6.0e-5}
+run: {steps: 20000, measure_every: 500, snapshot_every: 5000, checkpoint_every: 5000}
