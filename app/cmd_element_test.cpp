@@ -115,6 +115,9 @@ void add_element_test_command(CLI::App& app) {
     const ElementTestSetup setup = read_element_test(*input);
     if (output.empty())
       output = use_demo ? "element_test_demo.h5" : fs::path(file).stem().string() + ".h5";
+    check_writable_file(output, "record (-o)");
+    check_writable_file(csv, "CSV (--csv)");
+    check_writable_file(png, "plot (--plot)");
 
     log.info(fmt::format("element test: {} stage(s) from {}, integrator {}", setup.stages.size(),
                          input->name(),

@@ -10,6 +10,7 @@
 #include <exception>
 #include <filesystem>
 #include <new>
+#include <stdexcept>
 
 namespace clastic::app {
 namespace {
@@ -67,6 +68,10 @@ int main(int argc, char** argv) {
   } catch (const std::bad_alloc&) {
     fmt::print(stderr, "error: out of memory (the input asks for more than this machine has: "
                        "fewer balls, grains or cells)\n");
+    return 1;
+  } catch (const std::length_error& e) {
+    fmt::print(stderr, "error: out of memory: an array larger than any machine holds was asked "
+                       "for ({}; fewer balls, grains or cells)\n", app::clip(e.what()));
     return 1;
   } catch (const std::exception& e) {
     fmt::print(stderr, "internal error: {}\n", app::clip(e.what()));

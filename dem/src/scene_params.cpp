@@ -17,7 +17,7 @@ const ParamTable& scene_particles_param_table() {
                "largest initial overlap allowed, as a fraction of the smaller radius"),
           real("escape_margin", "-", 1.0, 0.0, 1000.0,
                "a ball centre further outside the box on an open axis than this x the box edge "
-               "is an input error at the start and stops the run (names the ball)"),
+               "is an input error at the start and stops the run at the next neighbour rebuild"),
       });
   return t;
 }

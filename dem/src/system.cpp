@@ -50,6 +50,9 @@ void System::init() {
 
 void System::rebuild() {
   const bool par = balls.size() >= min_parallel_;
+  // Before binning: a ball beyond the escape bounds or a state no longer finite stops the run
+  // naming them (and keeps the grid bounded by the domain).
+  if (runaway()) check_runaway();
   rebalance();
   // Carry contact history over: old and new lists are both sorted by (i, j).
   std::swap(old_pairs_, pairs_);
@@ -905,13 +908,11 @@ void System::step() {
   const Vec3 lo = box.lo;
   const Vec3 ratio = ns_.ratio(box.length());
   prepare_split(par ? std::max(1, omp_get_max_threads()) : 1);
-  // Runaway guard: every new position inside the escape bounds (any finite value on periodic
-  // axes) and every spin finite; a NaN fails every comparison, so it is caught too. A velocity
-  // that is not finite makes the position so in the same step.
+  // Runaway guard, one comparison per ball: a position that is no longer finite (a velocity
+  // that is not makes it so in the same step) gives a displacement that fails it, NaN
+  // included, and so does a spin that is not finite (0 x its sum is NaN then, 0 otherwise).
+  // The escape bounds are checked at every rebuild (rebuild()).
   constexpr double big = std::numeric_limits<double>::max();
-  Vec3 elo = escape_lo_, ehi = escape_hi_;
-  for (int a = 0; a < 3; ++a)
-    if (box.periodic[a]) elo[a] = -big, ehi[a] = big;
   double dmax2 = 0;
   int bad = 0;
 #pragma omp parallel reduction(max : dmax2) reduction(| : bad) if (par)
@@ -924,14 +925,13 @@ void System::step() {
       w[b] += (h * inv_i[b]) * t[b];
       x[b] += dt * v[b];
       const Vec3 d = ns_.displacement(x[b], b, lo, ratio);
-      dmax2 = std::max(dmax2, dot(d, d));
-      const Vec3 xb = x[b], wb = w[b];
-      bad |= int(!(xb.x >= elo.x && xb.x <= ehi.x && xb.y >= elo.y && xb.y <= ehi.y &&
-                   xb.z >= elo.z && xb.z <= ehi.z &&
-                   std::abs(wb.x) + std::abs(wb.y) + std::abs(wb.z) <= big));
+      const double dd = dot(d, d);
+      dmax2 = std::max(dmax2, dd);
+      const Vec3 wb = w[b];
+      bad |= int(!(dd + 0.0 * (wb.x + wb.y + wb.z) <= big));
     }
   }
-  if (bad) fail_runaway();
+  if (bad) check_runaway();
   double dmax = std::sqrt(dmax2);
   if (fx_.walls) {
     // Walls move relative to the balls too: their travel since the rebuild adds up.
@@ -946,7 +946,28 @@ void System::step() {
   time_ += dt;
 }
 
-void System::fail_runaway() const {
+bool System::runaway() const {
+  constexpr double big = std::numeric_limits<double>::max();
+  Vec3 elo = escape_lo_, ehi = escape_hi_;
+  for (int a = 0; a < 3; ++a)
+    if (box.periodic[a]) elo[a] = -big, ehi[a] = big;
+  const std::size_t n = balls.size();
+  const Vec3* x = balls.x.data();
+  const Vec3* v = balls.v.data();
+  const Vec3* w = balls.w.data();
+  int bad = 0;
+#pragma omp parallel for simd reduction(| : bad) if (n >= min_parallel_)
+  for (std::size_t b = 0; b < n; ++b) {
+    const Vec3 xb = x[b], vb = v[b], wb = w[b];
+    bad |= int(!(xb.x >= elo.x && xb.x <= ehi.x && xb.y >= elo.y && xb.y <= ehi.y &&
+                 xb.z >= elo.z && xb.z <= ehi.z &&
+                 std::abs(vb.x) + std::abs(vb.y) + std::abs(vb.z) <= big &&
+                 std::abs(wb.x) + std::abs(wb.y) + std::abs(wb.z) <= big));
+  }
+  return bad != 0;
+}
+
+void System::check_runaway() const {
   auto finite = [](const Vec3& a) {
     return std::isfinite(a.x) && std::isfinite(a.y) && std::isfinite(a.z);
   };
@@ -979,7 +1000,8 @@ void System::fail_runaway() const {
           balls.id[b], b, step, time_, vec(balls.x[b]), vec(balls.v[b]), "xyz"[a],
           escape_lo_[a], escape_hi_[a]));
     }
-  throw NumericalError(fmt::format("step {}: the runaway guard fired without a ball to name", step));
+  // Nothing to name: every quantity finite and inside the bounds (a displacement beyond 1e154 m
+  // overflowed its square); the rebuild that such a step triggers checks again.
 }
 
 void System::set_cell_stress_control(int axis, double target, double max_rate, double alpha) {

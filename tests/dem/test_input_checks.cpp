@@ -16,6 +16,7 @@
 #include <numbers>
 #include <set>
 #include <unistd.h>
+#include <vector>
 
 using namespace clastic;
 using namespace clastic::dem;
@@ -159,25 +160,33 @@ TEST(InputChecks, FixedTimeStepAboveTheCriticalOneIsRefused) {
 }
 
 TEST(InputChecks, ABallLeavingTheOpenBoxStopsTheRunNamingIt) {
-  // Ball 1 flies along +x at 50 m/s with nothing in its way: x(t) = 0.005 + 50 t exactly
-  // until it passes hi + margin x edge = 0.02 m.
+  // Ball 1 flies along +x at 50 m/s with nothing in its way: x_k = 0.005 + k x 50 dt exactly
+  // (the same sum as the engine's), out of hi + margin x edge = 0.02 m from step `out` on. The
+  // bounds are checked at rebuilds, and the flying ball triggers one every half skin (0.1 mm,
+  // two or three steps), so the run stops within three steps of `out`, naming the ball where
+  // it is then.
   Scene sc = read_scene(*InputFile::parse(
       scene("[0.005, 0.005, 0.005, 0.001, 50, 0, 0]", "time: {dt: 1.0e-6}\n"), "scene.yaml"));
   init_scene(sc);
   System& s = sc.system;
-  long expect_step = 0;
-  for (double x = 0.005; x <= 0.02; x += 1.0e-6 * 50) ++expect_step;
+  std::vector<double> xk{0.005};
+  while (xk.back() <= 0.02) xk.push_back(xk.back() + 1.0e-6 * 50);
+  const long out = long(xk.size()) - 1;
+  for (int k = 0; k < 3; ++k) xk.push_back(xk.back() + 1.0e-6 * 50);
   try {
     for (long k = 0; k < 1000; ++k) s.step();
     FAIL() << "the ball left the box unnoticed";
   } catch (const NumericalError& e) {
     const std::string m = e.what();
-    EXPECT_TRUE(has(m, fmt::format("ball 1 (index 1) left the domain in step {}", expect_step)))
-        << m << " (expected step " << expect_step << ")";
-    EXPECT_TRUE(has(m, "velocity (50, 0, 0) m/s")) << m;
+    const long at = s.step_count() + 1; // the step that threw
+    EXPECT_GE(at, out);
+    EXPECT_LE(at, out + 3);
+    EXPECT_TRUE(has(m, fmt::format("ball 1 (index 1) left the domain in step {}", at))) << m;
+    EXPECT_TRUE(has(m, fmt::format("position ({:.6g}, 0.005, 0.005), velocity (50, 0, 0) m/s",
+                                   xk[std::size_t(at)])))
+        << m;
     EXPECT_TRUE(has(m, "along x it must stay in [-0.01, 0.02] m")) << m;
   }
-  EXPECT_EQ(s.step_count(), expect_step - 1);
 }
 
 TEST(InputChecks, ANonFiniteStateStopsTheRunNamingStepBallAndQuantity) {

@@ -3,8 +3,10 @@
 // without breakage, quasi-static loading.
 #include "test_lab_fixture.hpp"
 
+#include "clastic/dem/lab_input.hpp"
 #include "clastic/dem/vtk.hpp"
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -267,6 +269,41 @@ TEST(LabSample, ASavedSampleLoadsAndStepsAsTheOriginal) {
   EXPECT_EQ(a.sigma, b.sigma);
   EXPECT_EQ(loaded.n_grains, mem.n_grains);
   EXPECT_EQ(loaded.grain_diameter, mem.grain_diameter);
+}
+
+// A ball that escapes through a wall stops the run naming it (docs/input-checks.md): the lab's
+// escape bounds are the walls' box widened by one box edge on every side, for a grid sample
+// and a sample file alike.
+TEST(LabSample, ABallBeyondTheWallsStopsTheRunNamingIt) {
+  const auto& ps = testing::packed_sample();
+  const auto path = std::filesystem::temp_directory_path() / "clastic_lab_escape.sample";
+  write_sample(path.string(), ps.sample);
+  LabSetup grid, file;
+  grid.grid = testing::small_grid_spec(5.0);
+  grid.control = file.control = testing::small_control();
+  file.sample_file = path.string();
+  for (LabSetup* setup : {&grid, &file}) {
+    Sample s = lab_sample(*setup);
+    const auto& w = s.system.walls;
+    const Vec3 lo{w[XLo].point.x, w[YLo].point.y, w[ZLo].point.z};
+    const Vec3 hi{w[XHi].point.x, w[YHi].point.y, w[ZHi].point.z};
+    const auto [elo, ehi] = s.system.escape_bounds();
+    for (int a = 0; a < 3; ++a) {
+      EXPECT_EQ(elo[a], lo[a] - (hi[a] - lo[a])) << a;
+      EXPECT_EQ(ehi[a], hi[a] + (hi[a] - lo[a])) << a;
+    }
+    s.system.balls.x[5].y = ehi.y + 1e-9;
+    try {
+      s.system.step();
+      ADD_FAILURE() << "a ball beyond the walls' bounds stepped on";
+    } catch (const NumericalError& e) {
+      EXPECT_NE(std::string(e.what()).find(fmt::format("ball {} (index 5) left the domain",
+                                                       s.system.balls.id[5])),
+                std::string::npos)
+          << e.what();
+    }
+  }
+  std::filesystem::remove(path);
 }
 
 } // namespace

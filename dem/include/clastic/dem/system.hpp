@@ -91,14 +91,16 @@ public:
   void set_box_velocity(Vec3 v) { box_velocity_ = v; }
   [[nodiscard]] Vec3 box_velocity() const { return box_velocity_; }
 
-  /// A ball whose centre leaves [lo, hi] on an open axis stops the run (NumericalError naming
-  /// the step, the ball, its position and velocity); unbounded by default. Independently of
-  /// it, a position, velocity or spin that is no longer finite stops the run at once, naming
-  /// the step, the ball and the quantity.
+  /// A ball whose centre lies outside [lo, hi] on an open axis at a neighbour rebuild stops the
+  /// run (NumericalError naming the step, the ball, its position and velocity; an escaping ball
+  /// triggers a rebuild every half skin it travels); unbounded by default. Independently of it,
+  /// a position, velocity or spin that is no longer finite stops the run in the step it
+  /// happens, naming the step, the ball and the quantity.
   void set_escape_bounds(Vec3 lo, Vec3 hi) {
     escape_lo_ = lo;
     escape_hi_ = hi;
   }
+  [[nodiscard]] std::pair<Vec3, Vec3> escape_bounds() const { return {escape_lo_, escape_hi_}; }
   /// Time step from the critical one: dt = safety * dt_crit, re-evaluated at every rebuild.
   void set_time_step_auto(double safety) {
     fx_.auto_dt = true;
@@ -170,7 +172,8 @@ private:
                   -std::numeric_limits<double>::max()};
   Vec3 escape_hi_{std::numeric_limits<double>::max(), std::numeric_limits<double>::max(),
                   std::numeric_limits<double>::max()};
-  [[noreturn]] void fail_runaway() const;
+  [[nodiscard]] bool runaway() const; // any ball out of the escape bounds or not finite
+  void check_runaway() const;          // throws naming the first such ball, if any
   double dt_ = 0;
   long step_ = 0;
   double time_ = 0;
