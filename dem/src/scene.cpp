@@ -198,13 +198,15 @@ void init_scene(Scene& sc) {
   System& s = sc.system;
   s.init();
   if (!(sc.fixed_dt.dt > 0) || sc.fixed_dt.allow_unstable) return;
-  // The critical step of the initial state, its contacts, bonds and walls included (a ball
-  // without contacts counts one of stiffness kn): above it velocity Verlet is unstable.
+  // The critical step of the initial state (System::critical_time_step: min sqrt(m / K) over
+  // the balls, their contacts, bonds and walls included, a ball without contacts counting one of
+  // stiffness kn; the step the automatic time step scales by dt_safety): above it the explicit
+  // integration is not safe (docs/input-checks.md: the deposition example at 2.5 x it).
   const double crit = s.critical_time_step();
   if (sc.fixed_dt.dt > crit)
     throw InputError(sc.fixed_dt.where, sc.fixed_dt.key, fmt::format("{:g}", sc.fixed_dt.dt),
                      fmt::format("above the critical time step {:.4g} s of the initial state "
-                                 "(the run would diverge)", crit),
+                                 "(the run may diverge)", crit),
                      fmt::format("dt <= {:.4g} s, dt: 0 (automatic), density_scaling: true, or "
                                  "allow_unstable_dt: true (stated in the record)", crit));
 }
