@@ -275,9 +275,10 @@ TEST(LabSample, ASavedSampleLoadsAndStepsAsTheOriginal) {
 // escape bounds are the walls' box widened by one box edge on every side, for a grid sample
 // and a sample file alike.
 TEST(LabSample, ABallBeyondTheWallsStopsTheRunNamingIt) {
-  const auto& ps = testing::packed_sample();
+  // The grid sample as built (no packing: the bounds do not depend on it, and the test stays
+  // fast), once from its spec and once from a sample file.
   const auto path = std::filesystem::temp_directory_path() / "clastic_lab_escape.sample";
-  write_sample(path.string(), ps.sample);
+  write_sample(path.string(), grid_sample(testing::small_grid_spec(5.0), small_control().walls));
   LabSetup grid, file;
   grid.grid = testing::small_grid_spec(5.0);
   grid.control = file.control = testing::small_control();

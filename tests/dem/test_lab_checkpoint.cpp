@@ -188,20 +188,26 @@ TEST(LabCheckpoint, RefusesTruncatedAndForeignFiles) {
 // check could see it, is an IoError naming the file (a resumed record once had sigma_wall
 // 6.66e8 where 1.89e6 belongs).
 TEST(LabCheckpoint, AFlippedByteIsAnIoErrorNamingTheFile) {
-  const auto& ps = packed_sample();
+  // The grid sample as built (no packing: fast; the checksum does not care about the state).
+  const Sample sample = grid_sample(testing::small_grid_spec(5.0), small_control().walls);
   const std::string path = temp("clastic_lab_flipped.ckpt");
   const LabCheckpoints ck = checkpoints(path);
-  write_lab_checkpoint(ck, ps.sample, LabProgress{});
+  write_lab_checkpoint(ck, sample, LabProgress{});
   std::string bytes;
   {
     std::ifstream in(path, std::ios::binary);
     bytes.assign(std::istreambuf_iterator<char>(in), {});
   }
+  {
+    Sample s = sample;
+    LabProgress p;
+    ASSERT_NO_THROW(read_lab_checkpoint(path, ck, s, p)); // the intact file loads
+  }
   for (const std::size_t at : {bytes.size() / 2, bytes.size() - 20}) {
     std::string bad = bytes;
     bad[at] = char(bad[at] ^ 0x40);
     std::ofstream(path, std::ios::binary | std::ios::trunc) << bad;
-    Sample s = ps.sample;
+    Sample s = sample;
     LabProgress p;
     try {
       read_lab_checkpoint(path, ck, s, p);
