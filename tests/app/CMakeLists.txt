@@ -119,6 +119,10 @@ if(TARGET clastic_dem)
   clastic_expect_failure(app.dem_unwritable_snapshots 1
     "/dev/null/snap: cannot create the snapshot folder: "
     dem run ${CLASTIC_INPUTS}/two_balls.yaml -q -o snap.h5 --snapshots /dev/null/snap)
+  add_test(NAME app.dem_checkpoint_flipped_byte
+           COMMAND ${CMAKE_COMMAND} -DEXE=${CLASTIC_EXE} -DINPUT=${CLASTIC_INPUTS}/two_balls_checkpoint.yaml
+                   -DWORK=${CMAKE_CURRENT_BINARY_DIR}/flip_byte
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/flip_byte.cmake)
   clastic_expect_failure(app.lab_unwritable_save_sample 1
     "/dev/null/s.sample: cannot create the folder of the sample file (--save-sample) (/dev/null): "
     lab ${CMAKE_CURRENT_SOURCE_DIR}/lab_resume.yaml -q -o lab.h5 --save-sample /dev/null/s.sample)
