@@ -159,7 +159,7 @@ void add_bench_constitutive(CLI::App& bench) {
   cmd->add_option("--max-steps", max_steps, "largest increment count (default 10000)")
       ->check(CLI::Range(1, 1000000));
   cmd->add_option("--budget", budget, "seconds of repetitions per timing (default 0.05)")
-      ->check(CLI::Range(0.0, 10.0));
+      ->check(finite_in(0.0, 10.0));
   cmd->callback([] {
     fmt::print("# clastic bench constitutive\n\nmachine: {}; one thread\n", cpu_name());
     fmt::print("material: M 1.25, lambda 0.2, kappa 0.02, nu 0.25; p0 = 10 MPa, OCR 1, e0 0.8\n");

@@ -122,7 +122,7 @@ void add_bench_dem(CLI::App& bench) {
   static Opts o;
   dem->add_option("--input", o.input, "granular20k_initial.csv (default: found in shared/bench)");
   dem->add_option("--threads", o.threads, "comma-separated thread counts")->capture_default_str();
-  dem->add_option("--skin", o.skin, "Verlet skin [m]")->capture_default_str();
+  dem->add_option("--skin", o.skin, "Verlet skin [m]")->capture_default_str()->check(finite_in(0.0, 1.0));
   dem->add_option("--steps-a", o.steps_a, "phase A steps (peer comparison only at 20000)")
       ->capture_default_str();
   dem->add_option("--steps-b", o.steps_b, "phase B steps (peer comparison only at 10000)")

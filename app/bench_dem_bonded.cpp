@@ -227,10 +227,12 @@ void add_bench_dem_bonded(CLI::App& bench) {
   c->add_option("--threads", o.threads, "comma-separated thread counts")->capture_default_str();
   c->add_option("--steps", o.steps, "steps per run")->capture_default_str();
   c->add_option("--strain", o.strain, "isotropic edge strain applied over the run")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(finite_in(0.0, 0.5));
   c->add_option("--strength", o.strength,
                 "unflawed bond strength, tensile = shear [N] (0: the table's default)")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(finite_in(0.0, 1e30));
   c->add_option("--seed", o.seed, "base seed of the grains")->capture_default_str();
   c->add_option("--vtk", o.vtk, "folder for ParaView snapshots of the first size (5 per run)");
   c->callback([] { run_bonded(o); });

@@ -49,6 +49,20 @@ int checked_threads(const std::string& option, const std::string& raw) {
   return int(checked_option(option, raw, spec, ""));
 }
 
+CLI::Validator finite_in(double lo, double hi) {
+  return CLI::Validator(
+      [lo, hi](std::string& raw) -> std::string {
+        double x = 0;
+        const char* end = raw.data() + raw.size();
+        const auto r = std::from_chars(raw.data(), end, x);
+        if (raw.empty() || r.ec != std::errc() || r.ptr != end) return "'" + raw + "' is not a number";
+        if (!std::isfinite(x)) return "'" + raw + "' is not a finite number";
+        if (x < lo || x > hi) return fmt::format("{} is outside [{:g}, {:g}]", raw, lo, hi);
+        return "";
+      },
+      fmt::format("FINITE in [{:g}, {:g}]", lo, hi));
+}
+
 namespace {
 
 // May this process create files in `dir`? An existing folder is asked by writing and removing

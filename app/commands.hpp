@@ -23,6 +23,8 @@ const ParamSpec& declared(const ParamTable& table, const std::string& name);
 /// option, the value and what is allowed, `overrides` (e.g. "crush.n_grains") among it.
 double checked_option(const std::string& option, const std::string& raw, const ParamSpec& spec,
                       const std::string& overrides);
+/// CLI11 check of a real option: a finite number in [lo, hi] (CLI::Range lets NaN through).
+CLI::Validator finite_in(double lo, double hi);
 /// An OpenMP thread count given on the command line: an integer in [0, 4096].
 int checked_threads(const std::string& option, const std::string& raw);
 /// Before a run: IoError naming the path and the OS's reason unless a file can be written at

@@ -88,6 +88,8 @@ function(clastic_expect_failure name rc expect)
 endfunction()
 set(CLASTIC_INPUTS ${CMAKE_CURRENT_SOURCE_DIR}/inputs)
 clastic_expect_failure(app.cli_parse_error_exit_2 2 "--bogus" params --bogus)
+clastic_expect_failure(app.cli_bench_budget_not_finite 2 "--budget: 'inf' is not a finite number"
+  bench constitutive --budget inf)
 clastic_expect_failure(app.yaml_duplicate_key 2
   "duplicate_key.yaml:9: contact.kn: duplicate key (first given at line 8)"
   dem run ${CLASTIC_INPUTS}/duplicate_key.yaml -q)
