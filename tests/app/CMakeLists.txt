@@ -121,6 +121,9 @@ if(TARGET clastic_dem)
   clastic_expect_failure(app.dem_unwritable_snapshots 1
     "/dev/null/snap: cannot create the snapshot folder: "
     dem run ${CLASTIC_INPUTS}/two_balls.yaml -q -o snap.h5 --snapshots /dev/null/snap)
+  add_test(NAME app.yaml_huge_value_clipped
+           COMMAND ${CMAKE_COMMAND} -DEXE=${CLASTIC_EXE} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/huge_value
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/huge_value.cmake)
   add_test(NAME app.dem_checkpoint_flipped_byte
            COMMAND ${CMAKE_COMMAND} -DEXE=${CLASTIC_EXE} -DINPUT=${CLASTIC_INPUTS}/two_balls_checkpoint.yaml
                    -DWORK=${CMAKE_CURRENT_BINARY_DIR}/flip_byte
