@@ -125,8 +125,14 @@ if(TARGET clastic_dem)
            COMMAND ${CMAKE_COMMAND} -DEXE=${CLASTIC_EXE} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/huge_value
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/huge_value.cmake)
   add_test(NAME app.dem_checkpoint_flipped_byte
-           COMMAND ${CMAKE_COMMAND} -DEXE=${CLASTIC_EXE} -DINPUT=${CLASTIC_INPUTS}/two_balls_checkpoint.yaml
-                   -DWORK=${CMAKE_CURRENT_BINARY_DIR}/flip_byte
+           COMMAND ${CMAKE_COMMAND} -DEXE=${CLASTIC_EXE} -DMODE=dem
+                   -DINPUT=${CLASTIC_INPUTS}/two_balls_checkpoint.yaml
+                   -DWORK=${CMAKE_CURRENT_BINARY_DIR}/flip_checkpoint
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/flip_byte.cmake)
+  add_test(NAME app.sample_flipped_byte
+           COMMAND ${CMAKE_COMMAND} -DEXE=${CLASTIC_EXE} -DMODE=sample
+                   -DINPUT=${CLASTIC_INPUTS}/tiny_lab.yaml
+                   -DWORK=${CMAKE_CURRENT_BINARY_DIR}/flip_sample
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/flip_byte.cmake)
   clastic_expect_failure(app.lab_unwritable_save_sample 1
     "/dev/null/s.sample: cannot create the folder of the sample file (--save-sample) (/dev/null): "
