@@ -74,7 +74,10 @@ int main(int argc, char** argv) {
                        "for ({}; fewer balls, grains or cells)\n", app::clip(e.what()));
     return 1;
   } catch (const std::exception& e) {
-    fmt::print(stderr, "internal error: {}\n", app::clip(e.what()));
+    // deal.II exceptions carry a stack dump after their message: the message is what helps.
+    std::string m = e.what();
+    if (const auto at = m.find("\nStacktrace:"); at != std::string::npos) m.resize(at);
+    fmt::print(stderr, "internal error: {}\n", app::clip(m));
     return 1;
   }
   return app::exit_code();
