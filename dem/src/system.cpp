@@ -50,6 +50,9 @@ void System::init() {
 
 void System::rebuild() {
   const bool par = balls.size() >= min_parallel_;
+  // Before binning: a ball beyond the escape bounds or a state no longer finite stops the run
+  // naming them (and keeps the grid bounded by the domain).
+  if (runaway()) check_runaway();
   rebalance();
   // Carry contact history over: old and new lists are both sorted by (i, j).
   std::swap(old_pairs_, pairs_);
@@ -905,20 +908,30 @@ void System::step() {
   const Vec3 lo = box.lo;
   const Vec3 ratio = ns_.ratio(box.length());
   prepare_split(par ? std::max(1, omp_get_max_threads()) : 1);
+  // Runaway guard, one comparison per ball: a position that is no longer finite (a velocity
+  // that is not makes it so in the same step) gives a displacement that fails it, NaN
+  // included, and so does a spin that is not finite (0 x its sum is NaN then, 0 otherwise).
+  // The escape bounds are checked at every rebuild (rebuild()).
+  constexpr double big = std::numeric_limits<double>::max();
   double dmax2 = 0;
-#pragma omp parallel reduction(max : dmax2) if (par)
+  int bad = 0;
+#pragma omp parallel reduction(max : dmax2) reduction(| : bad) if (par)
   {
     std::size_t b0, b1;
     ball_range(omp_get_num_threads(), omp_get_thread_num(), b0, b1);
-#pragma omp simd reduction(max : dmax2)
+#pragma omp simd reduction(max : dmax2) reduction(| : bad)
     for (std::size_t b = b0; b < b1; ++b) {
       v[b] += (h * inv_m[b]) * f[b];
       w[b] += (h * inv_i[b]) * t[b];
       x[b] += dt * v[b];
       const Vec3 d = ns_.displacement(x[b], b, lo, ratio);
-      dmax2 = std::max(dmax2, dot(d, d));
+      const double dd = dot(d, d);
+      dmax2 = std::max(dmax2, dd);
+      const Vec3 wb = w[b];
+      bad |= int(!(dd + 0.0 * (wb.x + wb.y + wb.z) <= big));
     }
   }
+  if (bad) check_runaway();
   double dmax = std::sqrt(dmax2);
   if (fx_.walls) {
     // Walls move relative to the balls too: their travel since the rebuild adds up.
@@ -931,6 +944,64 @@ void System::step() {
   deform();
   ++step_;
   time_ += dt;
+}
+
+bool System::runaway() const {
+  constexpr double big = std::numeric_limits<double>::max();
+  Vec3 elo = escape_lo_, ehi = escape_hi_;
+  for (int a = 0; a < 3; ++a)
+    if (box.periodic[a]) elo[a] = -big, ehi[a] = big;
+  const std::size_t n = balls.size();
+  const Vec3* x = balls.x.data();
+  const Vec3* v = balls.v.data();
+  const Vec3* w = balls.w.data();
+  int bad = 0;
+#pragma omp parallel for simd reduction(| : bad) if (n >= min_parallel_)
+  for (std::size_t b = 0; b < n; ++b) {
+    const Vec3 xb = x[b], vb = v[b], wb = w[b];
+    bad |= int(!(xb.x >= elo.x && xb.x <= ehi.x && xb.y >= elo.y && xb.y <= ehi.y &&
+                 xb.z >= elo.z && xb.z <= ehi.z &&
+                 std::abs(vb.x) + std::abs(vb.y) + std::abs(vb.z) <= big &&
+                 std::abs(wb.x) + std::abs(wb.y) + std::abs(wb.z) <= big));
+  }
+  return bad != 0;
+}
+
+void System::check_runaway() const {
+  auto finite = [](const Vec3& a) {
+    return std::isfinite(a.x) && std::isfinite(a.y) && std::isfinite(a.z);
+  };
+  auto vec = [](const Vec3& a) { return fmt::format("({:.6g}, {:.6g}, {:.6g})", a.x, a.y, a.z); };
+  const long step = step_ + 1;
+  // The first ball in ball order with a non-finite quantity; then the first one out of bounds.
+  for (std::size_t b = 0; b < balls.size(); ++b) {
+    std::string what;
+    const std::pair<const char*, Vec3> q[] = {{"force", balls.f[b]}, {"torque", balls.t[b]},
+                                              {"velocity", balls.v[b]}, {"spin", balls.w[b]},
+                                              {"position", balls.x[b]}};
+    for (const auto& [name, val] : q)
+      if (!finite(val)) what += fmt::format("{}{} {}", what.empty() ? "" : ", ", name, vec(val));
+    if (!what.empty())
+      throw NumericalError(fmt::format(
+          "the run went non-finite in step {} (t = {:.6g} s): ball {} (index {}) has {}; the "
+          "time step {:.4g} s may be above the critical one or an input out of its physical "
+          "range",
+          step, time_, balls.id[b], b, what, dt_));
+  }
+  for (std::size_t b = 0; b < balls.size(); ++b)
+    for (int a = 0; a < 3; ++a) {
+      if (box.periodic[a]) continue;
+      const double c = balls.x[b][a];
+      if (c >= escape_lo_[a] && c <= escape_hi_[a]) continue;
+      throw NumericalError(fmt::format(
+          "ball {} (index {}) left the domain in step {} (t = {:.6g} s): position {}, velocity "
+          "{} m/s; along {} it must stay in [{:.6g}, {:.6g}] m (the box and its escape margin); "
+          "a wall missing, too soft, or a time step too large",
+          balls.id[b], b, step, time_, vec(balls.x[b]), vec(balls.v[b]), "xyz"[a],
+          escape_lo_[a], escape_hi_[a]));
+    }
+  // Nothing to name: every quantity finite and inside the bounds (a displacement beyond 1e154 m
+  // overflowed its square); the rebuild that such a step triggers checks again.
 }
 
 void System::set_cell_stress_control(int axis, double target, double max_rate, double alpha) {
