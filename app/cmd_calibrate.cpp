@@ -58,7 +58,7 @@ void add_calibrate_command(CLI::App& app) {
       contours = fit_contours(probes, in.contour_levels, in.contour_basis);
     }
     const auto t0 = std::chrono::steady_clock::now();
-    const FitResult r = calibrate(in.setup);
+    const FitResult r = calibrate(in.setup, &log);
     const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
     RecordWriter w(output, "calibration");

@@ -2,6 +2,7 @@
 #include "clastic/calibration/fit.hpp"
 
 #include "clastic/core/error.hpp"
+#include "clastic/core/log.hpp"
 
 #include <Eigen/Dense>
 #include <boost/math/distributions/students_t.hpp>
@@ -12,6 +13,7 @@
 #include <atomic>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <random>
 #include <thread>
 
@@ -192,7 +194,7 @@ StartResult local(const CalibrationSetup& s, const std::vector<double>& y0,
 
 } // namespace
 
-FitResult calibrate(const CalibrationSetup& setup) {
+FitResult calibrate(const CalibrationSetup& setup, const Log* log) {
   const auto& model = constitutive::material_model(setup.model);
   const ParamTable& table = model.table();
   const std::size_t k = setup.free.size();
@@ -261,12 +263,21 @@ FitResult calibrate(const CalibrationSetup& setup) {
   FitResult res;
   std::atomic<long> evals{0};
   res.starts.resize(std::size_t(n_starts));
-  std::atomic<int> next{0};
+  std::atomic<int> next{0}, done{0};
+  // Progress over the starts, the cross-check and the profiles (each a unit), drawn by the
+  // calling thread only.
+  const double units = n_starts + (setup.optimiser.global_check ? 1 : 0) +
+                       (setup.optimiser.profiles ? double(k) : 0);
+  std::unique_ptr<Progress> progress;
+  if (log) progress = std::make_unique<Progress>(*log, "calibrate", units);
+  const std::thread::id caller = std::this_thread::get_id();
   const auto worker = [&] {
     for (int s = next++; s < n_starts; s = next++) {
       StartResult r = local(setup, y0[std::size_t(s)], lo, hi, evals);
       r.start = y0[std::size_t(s)];
       res.starts[std::size_t(s)] = std::move(r);
+      ++done;
+      if (progress && std::this_thread::get_id() == caller) progress->update(done.load());
     }
   };
   const int nt = std::clamp(setup.optimiser.threads, 1, n_starts);
@@ -299,6 +310,8 @@ FitResult calibrate(const CalibrationSetup& setup) {
     r.evaluations += static_cast<int>(evals.load() - before) - r.evaluations;
     res.starts.push_back(std::move(r));
   }
+  double units_done = n_starts + (setup.optimiser.global_check ? 1 : 0);
+  if (progress) progress->update(units_done);
   for (auto& s : res.starts) // report values, not variables
     for (std::size_t i = 0; i < k; ++i) {
       s.start[i] = from_var(setup.free[i], s.start[i]);
@@ -498,8 +511,10 @@ FitResult calibrate(const CalibrationSetup& setup) {
                                                    : "upper",
             !pr.bounded_below && !pr.bounded_above ? "s" : ""));
       res.profiles.push_back(std::move(pr));
+      if (progress) progress->update(++units_done);
     }
   }
+  if (progress) progress->finish();
   res.evaluations = evals.load();
   res.values = values_at(setup, x_best);
   return res;

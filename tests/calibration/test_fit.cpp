@@ -264,3 +264,23 @@ TEST(Calibration, OptimumInvariantToUnitsAndDecimation) {
   }
   std::filesystem::remove(rec);
 }
+
+// Twenty seeded starts on the noisy fan: at least 18 reach the same optimum (objective within
+// 1e-6 relative), and the result is the same on one thread and on two.
+TEST(Calibration, StartsAgreeAndThreadsDoNotChangeTheResult) {
+  const Truth truth;
+  const std::string rec = make_record(truth.values, true);
+  CalibrationSetup s = setup_for(rec, true);
+  std::mt19937 rng(3);
+  for (auto& p : s.paths) add_noise(p, 0.01, rng);
+  s.optimiser.starts = 20;
+  s.optimiser.threads = 2;
+  s.forward.increments = 40; // coarser than the data's 100: the cost of 40 starts stays a few s
+  const FitResult r2 = calibrate(s);
+  EXPECT_GE(r2.starts_at_optimum, 18u);
+  s.optimiser.threads = 1;
+  const FitResult r1 = calibrate(s);
+  EXPECT_EQ(r1.estimate, r2.estimate);
+  EXPECT_EQ(r1.objective, r2.objective);
+  std::filesystem::remove(rec);
+}

@@ -13,6 +13,10 @@
 #include <string>
 #include <vector>
 
+namespace clastic {
+class Log;
+}
+
 namespace clastic::calibration {
 
 /// A free parameter. Its optimisation variable is log(value) when `log` (positive bounds),
@@ -97,7 +101,8 @@ double objective(const CalibrationSetup& setup, const std::vector<double>& x,
                  std::vector<double>* residuals = nullptr, std::vector<PathFit>* paths = nullptr);
 
 /// Runs the whole calibration. Throws InputError for a free parameter the model does not have,
-/// bounds outside its declared ones or a start value outside the free bounds.
-FitResult calibrate(const CalibrationSetup& setup);
+/// bounds outside its declared ones or a start value outside the free bounds. `log` (may be
+/// null) gets a progress line over the starts, the cross-check and the profiles (with ETA).
+FitResult calibrate(const CalibrationSetup& setup, const Log* log = nullptr);
 
 } // namespace clastic::calibration
