@@ -50,24 +50,38 @@ std::vector<double> need(const RecordReader& r, const std::string& path, const s
   return r.reals(path);
 }
 
+/// A record's columns of one series group, as Rows (strains from the run's start): the lab's
+/// axial eps_1 and e_macro, or the element test's eps_a and e; breakage may be absent (zeros).
+Rows columns(const RecordReader& r, const std::string& group, const char* axial,
+             const char* void_ratio, bool breakage_required, const std::string& file,
+             const SourceLocation& where) {
+  Rows c;
+  c.p = need(r, group + "p", file, where);
+  c.q = need(r, group + "q", file, where);
+  c.eps_a = need(r, group + axial, file, where);
+  c.eps_v = need(r, group + "eps_v", file, where);
+  c.eps_q = need(r, group + "eps_q", file, where);
+  c.e = need(r, group + void_ratio, file, where);
+  c.breakage = breakage_required || r.has(group + "breakage")
+                   ? need(r, group + "breakage", file, where)
+                   : std::vector<double>(c.p.size(), 0.0);
+  return c;
+}
+
 /// Rows [first, last] of the columns, strains made relative to the first row, rows below p_min
-/// (after the first) dropped; an error if fewer than two rows remain.
-Rows slice(const std::vector<double>& p, const std::vector<double>& q,
-           const std::vector<double>& ea, const std::vector<double>& ev,
-           const std::vector<double>& eq, const std::vector<double>& e,
-           const std::vector<double>& b, std::size_t first, std::size_t last, const Selection& sel,
-           double b_stop) {
+/// (after the first) dropped, and (b_stop > 0) rows after that much further breakage.
+Rows slice(const Rows& c, std::size_t first, std::size_t last, const Selection& sel, double b_stop) {
   Rows r;
-  for (std::size_t i = first; i <= last && i < p.size(); ++i) {
-    if (i > first && p[i] < sel.p_min) continue;
-    if (i > first && b_stop > 0 && !b.empty() && b[i] - b[first] > b_stop) break;
-    r.p.push_back(p[i]);
-    r.q.push_back(q[i]);
-    r.eps_a.push_back(ea[i] - ea[first]);
-    r.eps_v.push_back(ev[i] - ev[first]);
-    r.eps_q.push_back(eq[i] - eq[first]);
-    r.e.push_back(e[i]);
-    r.breakage.push_back(b.empty() ? 0.0 : b[i]);
+  for (std::size_t i = first; i <= last && i < c.p.size(); ++i) {
+    if (i > first && c.p[i] < sel.p_min) continue;
+    if (i > first && b_stop > 0 && c.breakage[i] - c.breakage[first] > b_stop) break;
+    r.p.push_back(c.p[i]);
+    r.q.push_back(c.q[i]);
+    r.eps_a.push_back(c.eps_a[i] - c.eps_a[first]);
+    r.eps_v.push_back(c.eps_v[i] - c.eps_v[first]);
+    r.eps_q.push_back(c.eps_q[i] - c.eps_q[first]);
+    r.e.push_back(c.e[i]);
+    r.breakage.push_back(c.breakage[i]);
   }
   return r;
 }
@@ -93,11 +107,9 @@ std::vector<Path> read_lab_record(const std::string& file, const Selection& sel,
   check_exists(file, where);
   const RecordReader r(file);
   check_kind(r, file, "lab", where);
-  const auto p = need(r, "series/p", file, where), q = need(r, "series/q", file, where);
-  const auto ea = need(r, "series/eps_1", file, where); // z: the axial axis (sigma_1 = s_z)
-  const auto ev = need(r, "series/eps_v", file, where), eq = need(r, "series/eps_q", file, where);
-  const auto e = need(r, "series/e_macro", file, where);
-  const auto b = need(r, "series/breakage", file, where);
+  // z is the axial axis (sigma_1 = s_z): eps_1 is the element test's eps_a.
+  const Rows main = columns(r, "series/", "eps_1", "e_macro", true, file, where);
+  const std::vector<double>& p = main.p;
   std::vector<Path> out;
   // Stages: names, types and row ranges.
   std::vector<std::string> stage_names, stage_types;
@@ -125,7 +137,7 @@ std::vector<Path> read_lab_record(const std::string& file, const Selection& sel,
           "isotropic or oedometer stages");
     // The stage's first row is the previous stage's end state: start there.
     const std::size_t from = f > 0 ? f - 1 : 0;
-    path.rows = slice(p, q, ea, ev, eq, e, b, from, l, sel, 0.0);
+    path.rows = slice(main, from, l, sel, 0.0);
     check_rows(path, where);
     double pmax = 0;
     for (std::size_t i = 0; i <= from; ++i) pmax = std::max(pmax, p[i]);
@@ -139,11 +151,7 @@ std::vector<Path> read_lab_record(const std::string& file, const Selection& sel,
     for (const auto& want : sel.probes) {
       if (std::find(have.begin(), have.end(), want) == have.end())
         bad(where, "probes", want, "no such probe in " + file, "one of: " + joined(have));
-      const std::string g = "probes/" + want + "/series/";
-      const auto pp = need(r, g + "p", file, where), pq = need(r, g + "q", file, where);
-      const auto pa = need(r, g + "eps_1", file, where), pv = need(r, g + "eps_v", file, where);
-      const auto pe = need(r, g + "eps_q", file, where), pvr = need(r, g + "e_macro", file, where);
-      const auto pb = need(r, g + "breakage", file, where);
+      const Rows pr = columns(r, "probes/" + want + "/series/", "eps_1", "e_macro", true, file, where);
       Path path;
       path.name = want;
       path.source = file;
@@ -154,7 +162,7 @@ std::vector<Path> read_lab_record(const std::string& file, const Selection& sel,
       path.dq = dq / len;
       const std::string control = r.attribute("/probes/" + want, "control");
       path.control = control == "strain" ? Control::ProbeStrain : Control::ProbeStress;
-      path.rows = slice(pp, pq, pa, pv, pe, pvr, pb, 0, pp.size() - 1, sel, sel.breakage_stop);
+      path.rows = slice(pr, 0, pr.p.size() - 1, sel, sel.breakage_stop);
       check_rows(path, where);
       start_state(path, pmax);
       out.push_back(std::move(path));
@@ -168,10 +176,8 @@ std::vector<Path> read_element_test_record(const std::string& file, const Select
   check_exists(file, where);
   const RecordReader r(file);
   check_kind(r, file, "element_test", where);
-  const auto p = need(r, "series/p", file, where), q = need(r, "series/q", file, where);
-  const auto ea = need(r, "series/eps_a", file, where), ev = need(r, "series/eps_v", file, where);
-  const auto eq = need(r, "series/eps_q", file, where), e = need(r, "series/e", file, where);
-  const auto b = r.has("series/breakage") ? r.reals("series/breakage") : std::vector<double>{};
+  const Rows all = columns(r, "series/", "eps_a", "e", false, file, where);
+  const std::vector<double>& p = all.p;
   const auto stage = need(r, "series/stage", file, where);
   const auto nst = r.shape("stages/stage_status").at(0);
   std::vector<std::string> names;
@@ -197,7 +203,7 @@ std::vector<Path> read_element_test_record(const std::string& file, const Select
     path.name = want;
     path.source = file;
     const std::size_t from = f > 0 ? f - 1 : 0;
-    path.rows = slice(p, q, ea, ev, eq, e, b, from, l, sel, sel.breakage_stop);
+    path.rows = slice(all, from, l, sel, sel.breakage_stop);
     check_rows(path, where);
     double pmax = 0;
     for (std::size_t i = 0; i <= from; ++i) pmax = std::max(pmax, p[i]);

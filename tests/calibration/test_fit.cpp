@@ -71,6 +71,14 @@ CalibrationSetup setup_for(const std::string& record, bool probes) {
   return s;
 }
 
+/// The fan's setup with 1 % multiplicative noise from `seed` on every measured quantity.
+CalibrationSetup noisy_fan(const std::string& record, unsigned seed) {
+  CalibrationSetup s = setup_for(record, true);
+  std::mt19937 rng(seed);
+  for (auto& p : s.paths) add_noise(p, 0.01, rng);
+  return s;
+}
+
 } // namespace
 
 // Without noise the objective at the optimum is below 1e-10 and the parameters are found to
@@ -198,14 +206,11 @@ TEST(Calibration, BadInputs) {
 TEST(Calibration, NoisyFanRecoversTheTruthAndIntervalsCover) {
   const Truth truth;
   const std::string rec = make_record(truth.values, true);
-  const CalibrationSetup clean = setup_for(rec, true);
   const std::vector<double> t = {0.2, 0.02, 1.25};
   int covered = 0, cases = 0;
   double worst = 0;
   for (unsigned seed = 1; seed <= 20; ++seed) {
-    CalibrationSetup s = clean;
-    std::mt19937 rng(seed);
-    for (auto& p : s.paths) add_noise(p, 0.01, rng);
+    CalibrationSetup s = noisy_fan(rec, seed);
     s.optimiser.starts = 1;
     s.optimiser.threads = 1;
     const FitResult r = calibrate(s);
@@ -228,9 +233,7 @@ TEST(Calibration, NoisyFanRecoversTheTruthAndIntervalsCover) {
 TEST(Calibration, OptimumInvariantToUnitsAndDecimation) {
   const Truth truth;
   const std::string rec = make_record(truth.values, true);
-  CalibrationSetup base = setup_for(rec, true);
-  std::mt19937 rng(7);
-  for (auto& p : base.paths) add_noise(p, 0.01, rng);
+  CalibrationSetup base = noisy_fan(rec, 7);
   base.optimiser.starts = 1;
   const FitResult r0 = calibrate(base);
 
@@ -270,9 +273,7 @@ TEST(Calibration, OptimumInvariantToUnitsAndDecimation) {
 TEST(Calibration, StartsAgreeAndThreadsDoNotChangeTheResult) {
   const Truth truth;
   const std::string rec = make_record(truth.values, true);
-  CalibrationSetup s = setup_for(rec, true);
-  std::mt19937 rng(3);
-  for (auto& p : s.paths) add_noise(p, 0.01, rng);
+  CalibrationSetup s = noisy_fan(rec, 3);
   s.optimiser.starts = 20;
   s.optimiser.threads = 2;
   s.forward.increments = 40; // coarser than the data's 100: the cost of 40 starts stays a few s
