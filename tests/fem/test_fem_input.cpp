@@ -99,3 +99,24 @@ TEST(FemInput, TwoConditionsOnOneComponentAreRejectedAtSetUp) {
     EXPECT_NE(msg.find("second condition"), std::string::npos) << msg;
   }
 }
+
+// A pseudo-time end that the step cap cannot reach (t_end 1e300 used to run for ever) is refused
+// before the run; a run that meets the cap stops as failed with the reason.
+TEST(FemInput, TEndBeyondTheStepCapIsRefused) {
+  expect_has(input_error("mesh: {dim: 2}\n" + elastic + "loading: {t_end: 1.0e300}\n"),
+             {"test.yaml:3", "loading.t_end", "exceed max_steps = 100000", "raise max_steps"});
+  expect_has(input_error("mesh: {dim: 2}\n" + elastic +
+                         "loading: {t_end: 10, dt_max: 0.1, max_steps: 50}\n"),
+             {"loading.t_end", "t_end / dt_max = 100 steps exceed max_steps = 50"});
+}
+
+TEST(FemInput, RunStopsAtTheStepCap) {
+  const auto rep = run_yaml("mesh: {dim: 2, nx: 1, ny: 1}\n" + elastic +
+                            "loading: {t_end: 1, dt: 0.1, dt_max: 0.25, growth: 1, max_steps: 4}\n"
+                            "boundary:\n  - {face: x0, kind: displacement, component: x}\n"
+                            "  - {face: y0, kind: displacement, component: y}\n"
+                            "  - {face: x1, kind: displacement, component: x, rate: 0.01}\n");
+  EXPECT_EQ(rep.status, clastic::fem::RunStatus::Failed);
+  EXPECT_NE(rep.message.find("max_steps = 4"), std::string::npos) << rep.message;
+  EXPECT_EQ(rep.steps.size(), 5u); // the initial state and 4 steps of 0.1 (dt does not grow)
+}

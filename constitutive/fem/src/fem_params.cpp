@@ -108,6 +108,9 @@ const ParamTable& loading_param_table() {
           real("growth", "-", 1.5, 1.0, 10.0, "step factor after an easy step"),
           integer("easy_iterations", 4, 0, 100, "Newton iterations of an easy step"),
           real("cut", "-", 0.5, 0.01, 0.99, "step factor after a failed step", false, false),
+          integer("max_steps", 100000, 1, 100000000,
+                  "load-step attempts (converged and rejected) before the run stops as failed; "
+                  "t_end / dt_max must not exceed it"),
       });
   return t;
 }
@@ -446,6 +449,12 @@ FemConfig read_fem_config(const Section& root, std::vector<ParamValues>* values)
   c.loading.dt_max = lv.real("dt_max");
   c.loading.growth = lv.real("growth");
   c.loading.easy_iterations = static_cast<int>(lv.integer("easy_iterations"));
+  c.loading.max_steps = lv.integer("max_steps");
+  // A run that cannot reach t_end within its step cap would run for ever (t_end 1e300).
+  lv.require(c.loading.t_end / c.loading.dt_max <= double(c.loading.max_steps), "t_end",
+             fmt::format("t_end / dt_max = {:.3g} steps exceed max_steps = {}",
+                         c.loading.t_end / c.loading.dt_max, c.loading.max_steps),
+             "t_end <= max_steps x dt_max (raise max_steps or dt_max)");
   c.loading.cut = lv.real("cut");
   lv.require(c.loading.dt_min <= c.loading.dt, "dt_min", "larger than dt",
              fmt::format("<= dt = {}", c.loading.dt));

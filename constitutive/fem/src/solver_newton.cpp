@@ -277,7 +277,15 @@ FemReport Solver<dim>::run(const InputFile* input,
   const auto& L = cfg_.loading;
   double t = 0, dt = L.dt;
   int cutbacks = 0, n_steps = 0;
+  long attempts = 0;
   while (t < L.t_end * (1 - 1e-12)) {
+    if (++attempts > L.max_steps) {
+      rep.status = RunStatus::Failed;
+      rep.message = fmt::format("stopped at t = {:.6g} of {:.6g}: max_steps = {} load-step "
+                                "attempts reached (raise loading.max_steps or dt_max)",
+                                t, L.t_end, L.max_steps);
+      break;
+    }
     const double h = std::min(dt, L.t_end - t);
     StepRecord rec;
     double cut = 1;

@@ -104,6 +104,7 @@ struct LoadingConfig {
   double dt_max = 0.1;
   double growth = 1.5;      ///< dt factor after an easy step
   int easy_iterations = 4;  ///< a step with at most this many Newton iterations is easy
+  long max_steps = 100000;  ///< load-step attempts before the run stops as failed
   double cut = 0.5;         ///< dt factor after Newton failure (a point's own factor if smaller)
 };
 
