@@ -3,6 +3,9 @@
 
 #include "clastic/dem/system.hpp"
 
+#include <gtest/gtest.h>
+#include <omp.h>
+
 #include <cstdint>
 #include <random>
 
@@ -47,6 +50,25 @@ inline Box periodic_cube(double l) {
   b.hi = {l, l, l};
   b.periodic = {true, true, true};
   return b;
+}
+
+/// The run of `s` used `n` OpenMP threads: its ball ranges are n, and a team of n threads
+/// actually runs here. A thread test fails loudly where the environment caps the team
+/// (OMP_THREAD_LIMIT=1, OMP_NUM_THREADS) instead of comparing one thread with one thread.
+inline void expect_threads(const clastic::dem::System& s, std::size_t n) {
+  EXPECT_EQ(s.thread_split().size(), n + 1)
+      << "the run planned " << (s.thread_split().empty() ? 0 : s.thread_split().size() - 1)
+      << " ball range(s), not " << n;
+  int team = 0;
+#pragma omp parallel num_threads(static_cast<int>(n))
+  {
+#pragma omp single
+    team = omp_get_num_threads();
+  }
+  EXPECT_EQ(team, static_cast<int>(n))
+      << "an OpenMP team of " << n << " threads runs only " << team
+      << " (OMP_THREAD_LIMIT or OMP_NUM_THREADS capping it): the comparison would be of one "
+         "thread with one thread";
 }
 
 } // namespace clastic::dem::testing

@@ -57,6 +57,8 @@ TEST(Determinism, BitwiseIdenticalForOneAndTwoThreads) {
   b.init();
   b.run(2000);
   omp_set_num_threads(saved);
+  clastic::dem::testing::expect_threads(a, 1);
+  clastic::dem::testing::expect_threads(b, 2);
   ASSERT_GT(a.n_rebuilds(), 1);
   ASSERT_EQ(a.balls.size(), b.balls.size());
   for (std::size_t k = 0; k < a.balls.size(); ++k) {

@@ -154,6 +154,8 @@ TEST(EngineForcePass, BatchedPassEqualsTheScalarPassBitwise) {
   a.run(200);
   b.run(200);
   omp_set_num_threads(saved);
+  clastic::dem::testing::expect_threads(a, 2);
+  clastic::dem::testing::expect_threads(b, 2);
   EXPECT_GT(a.n_rebuilds(), 1);
   EXPECT_GT(n_touching(a), std::size_t(100)); // a loose gas, but contacts to compare
   EXPECT_GT(b.energy().friction, 0.0); // sliding happened
@@ -170,6 +172,7 @@ TEST(EngineForcePass, BatchedPassIsThreadCountIndependent) {
   b.init();
   b.run(200);
   omp_set_num_threads(saved);
+  clastic::dem::testing::expect_threads(b, 2);
   expect_same_state(a, b);
 }
 
@@ -187,6 +190,7 @@ template <class Run> void expect_three_threads_match_one(Run&& three) {
     omp_set_num_threads(3);
     three(b);
     omp_set_num_threads(saved);
+    clastic::dem::testing::expect_threads(b, 3);
     expect_same_state(a, b);
     if (energy) {
       EXPECT_EQ(a.energy().friction, b.energy().friction);
