@@ -7,6 +7,7 @@
 #include "clastic/calibration/io.hpp"
 #include "clastic/constitutive/element_test_io.hpp"
 #include "clastic/core/input.hpp"
+#include "clastic/core/record.hpp"
 
 #include <gtest/gtest.h>
 
@@ -284,4 +285,58 @@ TEST(Calibration, StartsAgreeAndThreadsDoNotChangeTheResult) {
   EXPECT_EQ(r1.estimate, r2.estimate);
   EXPECT_EQ(r1.objective, r2.objective);
   std::filesystem::remove(rec);
+}
+
+// The `contours:` section on the main job's record: the levels and basis are read, the probes'
+// contours are fitted (three probes: three points a level), and /contours in the record holds
+// per level the shared-M fit's pc inside its interval, with the basis and the verdict.
+TEST(Calibration, ContoursSectionFitsAndRecordsTheBreakageContours) {
+  const std::string dir = CLASTIC_TEST_DATA_DIR;
+  const auto in = InputFile::parse(
+      "material: {model: mcc, M: 1.2, lambda: 0.01, kappa: 0.005, nu: 0.25}\n"
+      "free:\n  - {name: M, lo: 0.3, hi: 2.5}\n"
+      "data:\n  - {record: " + dir + "/lab_demo.h5, probes: [a, f, g]}\n"
+      "contours: {basis: points, levels: [0.005, 0.01]}\n"
+      "forward: {increments: 50}\n"
+      "optimiser: {starts: 1, global_check: false, profiles: false}\n",
+      "contours.yaml");
+  const CalibrationInput ci = read_calibration(*in);
+  ASSERT_EQ(ci.contour_levels, (std::vector<double>{0.005, 0.01}));
+  EXPECT_EQ(ci.contour_basis, BreakageBasis::Points);
+  const ContourComparison c = fit_contours(ci.setup.paths, ci.contour_levels, ci.contour_basis);
+  ASSERT_EQ(c.points.size(), 2u);
+  for (const auto& pts : c.points) EXPECT_EQ(pts.size(), 3u);
+  const FitResult r = calibrate(ci.setup);
+  const std::string file = (std::filesystem::temp_directory_path() /
+                            ("clastic_contours_" + std::to_string(::getpid()) + ".h5")).string();
+  {
+    RecordWriter w(file, "calibration");
+    write_calibration_record(w, ci, r);
+    write_contours(w, ci, r, c);
+    w.commit();
+  }
+  const RecordReader rr(file);
+  const auto pc = rr.reals("contours/pc"), lo = rr.reals("contours/lower"), hi = rr.reals("contours/upper");
+  ASSERT_EQ(pc.size(), 2u);
+  for (std::size_t i = 0; i < 2; ++i) {
+    EXPECT_LT(lo[i], pc[i]);
+    EXPECT_GT(hi[i], pc[i]);
+    EXPECT_EQ(pc[i], c.shared.pc[i].value);
+  }
+  EXPECT_LT(pc[0], pc[1]); // more breakage, a larger ellipse
+  EXPECT_EQ(rr.attribute("/contours", "basis"), "points");
+  // mcc carries no breakage law: no model ellipse at the levels.
+  EXPECT_TRUE(std::isnan(rr.reals("contours/model/pc")[0]));
+  // Contours without probes are an input error naming the section.
+  try {
+    (void)read_calibration(*InputFile::parse(
+        "material: {model: mcc}\nfree:\n  - {name: M, lo: 0.5, hi: 2}\n"
+        "data:\n  - {record: " + dir + "/lab_demo.h5, stages: [load]}\n"
+        "contours: {levels: [0.01]}\n",
+        "c.yaml"));
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("no probes"), std::string::npos) << e.what();
+  }
+  std::filesystem::remove(file);
 }
