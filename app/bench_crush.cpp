@@ -14,7 +14,7 @@
 #include "clastic/core/error.hpp"
 #include "clastic/core/input.hpp"
 #include "clastic/core/mpi.hpp"
-#include "clastic/dem/crush.hpp"
+#include "clastic/dem/crush/crush.hpp"
 
 #include <fmt/format.h>
 #include <omp.h>

@@ -6,9 +6,9 @@
 #include "commands.hpp"
 
 #include "clastic/core/error.hpp"
-#include "clastic/dem/ball_csv.hpp"
-#include "clastic/dem/granular20k.hpp"
-#include "clastic/dem/measures.hpp"
+#include "clastic/dem/io/ball_csv.hpp"
+#include "clastic/dem/io/granular20k.hpp"
+#include "clastic/dem/engine/measures.hpp"
 
 #include <fmt/format.h>
 #include <omp.h>

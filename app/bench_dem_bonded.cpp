@@ -14,9 +14,9 @@
 #include "commands.hpp"
 
 #include "clastic/core/error.hpp"
-#include "clastic/dem/bonded_lattice.hpp"
-#include "clastic/dem/measures.hpp"
-#include "clastic/dem/vtk.hpp"
+#include "clastic/dem/samples/bonded_lattice.hpp"
+#include "clastic/dem/engine/measures.hpp"
+#include "clastic/dem/io/vtk.hpp"
 
 #include <fmt/format.h>
 #include <malloc.h>

@@ -18,9 +18,9 @@
 #include "commands.hpp"
 
 #include "clastic/core/error.hpp"
-#include "clastic/dem/ball_csv.hpp"
-#include "clastic/dem/granular20k.hpp"
-#include "clastic/dem/scene_geometry.hpp"
+#include "clastic/dem/io/ball_csv.hpp"
+#include "clastic/dem/io/granular20k.hpp"
+#include "clastic/dem/io/scene_geometry.hpp"
 
 #include <fmt/format.h>
 #include <omp.h>

@@ -6,7 +6,7 @@
 #include "clastic/core/log.hpp"
 #include "clastic/core/mpi.hpp"
 #include "clastic/core/record.hpp"
-#include "clastic/dem/crush.hpp"
+#include "clastic/dem/crush/crush.hpp"
 
 #include <fmt/format.h>
 

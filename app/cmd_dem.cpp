@@ -6,10 +6,10 @@
 #include "clastic/core/input.hpp"
 #include "clastic/core/log.hpp"
 #include "clastic/core/record.hpp"
-#include "clastic/dem/ball_csv.hpp"
-#include "clastic/dem/checkpoint.hpp"
-#include "clastic/dem/run.hpp"
-#include "clastic/dem/scene.hpp"
+#include "clastic/dem/io/ball_csv.hpp"
+#include "clastic/dem/io/checkpoint.hpp"
+#include "clastic/dem/io/run.hpp"
+#include "clastic/dem/io/scene.hpp"
 
 #include <fmt/format.h>
 #ifdef _OPENMP

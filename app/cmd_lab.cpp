@@ -9,8 +9,8 @@
 #include "clastic/core/log.hpp"
 #include "clastic/core/mpi.hpp"
 #include "clastic/core/record.hpp"
-#include "clastic/dem/lab_checkpoint.hpp"
-#include "clastic/dem/lab_input.hpp"
+#include "clastic/dem/lab/lab_checkpoint.hpp"
+#include "clastic/dem/lab/lab_input.hpp"
 
 #include <fmt/format.h>
 

@@ -6,12 +6,12 @@
 #include "clastic/constitutive/model.hpp"
 #include "clastic/core/files.hpp"
 #include "clastic/core/glossary.hpp"
-#include "clastic/dem/crush.hpp"
-#include "clastic/dem/sample_prepare.hpp"
-#include "clastic/dem/grain.hpp"
-#include "clastic/dem/grain_strength.hpp"
-#include "clastic/dem/lab_input.hpp"
-#include "clastic/dem/scene.hpp"
+#include "clastic/dem/crush/crush.hpp"
+#include "clastic/dem/samples/sample_prepare.hpp"
+#include "clastic/dem/grains/grain.hpp"
+#include "clastic/dem/grains/grain_strength.hpp"
+#include "clastic/dem/lab/lab_input.hpp"
+#include "clastic/dem/io/scene.hpp"
 #ifdef CLASTIC_HAVE_FEM
 #include "clastic/fem/fem_params.hpp"
 #endif

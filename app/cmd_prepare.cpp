@@ -6,9 +6,9 @@
 #include "clastic/core/input.hpp"
 #include "clastic/core/log.hpp"
 #include "clastic/core/record.hpp"
-#include "clastic/dem/measures.hpp"
-#include "clastic/dem/sample_prepare.hpp"
-#include "clastic/dem/vtk.hpp"
+#include "clastic/dem/engine/measures.hpp"
+#include "clastic/dem/samples/sample_prepare.hpp"
+#include "clastic/dem/io/vtk.hpp"
 
 #include <fmt/format.h>
 #include <omp.h>

@@ -1,5 +1,5 @@
 # clastic_dem: the DEM engine, grains and lab protocols. Depends on core only, never on deal.II.
-file(GLOB CLASTIC_DEM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+file(GLOB CLASTIC_DEM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*/*.cpp)
 if(CLASTIC_DEM_SOURCES)
   add_library(clastic_dem ${CLASTIC_DEM_SOURCES})
   add_library(clastic::dem ALIAS clastic_dem)

@@ -8,8 +8,8 @@
 #include "clastic/core/error.hpp"
 #include "clastic/core/input.hpp"
 #include "clastic/core/record.hpp"
-#include "clastic/dem/crush.hpp"
-#include "clastic/dem/sample_prepare.hpp"
+#include "clastic/dem/crush/crush.hpp"
+#include "clastic/dem/samples/sample_prepare.hpp"
 #include "clastic/study/tables.hpp"
 
 #include <fmt/format.h>

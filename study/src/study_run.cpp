@@ -15,9 +15,9 @@
 #include "clastic/core/log.hpp"
 #include "clastic/core/mpi.hpp"
 #include "clastic/core/version.hpp"
-#include "clastic/dem/crush.hpp"
-#include "clastic/dem/lab_input.hpp"
-#include "clastic/dem/sample_prepare.hpp"
+#include "clastic/dem/crush/crush.hpp"
+#include "clastic/dem/lab/lab_input.hpp"
+#include "clastic/dem/samples/sample_prepare.hpp"
 
 #include <fmt/format.h>
 

@@ -1,7 +1,7 @@
 // Small scenes shared by the DEM tests.
 #pragma once
 
-#include "clastic/dem/system.hpp"
+#include "clastic/dem/engine/system.hpp"
 
 #include <gtest/gtest.h>
 #include <omp.h>

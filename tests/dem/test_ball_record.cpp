@@ -3,9 +3,9 @@
 // decimal form finds awkward come back bitwise, and pass timing leaves the run unchanged.
 #include "clastic/core/error.hpp"
 #include "clastic/core/record.hpp"
-#include "clastic/dem/ball_csv.hpp"
-#include "clastic/dem/granular20k.hpp"
-#include "clastic/dem/system.hpp"
+#include "clastic/dem/io/ball_csv.hpp"
+#include "clastic/dem/io/granular20k.hpp"
+#include "clastic/dem/engine/system.hpp"
 
 #include <gtest/gtest.h>
 

@@ -4,8 +4,8 @@
 // that stays at rest with every bond intact, and a compression that breaks bonds where grains
 // are loaded (flawed bonds first).
 #include "clastic/core/error.hpp"
-#include "clastic/dem/bonded_lattice.hpp"
-#include "clastic/dem/crush.hpp"
+#include "clastic/dem/samples/bonded_lattice.hpp"
+#include "clastic/dem/crush/crush.hpp"
 
 #include <gtest/gtest.h>
 

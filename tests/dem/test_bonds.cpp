@@ -1,7 +1,7 @@
 // PFC contact bonds against their definition: a bonded pair pulled apart breaks at its tensile
 // strength; sheared under compression it breaks at its shear strength and then slides with
 // Coulomb friction; a bonded pair feels the bond only (no contact force on top).
-#include "clastic/dem/system.hpp"
+#include "clastic/dem/engine/system.hpp"
 
 #include <gtest/gtest.h>
 

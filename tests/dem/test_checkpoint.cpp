@@ -1,7 +1,7 @@
 // A run killed at step k and resumed from its last checkpoint reaches the bitwise-identical
 // final state and record series of an uninterrupted run, with frictional shear histories, wall
 // histories, and bonds both intact and broken in play (issue 3 item 7).
-#include "clastic/dem/checkpoint.hpp"
+#include "clastic/dem/io/checkpoint.hpp"
 
 #include <gtest/gtest.h>
 #include <fmt/format.h>

@@ -1,6 +1,6 @@
 // The linear contact kernel on its own: symmetry in the pair, the Coulomb limit, incremental
 // shear rotated into the contact plane.
-#include "clastic/dem/contact_linear.hpp"
+#include "clastic/dem/engine/contact_linear.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,6 +1,6 @@
 // Results identical for any thread count (each ball sums its own interactions in a fixed
 // order): compare the whole state bitwise after a run with 1 and with 2 OpenMP threads.
-#include "clastic/dem/system.hpp"
+#include "clastic/dem/engine/system.hpp"
 
 #include "dem_fixtures.hpp"
 

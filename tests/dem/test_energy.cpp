@@ -1,6 +1,6 @@
 // Energy balance of the integrator and the dissipative effects.
-#include "clastic/dem/measures.hpp"
-#include "clastic/dem/system.hpp"
+#include "clastic/dem/engine/measures.hpp"
+#include "clastic/dem/engine/system.hpp"
 
 #include "dem_fixtures.hpp"
 

@@ -1,8 +1,8 @@
 // A bond that breaks joins the contact pair list at once, without a neighbour rebuild
 // (System::insert_broken_pairs): the list must stay a superset of the touching pairs that are
 // not joined by an intact bond, as a fresh build would give.
-#include "clastic/dem/bonded_lattice.hpp"
-#include "clastic/dem/measures.hpp"
+#include "clastic/dem/samples/bonded_lattice.hpp"
+#include "clastic/dem/engine/measures.hpp"
 
 #include <gtest/gtest.h>
 

@@ -5,7 +5,7 @@
 // sums contact forces alone measures zero stress and compresses at its rate cap for ever; the
 // Love-Weber stress with the bonds (measure()) must reach the target, and the work the cell
 // does must equal what the sample stores and dissipates.
-#include "clastic/dem/measures.hpp"
+#include "clastic/dem/engine/measures.hpp"
 
 #include "dem_fixtures.hpp"
 

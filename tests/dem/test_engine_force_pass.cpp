@@ -3,8 +3,8 @@
 // results, for every combination of the viscous and tangential effects, for a ball whose listed
 // pairs overflow one batch, and for any number of threads.
 #include "clastic/core/error.hpp"
-#include "clastic/dem/contact_linear_batch.hpp"
-#include "clastic/dem/system.hpp"
+#include "clastic/dem/engine/contact_linear_batch.hpp"
+#include "clastic/dem/engine/system.hpp"
 
 #include "dem_fixtures.hpp"
 

@@ -3,7 +3,7 @@
 // overlap reported, the same random placement. References here are those all-pairs loops.
 #include "clastic/core/error.hpp"
 #include "clastic/core/input.hpp"
-#include "clastic/dem/scene_geometry.hpp"
+#include "clastic/dem/io/scene_geometry.hpp"
 
 #include "dem_fixtures.hpp"
 

@@ -3,9 +3,9 @@
 // along each wall's normal equals the wall's stress, since the mean stress of a body in
 // equilibrium is (1/V) sum x (x) F over its boundary forces (Love 1927). The run series keeps
 // both and their relative difference (measure_row).
-#include "clastic/dem/measures.hpp"
-#include "clastic/dem/run.hpp"
-#include "clastic/dem/scene_geometry.hpp"
+#include "clastic/dem/engine/measures.hpp"
+#include "clastic/dem/io/run.hpp"
+#include "clastic/dem/io/scene_geometry.hpp"
 
 #include <gtest/gtest.h>
 

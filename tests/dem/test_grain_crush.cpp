@@ -3,7 +3,7 @@
 // any thread count and survive the packing that carries them between MPI ranks.
 #include "clastic/core/error.hpp"
 #include "clastic/core/record.hpp"
-#include "clastic/dem/crush.hpp"
+#include "clastic/dem/crush/crush.hpp"
 
 #include <gtest/gtest.h>
 

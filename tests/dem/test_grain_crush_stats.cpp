@@ -1,7 +1,7 @@
 // The engine-independent parts of the platen test: failure criterion and population runner.
 #include "clastic/core/error.hpp"
-#include "clastic/dem/crush.hpp"
-#include "clastic/dem/random.hpp"
+#include "clastic/dem/crush/crush.hpp"
+#include "clastic/dem/engine/random.hpp"
 
 #include <gtest/gtest.h>
 

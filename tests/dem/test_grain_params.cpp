@@ -1,6 +1,6 @@
 // The declared `grain` section: values, defaults and clear errors for bad grain definitions.
 #include "clastic/core/input.hpp"
-#include "clastic/dem/grain.hpp"
+#include "clastic/dem/grains/grain.hpp"
 
 #include <gtest/gtest.h>
 

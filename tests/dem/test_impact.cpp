@@ -3,8 +3,8 @@
 //   m_eff delta'' + m_eff gamma_n delta' + kn delta = 0,  omega0^2 = kn / m_eff,
 //   contact duration t_c = pi / sqrt(omega0^2 - gamma_n^2 / 4),
 //   restitution e = exp(-gamma_n t_c / 2)   (contact ends when delta returns to zero: no clamp).
-#include "clastic/dem/measures.hpp"
-#include "clastic/dem/system.hpp"
+#include "clastic/dem/engine/measures.hpp"
+#include "clastic/dem/engine/system.hpp"
 
 #include <gtest/gtest.h>
 

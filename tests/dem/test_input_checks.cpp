@@ -2,8 +2,8 @@
 // geometry is an input error before any grid is built, a fixed time step above the critical
 // one is refused, a ball leaving the domain or a state going non-finite stops the run naming
 // the step, the ball and the quantity, and the neighbour grid stays bounded.
-#include "clastic/dem/neighbor.hpp"
-#include "clastic/dem/scene.hpp"
+#include "clastic/dem/engine/neighbor.hpp"
+#include "clastic/dem/io/scene.hpp"
 
 #include "dem_fixtures.hpp"
 

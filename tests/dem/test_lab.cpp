@@ -3,8 +3,8 @@
 // without breakage, quasi-static loading.
 #include "test_lab_fixture.hpp"
 
-#include "clastic/dem/lab_input.hpp"
-#include "clastic/dem/vtk.hpp"
+#include "clastic/dem/lab/lab_input.hpp"
+#include "clastic/dem/io/vtk.hpp"
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>

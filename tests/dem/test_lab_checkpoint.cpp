@@ -7,7 +7,7 @@
 #include "test_lab_fixture.hpp"
 
 #include "clastic/core/error.hpp"
-#include "clastic/dem/lab_checkpoint.hpp"
+#include "clastic/dem/lab/lab_checkpoint.hpp"
 
 #include <gtest/gtest.h>
 

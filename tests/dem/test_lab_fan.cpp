@@ -5,7 +5,7 @@
 
 #include "clastic/core/mpi.hpp"
 #include "clastic/core/record.hpp"
-#include "clastic/dem/lab_input.hpp"
+#include "clastic/dem/lab/lab_input.hpp"
 
 #include <gtest/gtest.h>
 

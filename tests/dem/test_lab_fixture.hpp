@@ -5,7 +5,7 @@
 // seconds) and copied by each test, as a probe fan copies its branch state.
 #pragma once
 
-#include "clastic/dem/lab.hpp"
+#include "clastic/dem/lab/lab.hpp"
 
 #include <map>
 

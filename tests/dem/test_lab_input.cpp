@@ -1,7 +1,7 @@
 // `clastic lab` input files: a good file gives the stages and the fan; bad ones give messages
 // with file:line, the key, the value and what is allowed.
 #include "clastic/core/input.hpp"
-#include "clastic/dem/lab_input.hpp"
+#include "clastic/dem/lab/lab_input.hpp"
 
 #include <gtest/gtest.h>
 

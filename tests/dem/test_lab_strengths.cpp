@@ -3,7 +3,7 @@
 // draw (grid_sample), which comes from the same per-grain seeds by its own code path.
 #include "clastic/core/error.hpp"
 #include "clastic/core/input.hpp"
-#include "clastic/dem/lab_input.hpp"
+#include "clastic/dem/lab/lab_input.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,7 +1,7 @@
 // PFC local damping (Cundall 1987; System::finish_pass) against closed forms, on the branches
 // the free fall of test_energy.cpp does not reach: a force against the motion (F v < 0, the
 // damped force grows to |F| (1 + alpha)) and the torque part (a spin against its torque).
-#include "clastic/dem/system.hpp"
+#include "clastic/dem/engine/system.hpp"
 
 #include <gtest/gtest.h>
 

@@ -2,7 +2,7 @@
 // list): for one bond in a periodic cell, sigma = F_n |d| n (x) n / V exactly (F_n = kn (d0 -
 // |d|), negative in tension; Love 1927, compression positive), also across the periodic
 // boundary; a bond broken in tension carries nothing.
-#include "clastic/dem/measures.hpp"
+#include "clastic/dem/engine/measures.hpp"
 
 #include "dem_fixtures.hpp"
 

@@ -1,8 +1,8 @@
 // The neighbour search finds exactly the brute-force set of pairs within reach, on random
 // polydisperse packings in periodic and open domains; and, while a system moves and deforms,
 // no touching pair is ever missing from the list between rebuilds.
-#include "clastic/dem/neighbor.hpp"
-#include "clastic/dem/system.hpp"
+#include "clastic/dem/engine/neighbor.hpp"
+#include "clastic/dem/engine/system.hpp"
 
 #include "dem_fixtures.hpp"
 

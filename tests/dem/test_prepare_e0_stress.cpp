@@ -16,8 +16,8 @@
 #include "clastic/core/error.hpp"
 #include "clastic/core/input.hpp"
 #include "clastic/core/record.hpp"
-#include "clastic/dem/measures.hpp"
-#include "clastic/dem/sample_prepare.hpp"
+#include "clastic/dem/engine/measures.hpp"
+#include "clastic/dem/samples/sample_prepare.hpp"
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>

@@ -3,7 +3,7 @@
 // the tolerance, the bisection's bracket invariant for either orientation and for a non-monotone
 // e(mu), the two kinds of unreachable e0 (nothing bisected), and the best kept when the
 // evaluations run out.
-#include "clastic/dem/sample_e_control.hpp"
+#include "clastic/dem/samples/sample_e_control.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,7 +1,7 @@
 // The record of a DEM run has the expected datasets with their glossary units, and its series
 // agree with the physics of the scene: a bonded pair pulled apart breaks once, in tension, at
 // its tensile strength (PFC contact bond, docs/dem.md).
-#include "clastic/dem/run.hpp"
+#include "clastic/dem/io/run.hpp"
 
 #include <gtest/gtest.h>
 

@@ -7,8 +7,8 @@
 #pragma once
 
 #include "clastic/core/input.hpp"
-#include "clastic/dem/measures.hpp"
-#include "clastic/dem/sample_prepare.hpp"
+#include "clastic/dem/engine/measures.hpp"
+#include "clastic/dem/samples/sample_prepare.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,7 +1,7 @@
 // The `clastic prepare` input (sample_params.cpp): bad inputs are errors with file:line, key,
 // value and what is allowed; nothing is silently fixed.
 #include "clastic/core/input.hpp"
-#include "clastic/dem/sample_prepare.hpp"
+#include "clastic/dem/samples/sample_prepare.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,7 +1,7 @@
 // Sample preparation, step 1 (sample_prepare.hpp): the box of a macro void ratio and random
 // sequential placement of exo-spheres without overlap.
 #include "clastic/core/error.hpp"
-#include "clastic/dem/sample_prepare.hpp"
+#include "clastic/dem/samples/sample_prepare.hpp"
 
 #include <gtest/gtest.h>
 

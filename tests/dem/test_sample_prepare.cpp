@@ -12,8 +12,8 @@
 #include "test_sample_fixture.hpp"
 
 #include "clastic/core/record.hpp"
-#include "clastic/dem/crush.hpp"
-#include "clastic/dem/measures.hpp"
+#include "clastic/dem/crush/crush.hpp"
+#include "clastic/dem/engine/measures.hpp"
 
 #include <gtest/gtest.h>
 #include <omp.h>

@@ -1,6 +1,6 @@
 // Malformed scenes get their messages (file:line, key, value, allowed), and a good scene builds
 // the effects its sections name and nothing else.
-#include "clastic/dem/scene.hpp"
+#include "clastic/dem/io/scene.hpp"
 
 #include <gtest/gtest.h>
 

@@ -3,7 +3,7 @@
 // (one contact and one bond across the periodic boundary, one contact where a bond broke), and
 // every number reads back bit for bit. The .pvd lists each snapshot with its time.
 #include "clastic/core/error.hpp"
-#include "clastic/dem/vtk.hpp"
+#include "clastic/dem/io/vtk.hpp"
 
 #include <gtest/gtest.h>
 

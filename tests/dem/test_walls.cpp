@@ -1,8 +1,8 @@
 // Walls: a ball on an inclined wall starts to slide at tan(theta) = mu; a servo wall holds its
 // target stress; the critical time step of a two-ball contact; set-up rejects bad combinations.
-#include "clastic/dem/measures.hpp"
-#include "clastic/dem/run.hpp"
-#include "clastic/dem/system.hpp"
+#include "clastic/dem/engine/measures.hpp"
+#include "clastic/dem/io/run.hpp"
+#include "clastic/dem/engine/system.hpp"
 
 #include "clastic/core/error.hpp"
 

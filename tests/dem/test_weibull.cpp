@@ -2,8 +2,8 @@
 // computation on a published data set, and their sampling behaviour over repeated seeds.
 #include "clastic/core/error.hpp"
 #include "clastic/core/record.hpp"
-#include "clastic/dem/random.hpp"
-#include "clastic/dem/weibull.hpp"
+#include "clastic/dem/engine/random.hpp"
+#include "clastic/dem/grains/weibull.hpp"
 
 #include <gtest/gtest.h>
 
