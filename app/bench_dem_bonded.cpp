@@ -80,7 +80,7 @@ std::size_t public_array_bytes(const dem::System& s) {
   const auto& q = s.pairs();
   return bytes(p.x) + bytes(p.v) + bytes(p.w) + bytes(p.f) + bytes(p.t) + bytes(p.r) + bytes(p.m) +
          bytes(p.inv_m) + bytes(p.inv_i) + bytes(p.id) + bytes(p.grain) + bytes(b.i) + bytes(b.j) +
-         bytes(b.d0) + bytes(b.kn) + bytes(b.ks) + bytes(b.tensile) + bytes(b.shear) + bytes(b.us) +
+         bytes(b.d0) + bytes(b.kn) + bytes(b.ks) + bytes(b.normal_strength) + bytes(b.shear_strength) + bytes(b.us) +
          bytes(b.alive) + bytes(b.grain) + bytes(q.i) + bytes(q.j) + bytes(q.image) +
          bytes(q.first) + bytes(s.shear_history()) +
          bytes(s.pair_reaction()) + bytes(s.bond_forces());

@@ -173,6 +173,26 @@ ParamTable::ParamTable(std::string section, std::string doc, std::vector<ParamSp
                                section_ + "'");
 }
 
+ParamTable&& ParamTable::renamed(std::string old_name, std::string new_name) && {
+  if (!find(new_name))
+    throw std::logic_error("renamed key '" + old_name + "' -> '" + new_name + "': '" + new_name +
+                           "' is not declared in '" + section_ + "'");
+  if (find(old_name))
+    throw std::logic_error("renamed key '" + old_name + "' is still declared in '" + section_ + "'");
+  renamed_.emplace_back(std::move(old_name), std::move(new_name));
+  return std::move(*this);
+}
+
+void ParamTable::check_renamed(const std::string& key, const SourceLocation& where,
+                               const std::string& path) const {
+  for (const auto& [from, to] : renamed_)
+    if (key == from) {
+      std::string to_path = path;
+      to_path.replace(to_path.size() - from.size(), from.size(), to);
+      throw InputError(where, path, "", "this key was renamed", "write " + to_path);
+    }
+}
+
 const ParamSpec* ParamTable::find(const std::string& name) const {
   for (const auto& s : specs_)
     if (s.name == name) return &s;
@@ -226,6 +246,7 @@ ParamValues ParamTable::read(const Section& sec, const std::vector<std::string>&
       const auto key = kv.first.as<std::string>();
       if (find(key) || std::find(extra_keys.begin(), extra_keys.end(), key) != extra_keys.end())
         continue;
+      check_renamed(key, sec.where(kv.first), sec.key_path(key));
       std::vector<std::string> names;
       for (const auto& s : specs_) names.push_back(s.name);
       names.insert(names.end(), extra_keys.begin(), extra_keys.end());
@@ -377,6 +398,12 @@ std::string ParamTable::markdown() const {
     out += fmt::format("| `{}` | {} | {} | {} | {} |\n", s.name, markdown_cell(s.unit),
                        markdown_cell(s.default_str()), markdown_cell(s.allowed()),
                        markdown_cell(s.doc));
+  if (!renamed_.empty()) {
+    out += "\nRenamed keys (an input using the old name is refused with the new one): ";
+    for (std::size_t k = 0; k < renamed_.size(); ++k)
+      out += fmt::format("{}`{}` -> `{}`", k ? ", " : "", renamed_[k].first, renamed_[k].second);
+    out += ".\n";
+  }
   return out + "\n";
 }
 

@@ -56,6 +56,32 @@ TEST(Params, UnknownKeyNamesFileLineKeyAndChoices) {
   EXPECT_NE(msg.find("lambda"), std::string::npos) << msg;
 }
 
+TEST(Params, ARenamedKeyNamesItsNewName) {
+  static const ParamTable t = ParamTable("contact", "renamed keys",
+                                         {positive("ks", "N/m", 1.0, "shear stiffness")})
+                                  .renamed("kt", "ks");
+  auto f = InputFile::parse("sim:\n  contact:\n    kt: 5.0\n", "old.yaml");
+  std::string msg;
+  try {
+    (void)f->root().child("sim").child("contact").read(t);
+  } catch (const InputError& e) {
+    msg = e.what();
+  }
+  EXPECT_NE(msg.find("old.yaml:3"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("sim.contact.kt"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("renamed"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("write sim.contact.ks"), std::string::npos) << msg;
+  EXPECT_EQ(msg.find("unknown key"), std::string::npos) << msg;
+  // The new name reads; a rename to an undeclared name or of a declared one is a logic error.
+  auto g = InputFile::parse("contact:\n  ks: 5.0\n", "new.yaml");
+  EXPECT_DOUBLE_EQ(g->root().child("contact").read(t).real("ks"), 5.0);
+  EXPECT_THROW((void)ParamTable("c", "", {positive("ks", "N/m", 1.0, "")}).renamed("kt", "kx"),
+               std::logic_error);
+  EXPECT_THROW((void)ParamTable("c", "", {positive("ks", "N/m", 1.0, "")}).renamed("ks", "ks"),
+               std::logic_error);
+  EXPECT_NE(t.markdown().find("`kt` -> `ks`"), std::string::npos);
+}
+
 TEST(Params, OutOfRangeNamesValueAndBounds) {
   const auto msg = error_of("material:\n  kappa: 0.02\n  nu: 0.5\n");
   EXPECT_NE(msg.find("case.yaml:3"), std::string::npos) << msg;

@@ -106,8 +106,8 @@ TEST(BondedLattice, StrengthsFollowTheFlawSchemeOfEachGrain) {
   for (std::size_t g = 0; g < lat.n_grains; ++g) {
     const BondStrengths st = draw_bond_strengths(spec.strength, 228, population_seed(spec.seed, g));
     for (std::size_t k = 0; k < 228; ++k) {
-      EXPECT_EQ(s.bonds.tensile[g * 228 + k], st.normal[k]);
-      EXPECT_EQ(s.bonds.shear[g * 228 + k], st.shear[k]);
+      EXPECT_EQ(s.bonds.normal_strength[g * 228 + k], st.normal_strength[k]);
+      EXPECT_EQ(s.bonds.shear_strength[g * 228 + k], st.shear_strength[k]);
       flawed += st.flawed[k];
     }
   }
@@ -204,7 +204,7 @@ TEST(BondedLattice, CompressionBreaksBondsWhereGrainsAreLoaded) {
     EXPECT_EQ(s.balls.grain[std::size_t(e.ball_j)], e.grain);
   }
   for (std::size_t k = 0; k < s.bonds.size(); ++k)
-    if (!s.bonds.alive[k] && s.bonds.tensile[k] < spec.strength.normal_strength) ++flawed_broken;
+    if (!s.bonds.alive[k] && s.bonds.normal_strength[k] < spec.strength.normal_strength) ++flawed_broken;
   // Flawed bonds are 20 times weaker: they make up far more of the broken bonds than of all
   // bonds (30 % on average).
   const double flawed_share_all = double(lat.n_flawed) / double(lat.n_bonds);

@@ -38,8 +38,8 @@ TEST(BondStrength, ConstantGivesEveryBondTheSameStrengths) {
   b.shear_strength = 2.0;
   const auto s = draw_bond_strengths(b, 228, 1);
   for (std::size_t i = 0; i < 228; ++i) {
-    EXPECT_EQ(s.normal[i], 3.0);
-    EXPECT_EQ(s.shear[i], 2.0);
+    EXPECT_EQ(s.normal_strength[i], 3.0);
+    EXPECT_EQ(s.shear_strength[i], 2.0);
     EXPECT_EQ(s.flawed[i], 0);
   }
 }
@@ -66,8 +66,8 @@ TEST(BondStrength, FlawSchemeHasTheMeanAndSpreadOfItsTwoLevelDraw) {
     for (std::size_t i = 0; i < n; ++i) {
       k += s.flawed[i];
       const double x = s.flawed[i] ? 0.05 : 1.0;
-      EXPECT_EQ(s.normal[i], x * b.normal_strength);
-      EXPECT_EQ(s.shear[i], x * b.shear_strength);
+      EXPECT_EQ(s.normal_strength[i], x * b.normal_strength);
+      EXPECT_EQ(s.shear_strength[i], x * b.shear_strength);
     }
     const double f = double(k) / double(n);
     sum += f;
@@ -91,10 +91,10 @@ TEST(BondStrength, WeibullNormalAndListFactorsHaveTheirMoments) {
     const auto s = draw_bond_strengths(b, n, 3);
     const double mu = std::tgamma(1.25), var = std::tgamma(1.5) - mu * mu;
     double m = 0;
-    for (double x : s.normal)
+    for (double x : s.normal_strength)
       m += x / double(n);
     EXPECT_NEAR(m, mu, 4.5 * std::sqrt(var / double(n)));
-    EXPECT_EQ(s.normal, s.shear) << "one factor for both by default";
+    EXPECT_EQ(s.normal_strength, s.shear_strength) << "one factor for both by default";
   }
   {
     // cv = 0.2: truncation at 0 removes 3e-7 of the mass, negligible here.
@@ -104,14 +104,14 @@ TEST(BondStrength, WeibullNormalAndListFactorsHaveTheirMoments) {
     b.independent_shear = true;
     const auto s = draw_bond_strengths(b, n, 4);
     double m = 0, v = 0;
-    for (double x : s.normal)
+    for (double x : s.normal_strength)
       m += x / double(n);
-    for (double x : s.normal)
+    for (double x : s.normal_strength)
       v += (x - m) * (x - m) / double(n - 1);
     EXPECT_NEAR(m, 1.0, 4.5 * 0.2 / std::sqrt(double(n)));
     EXPECT_NEAR(std::sqrt(v), 0.2, 4.5 * 0.2 / std::sqrt(2.0 * double(n)));
-    EXPECT_NE(s.normal, s.shear);
-    for (double x : s.normal)
+    EXPECT_NE(s.normal_strength, s.shear_strength);
+    for (double x : s.normal_strength)
       EXPECT_GT(x, 0.0);
   }
   {
@@ -120,7 +120,7 @@ TEST(BondStrength, WeibullNormalAndListFactorsHaveTheirMoments) {
     b.normal_strength = 1.0;
     const auto s = draw_bond_strengths(b, n, 5);
     std::map<double, int> count;
-    for (double x : s.normal)
+    for (double x : s.normal_strength)
       ++count[x];
     EXPECT_EQ(count.size(), 4u);
     for (const auto& [x, k] : count)
@@ -132,7 +132,7 @@ TEST(BondStrength, SameSeedSameStrengths) {
   const auto b = scheme(StrengthScheme::Flaws);
   const auto x = draw_bond_strengths(b, 228, 42), y = draw_bond_strengths(b, 228, 42);
   const auto z = draw_bond_strengths(b, 228, 43);
-  EXPECT_EQ(x.normal, y.normal);
+  EXPECT_EQ(x.normal_strength, y.normal_strength);
   EXPECT_EQ(x.unflawed_probability, y.unflawed_probability);
   EXPECT_NE(x.flawed, z.flawed);
 }

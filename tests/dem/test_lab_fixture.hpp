@@ -58,12 +58,12 @@ inline const PackedSample& packed_sample(double bond_strength = 5.0, double p0 =
   // Packed with bonds a million times stronger, then given their strengths (the paper's
   // preparation does the same): the packed state is bitwise the same for every bond strength.
   BondList& b = ps.sample.system.bonds;
-  const std::vector<double> tensile = b.tensile, shear = b.shear;
-  for (auto& x : b.tensile) x *= 1e6;
-  for (auto& x : b.shear) x *= 1e6;
+  const std::vector<double> tensile = b.normal_strength, shear = b.shear_strength;
+  for (auto& x : b.normal_strength) x *= 1e6;
+  for (auto& x : b.shear_strength) x *= 1e6;
   ps.packing = run_stage(ps.sample, isotropic_stage(p0), 0, small_control(), ps.ref, ps.series);
-  b.tensile = tensile;
-  b.shear = shear;
+  b.normal_strength = tensile;
+  b.shear_strength = shear;
   // Strains of the tests count from the packed state.
   ps.ref.length0 = box_size(ps.sample.system);
   return cache.emplace(std::make_pair(bond_strength, p0), std::move(ps)).first->second;

@@ -33,9 +33,9 @@ TEST(LabStrengths, RedrawWithTheSameSchemeGivesTheBuildersStrengthsBitwise) {
   redraw_bond_strengths(s, small_grid(StrengthScheme::Flaws, 5.0).bonds);
   std::size_t weak = 0;
   for (std::size_t k = 0; k < s.system.bonds.size(); ++k) {
-    EXPECT_EQ(s.system.bonds.tensile[k], flawed.system.bonds.tensile[k]) << k;
-    EXPECT_EQ(s.system.bonds.shear[k], flawed.system.bonds.shear[k]) << k;
-    weak += s.system.bonds.tensile[k] < 5.0 ? 1 : 0;
+    EXPECT_EQ(s.system.bonds.normal_strength[k], flawed.system.bonds.normal_strength[k]) << k;
+    EXPECT_EQ(s.system.bonds.shear_strength[k], flawed.system.bonds.shear_strength[k]) << k;
+    weak += s.system.bonds.normal_strength[k] < 5.0 ? 1 : 0;
   }
   EXPECT_GT(weak, 0u); // the flaw scheme did act (flawed bonds at 5 % of 5 N)
 }
@@ -44,8 +44,8 @@ TEST(LabStrengths, RedrawToConstantGivesEveryBondThatStrength) {
   Sample s = grid_sample(small_grid(StrengthScheme::Flaws, 5.0), LabWalls{});
   redraw_bond_strengths(s, small_grid(StrengthScheme::Constant, 1e6).bonds);
   for (std::size_t k = 0; k < s.system.bonds.size(); ++k) {
-    EXPECT_EQ(s.system.bonds.tensile[k], 1e6);
-    EXPECT_EQ(s.system.bonds.shear[k], 0.8e6);
+    EXPECT_EQ(s.system.bonds.normal_strength[k], 1e6);
+    EXPECT_EQ(s.system.bonds.shear_strength[k], 0.8e6);
   }
 }
 

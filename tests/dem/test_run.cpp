@@ -19,7 +19,7 @@ const char* kPair = R"(particles:
     - [-0.001, 0, 0, 0.001, -0.01, 0, 0]
     - [0.001, 0, 0, 0.001, 0.01, 0, 0]
 contact: {kn: 1.0e5}
-bonds: {kn: 1.0e5, ks: 1.0e5, tensile_strength: 0.01, shear_strength: 0.01}
+bonds: {kn: 1.0e5, ks: 1.0e5, normal_strength: 0.01, shear_strength: 0.01}
 time: {dt: 1.0e-7}
 run: {steps: 30000, measure_every: 1000}
 )";

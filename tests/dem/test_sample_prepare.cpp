@@ -46,7 +46,7 @@ bool same_state(const System& a, const System& b) {
   return walls && same_bits(a.balls.x, b.balls.x) && same_bits(a.balls.v, b.balls.v) &&
          same_bits(a.balls.w, b.balls.w) && same_bits(a.balls.f, b.balls.f) &&
          same_bits(a.balls.t, b.balls.t) && same_bits(a.bonds.us, b.bonds.us) &&
-         same_bits(a.bonds.alive, b.bonds.alive) && same_bits(a.bonds.tensile, b.bonds.tensile) &&
+         same_bits(a.bonds.alive, b.bonds.alive) && same_bits(a.bonds.normal_strength, b.bonds.normal_strength) &&
          same_bits(a.pairs().i, b.pairs().i) && same_bits(a.pairs().j, b.pairs().j) &&
          same_bits(a.shear_history(), b.shear_history()) && a.dt() == b.dt() &&
          a.step_count() == b.step_count() && a.time() == b.time();
@@ -101,7 +101,7 @@ void expect_well_made(const PreparedSample& p, const PrepareSetup& su) {
       const BondStrengths bs =
           draw_bond_strengths(su.bonds, kSmallGrainBonds, population_seed(su.seed, g));
       for (std::size_t b = 0; b < std::size_t(kSmallGrainBonds); ++b, ++k)
-        mismatched += sys.bonds.tensile[k] != bs.normal[b] || sys.bonds.shear[k] != bs.shear[b] ||
+        mismatched += sys.bonds.normal_strength[k] != bs.normal_strength[b] || sys.bonds.shear_strength[k] != bs.shear_strength[b] ||
                       sys.bonds.grain[k] != g;
     }
     EXPECT_EQ(mismatched, 0);

@@ -53,6 +53,15 @@ TEST(Scene, UnknownKeyNamed) {
   EXPECT_NE(m2.find("alpa"), std::string::npos) << m2;
 }
 
+TEST(Scene, TheOldBondStrengthKeyNamesItsNewName) {
+  // Glossary: one name per quantity; `tensile_strength` of earlier scenes is `normal_strength`.
+  const std::string m = message_of(
+      kBase + "bonds: {kn: 1.0e4, ks: 1.0e4, tensile_strength: 1, shear_strength: 1}\n");
+  EXPECT_NE(m.find("scene.yaml:9"), std::string::npos) << m;
+  EXPECT_NE(m.find("bonds.tensile_strength"), std::string::npos) << m;
+  EXPECT_NE(m.find("write bonds.normal_strength"), std::string::npos) << m;
+}
+
 TEST(Scene, BadValueNamedWithAllowedRange) {
   const std::string m = message_of(kBase + "damping: {alpha: 1.5}\n");
   EXPECT_NE(m.find("damping.alpha"), std::string::npos) << m;

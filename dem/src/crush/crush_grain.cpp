@@ -31,7 +31,7 @@ CrushRun crush_grain(const GrainSpec& spec, const BondStrengthSpec& bspec, const
   for (std::size_t b = 0; b < g.bonds.size(); ++b)
     s.bonds.add(static_cast<std::uint32_t>(g.bonds[b][0]),
                 static_cast<std::uint32_t>(g.bonds[b][1]), d, mat.bond_kn, mat.bond_ks,
-                strength.normal[b], strength.shear[b], 0);
+                strength.normal_strength[b], strength.shear_strength[b], 0);
   // Platens touching the lowest and highest balls with zero overlap; the upper one moves down.
   Wall lower, upper;
   lower.point = {0, 0, zlo};

@@ -5,14 +5,14 @@
 namespace clastic::dem {
 
 void BondList::add(std::uint32_t a, std::uint32_t b, double ref_distance, double k_n, double k_s,
-                   double tensile_strength, double shear_strength, std::int32_t grain_id) {
+                   double normal, double shear, std::int32_t grain_id) {
   i.push_back(std::min(a, b));
   j.push_back(std::max(a, b));
   d0.push_back(ref_distance);
   kn.push_back(k_n);
   ks.push_back(k_s);
-  tensile.push_back(tensile_strength);
-  shear.push_back(shear_strength);
+  normal_strength.push_back(normal);
+  shear_strength.push_back(shear);
   us.push_back({});
   alive.push_back(1);
   grain.push_back(grain_id);

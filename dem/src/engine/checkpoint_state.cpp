@@ -24,12 +24,12 @@ void get_particles(StateReader& in, Particles& p) {
   in.get(p.inv_m), in.get(p.inv_i), in.get(p.id), in.get(p.grain);
 }
 void put_bonds(StateWriter& o, const BondList& b) {
-  o.put(b.i), o.put(b.j), o.put(b.d0), o.put(b.kn), o.put(b.ks), o.put(b.tensile);
-  o.put(b.shear), o.put(b.us), o.put(b.alive), o.put(b.grain);
+  o.put(b.i), o.put(b.j), o.put(b.d0), o.put(b.kn), o.put(b.ks), o.put(b.normal_strength);
+  o.put(b.shear_strength), o.put(b.us), o.put(b.alive), o.put(b.grain);
 }
 void get_bonds(StateReader& in, BondList& b) {
-  in.get(b.i), in.get(b.j), in.get(b.d0), in.get(b.kn), in.get(b.ks), in.get(b.tensile);
-  in.get(b.shear), in.get(b.us), in.get(b.alive), in.get(b.grain);
+  in.get(b.i), in.get(b.j), in.get(b.d0), in.get(b.kn), in.get(b.ks), in.get(b.normal_strength);
+  in.get(b.shear_strength), in.get(b.us), in.get(b.alive), in.get(b.grain);
 }
 void put_pairs(StateWriter& o, const PairList& p) {
   o.put(p.i), o.put(p.j), o.put(p.image), o.put(p.first);
@@ -69,6 +69,7 @@ void System::load_state(StateReader& in) {
   get_particles(in, balls);
   in.get(box);
   get_bonds(in, bonds);
+  bond_added_.clear(); // the saved (sorted) order is the order added from here
   in.get(walls);
   in.get(law_), in.get(fx_), in.get(dt_), in.get(step_), in.get(time_), in.get(gravity_);
   in.get(alpha_), in.get(box_velocity_), in.get(cell_servo_);

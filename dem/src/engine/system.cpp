@@ -7,6 +7,8 @@
 #include <fmt/format.h>
 #include <omp.h>
 
+#include <stdexcept>
+
 #include <algorithm>
 #include <bit>
 #include <cmath>
@@ -93,6 +95,20 @@ void System::rebuild() {
   if (fx_.auto_dt || fx_.density_scaling) update_time_step();
 }
 
+void System::set_bond_strengths(const std::vector<double>& normal,
+                                const std::vector<double>& shear) {
+  const std::size_t nb = bonds.size();
+  if (normal.size() != nb || shear.size() != nb)
+    throw std::invalid_argument(fmt::format("set_bond_strengths: {} normal and {} shear "
+                                            "strengths for {} bonds", normal.size(), shear.size(), nb));
+  if (bond_added_.size() > nb) bond_added_.clear();
+  for (std::size_t k = bond_added_.size(); k < nb; ++k) bond_added_.push_back(std::uint32_t(k));
+  for (std::size_t k = 0; k < nb; ++k) {
+    bonds.normal_strength[k] = normal[bond_added_[k]];
+    bonds.shear_strength[k] = shear[bond_added_[k]];
+  }
+}
+
 void System::setup_bonds() {
   const std::size_t nb = bonds.size(), n = balls.size();
   fx_.bonds = nb > 0;
@@ -107,10 +123,15 @@ void System::setup_bonds() {
   std::stable_sort(order.begin(), order.end(), [this](std::size_t a, std::size_t b) {
     return bonds.i[a] != bonds.i[b] ? bonds.i[a] < bonds.i[b] : bonds.j[a] < bonds.j[b];
   });
+  if (bond_added_.size() > nb) bond_added_.clear(); // bonds replaced: their order as given
+  for (std::size_t k = bond_added_.size(); k < nb; ++k) bond_added_.push_back(std::uint32_t(k));
+  std::vector<std::uint32_t> added(nb);
+  for (std::size_t k = 0; k < nb; ++k) added[k] = bond_added_[order[k]];
+  bond_added_ = std::move(added);
   BondList sorted;
   for (std::size_t k : order) {
-    sorted.add(bonds.i[k], bonds.j[k], bonds.d0[k], bonds.kn[k], bonds.ks[k], bonds.tensile[k],
-               bonds.shear[k], bonds.grain[k]);
+    sorted.add(bonds.i[k], bonds.j[k], bonds.d0[k], bonds.kn[k], bonds.ks[k], bonds.normal_strength[k],
+               bonds.shear_strength[k], bonds.grain[k]);
     sorted.us.back() = bonds.us[k];
     sorted.alive.back() = bonds.alive[k];
   }
@@ -163,8 +184,8 @@ template <bool V> void System::bond_pass() {
     // A bond never spans half a periodic box: take the nearest image.
     for (int a = 0; a < 3; ++a)
       if (box.periodic[a]) d[a] -= len[a] * std::nearbyint(d[a] / len[a]);
-    BondForce bf = contact_bond(bonds.kn[k], bonds.ks[k], bonds.d0[k], bonds.tensile[k],
-                                bonds.shear[k], d, r[i], r[j], v[i], v[j], w[i], w[j], dt,
+    BondForce bf = contact_bond(bonds.kn[k], bonds.ks[k], bonds.d0[k], bonds.normal_strength[k],
+                                bonds.shear_strength[k], d, r[i], r[j], v[i], v[j], w[i], w[j], dt,
                                 bonds.us[k]);
     if constexpr (V) {
       // The contact's dashpots act on bonded pairs too (PFC applies viscous damping at every

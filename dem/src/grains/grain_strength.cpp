@@ -8,8 +8,8 @@ namespace clastic::dem {
 BondStrengths draw_bond_strengths(const BondStrengthSpec& spec, std::size_t n_bonds,
                                   std::uint64_t seed) {
   BondStrengths s;
-  s.normal.resize(n_bonds);
-  s.shear.resize(n_bonds);
+  s.normal_strength.resize(n_bonds);
+  s.shear_strength.resize(n_bonds);
   s.flawed.assign(n_bonds, 0);
   Rng rng(seed, GrainStream::Strength);
 
@@ -19,8 +19,8 @@ BondStrengths draw_bond_strengths(const BondStrengthSpec& spec, std::size_t n_bo
       const bool flawed = !rng.bernoulli(s.unflawed_probability);
       const double x = flawed ? spec.flaw_factor : 1.0;
       s.flawed[b] = flawed ? 1 : 0;
-      s.normal[b] = x * spec.normal_strength;
-      s.shear[b] = x * spec.shear_strength;
+      s.normal_strength[b] = x * spec.normal_strength;
+      s.shear_strength[b] = x * spec.shear_strength;
     }
     return s;
   }
@@ -49,8 +49,8 @@ BondStrengths draw_bond_strengths(const BondStrengthSpec& spec, std::size_t n_bo
   for (std::size_t b = 0; b < n_bonds; ++b) {
     const double xn = factor();
     const double xs = spec.independent_shear ? factor() : xn;
-    s.normal[b] = xn * spec.normal_strength;
-    s.shear[b] = xs * spec.shear_strength;
+    s.normal_strength[b] = xn * spec.normal_strength;
+    s.shear_strength[b] = xs * spec.shear_strength;
   }
   return s;
 }

@@ -139,7 +139,7 @@ void read_bonds(const Section& sec, Scene& sc) {
     for (int a = 0; a < 3; ++a)
       if (s.box.periodic[a]) d[a] -= s.box.length()[a] * std::nearbyint(d[a] / s.box.length()[a]);
     const std::int32_t gi = s.balls.grain[i], gj = s.balls.grain[j];
-    s.bonds.add(i, j, norm(d), bv.real("kn"), bv.real("ks"), bv.real("tensile_strength"),
+    s.bonds.add(i, j, norm(d), bv.real("kn"), bv.real("ks"), bv.real("normal_strength"),
                 bv.real("shear_strength"), gi == gj ? gi : -1);
   }
 }

@@ -54,16 +54,20 @@ const ParamTable& scene_contact_param_table() {
 }
 
 const ParamTable& scene_bonds_param_table() {
-  static const ParamTable t(
-      "bonds", "PFC contact bonds between every pair whose gap is at most `gap` at the start; "
-               "the bond's zero-force distance is the initial centre distance.",
-      {
-          positive("kn", "N/m", std::nullopt, "bond normal stiffness"),
-          positive("ks", "N/m", std::nullopt, "bond shear stiffness"),
-          positive("tensile_strength", "N", std::nullopt, "tensile strength (force)"),
-          positive("shear_strength", "N", std::nullopt, "shear strength (force)"),
-          real("gap", "m", 0.0, 0.0, 1e30, "largest surface gap of a bonded pair"),
-      });
+  static const ParamTable t =
+      ParamTable(
+          "bonds",
+          "PFC contact bonds between every pair whose gap is at most `gap` at the start; "
+          "the bond's zero-force distance is the initial centre distance.",
+          {
+              positive("kn", "N/m", std::nullopt, "bond normal stiffness"),
+              positive("ks", "N/m", std::nullopt, "bond shear stiffness"),
+              positive("normal_strength", "N", std::nullopt,
+                       "normal (tensile) strength of a bond, a force"),
+              positive("shear_strength", "N", std::nullopt, "shear strength of a bond, a force"),
+              real("gap", "m", 0.0, 0.0, 1e30, "largest surface gap of a bonded pair"),
+          })
+          .renamed("tensile_strength", "normal_strength");
   return t;
 }
 

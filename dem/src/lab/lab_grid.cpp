@@ -33,7 +33,7 @@ Sample grid_sample(const GridSampleSpec& spec, const LabWalls& lw) {
     // Bonds at zero force in the built state: reference distance d, as in crush_grain().
     for (std::size_t b = 0; b < gr.bonds.size(); ++b)
       s.bonds.add(base + std::uint32_t(gr.bonds[b][0]), base + std::uint32_t(gr.bonds[b][1]),
-                  gr.ball_diameter(), mat.bond_kn, mat.bond_ks, bs.normal[b], bs.shear[b], g);
+                  gr.ball_diameter(), mat.bond_kn, mat.bond_ks, bs.normal_strength[b], bs.shear_strength[b], g);
   }
   const Vec3 L{spec.n[0] * a, spec.n[1] * a, spec.n[2] * a};
   // Walls in BoxWall order, normals inward, on the faces of the grid's box.

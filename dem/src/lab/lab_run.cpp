@@ -62,7 +62,7 @@ Sample lab_sample(const LabSetup& setup) {
 }
 
 void redraw_bond_strengths(Sample& s, const BondStrengthSpec& spec) {
-  BondList& b = s.system.bonds;
+  const BondList& b = s.system.bonds;
   // Bond count per grain first (a grain's draw depends on it), then the draws in bond order.
   std::vector<std::size_t> count(std::size_t(std::max(s.n_grains, 0)), 0);
   for (std::size_t k = 0; k < b.size(); ++k) {
@@ -82,12 +82,14 @@ void redraw_bond_strengths(Sample& s, const BondStrengthSpec& spec) {
   for (std::size_t g = 0; g < count.size(); ++g)
     draw[g] = draw_bond_strengths(spec, count[g], population_seed(s.seed, g));
   std::vector<std::size_t> next(count.size(), 0);
+  std::vector<double> normal(b.size()), shear(b.size());
   for (std::size_t k = 0; k < b.size(); ++k) {
     const auto g = std::size_t(b.grain[k]);
     const std::size_t j = next[g]++;
-    b.tensile[k] = draw[g].normal[j];
-    b.shear[k] = draw[g].shear[j];
+    normal[k] = draw[g].normal_strength[j];
+    shear[k] = draw[g].shear_strength[j];
   }
+  s.system.set_bond_strengths(normal, shear);
 }
 
 LabRun run_lab(const LabSetup& setup, Sample& sample, const Log* log, const LabCheckpoints* ck,

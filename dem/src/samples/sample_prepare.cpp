@@ -137,6 +137,10 @@ double remove_unresisted_spin(System& s) {
 
 namespace {
 
+/// The stages by their index in PreparedSample::stages, which /series/stage stores per check
+/// (docs/soil-samples.md numbers them from 1: placement is stage 1 there, index 0 here).
+enum StageIndex : int { kPlacement = 0, kExpansion = 1, kStrongBonds = 2, kInitialStress = 3 };
+
 class Stages {
 public:
   Stages(const PrepareSetup& setup, PreparedSample& out, const PrepareProgress& progress,
@@ -145,7 +149,7 @@ public:
         on_evaluation_(on_evaluation), hist_(&out.history) {}
 
   /// One equilibrium check: measures into the history; returns the unbalanced ratio.
-  Measures check(const System& s, int stage, long steps, long broken_before) {
+  Measures check(const System& s, StageIndex stage, long steps, long broken_before) {
     const Measures m = measure(s, box_volume(s));
     auto& h = *hist_;
     h.stage.push_back(stage);
@@ -187,15 +191,15 @@ public:
   /// Cycle `s` until `done(measures)` holds at a check or max_steps pass; d and kn are the
   /// diameter and contact stiffness of the rest criterion (the exo-spheres' or the balls').
   template <class Done>
-  void cycle(System& s, int stage, double d, double kn, StageReport& rep, Done&& done) {
+  void cycle(System& s, StageIndex stage, double d, double kn, StageReport& rep, Done&& done) {
     for (long k = 1; k <= sp_.max_steps; ++k) {
-      if (stage == 3) update_wall_areas(s);
+      if (stage == kInitialStress) update_wall_areas(s);
       s.step();
       ++rep.steps;
       if (k % sp_.check_every != 0) continue;
       // At the stress (stage 4), where bonds break and may leave a ball with nothing to stop
       // its spin: that spin is taken out before the at-rest check (remove_unresisted_spin).
-      if (stage == 3) (void)remove_unresisted_spin(s);
+      if (stage == kInitialStress) (void)remove_unresisted_spin(s);
       const Measures m = check(s, stage, rep.steps, 0);
       rep.unbalanced = m.unbalanced;
       rep.kinetic_energy = m.kinetic_energy;
@@ -290,11 +294,11 @@ public:
         }
         s.step();
         ++expand.steps;
-        if (k % sp_.check_every == 0) check(s, 1, expand.steps, 0);
+        if (k % sp_.check_every == 0) check(s, kExpansion, expand.steps, 0);
       }
       // Equilibrium: at rest, also where the exo-spheres are loose (no contact), so that the
       // centres kept are those of spheres that have stopped moving.
-      cycle(s, 1, dexo, kn, expand, [&](const Measures& m) { return at_rest(m, expand); });
+      cycle(s, kExpansion, dexo, kn, expand, [&](const Measures& m) { return at_rest(m, expand); });
       centres = s.balls.x;
     }
     out_.exo_centres = centres;
@@ -313,15 +317,14 @@ public:
       for (std::size_t j = 0; j < gr.n_balls(); ++j)
         g.balls.add(std::int64_t(base + j), centres[std::size_t(i)] + gr.centres[j], gr.radius,
                     mat.density, {}, i);
-      // Bonds at zero force in the built state (reference distance d, the touching distance),
-      // added in (i, j) order: grains in order, each grain's bonds sorted (grain.hpp), so the
-      // engine's sort keeps this order and normal_strength[k] belongs to bond k.
+      // Bonds at zero force in the built state (reference distance d, the touching distance);
+      // out_'s strengths are in the order added, as System::set_bond_strengths takes them.
       for (std::size_t b = 0; b < gr.bonds.size(); ++b) {
         g.bonds.add(base + std::uint32_t(gr.bonds[b][0]), base + std::uint32_t(gr.bonds[b][1]),
                     gr.ball_diameter(), mat.bond_kn, mat.bond_ks,
-                    bs.normal[b] * sp_.bond_factor, bs.shear[b] * sp_.bond_factor, i);
-        out_.normal_strength.push_back(bs.normal[b]);
-        out_.shear_strength.push_back(bs.shear[b]);
+                    bs.normal_strength[b] * sp_.bond_factor, bs.shear_strength[b] * sp_.bond_factor, i);
+        out_.normal_strength.push_back(bs.normal_strength[b]);
+        out_.shear_strength.push_back(bs.shear_strength[b]);
       }
     }
     out_.n_bonds = g.bonds.size();
@@ -335,9 +338,6 @@ public:
     g.set_skin(0.1 * gs.ball_diameter);
     if (su_.min_parallel) g.set_min_parallel(su_.min_parallel);
     g.init();
-    for (std::size_t k = 0; k < g.bonds.size(); ++k)
-      if (g.bonds.tensile[k] != out_.normal_strength[k] * sp_.bond_factor)
-        throw NumericalError("sample preparation: the engine reordered the bonds (internal)");
     // The grains overlap where the exo-spheres (exo_ratio D) were packed tighter than the
     // grains' extent: up to (1 - exo_ratio) D between balls of neighbours. Released at once
     // with the full kn, such an overlap throws balls off at about delta sqrt(kn / m) (hundreds of
@@ -358,13 +358,13 @@ public:
       }
       g.step();
       ++strong.steps;
-      if ((k + 1) % sp_.check_every == 0) check(g, 2, strong.steps, 0);
+      if ((k + 1) % sp_.check_every == 0) check(g, kStrongBonds, strong.steps, 0);
     }
     g.set_contact_law(relax_law);
     for (auto& w : g.walls) w.kn = mat.kn;
     g.init();
     const double d = gs.ball_diameter;
-    cycle(g, 2, d, mat.kn, strong, [&](const Measures& m) { return at_rest(m, strong); });
+    cycle(g, kStrongBonds, d, mat.kn, strong, [&](const Measures& m) { return at_rest(m, strong); });
     strong.bonds_broken = long(g.bonds.size() - g.bonds.n_intact());
     strong.seconds = seconds_since(t0);
     out_.stages.push_back(strong);
@@ -376,10 +376,7 @@ public:
     t0 = Clock::now();
     StageReport stress{"initial_stress"};
     const long broken0 = strong.bonds_broken;
-    for (std::size_t k = 0; k < g.bonds.size(); ++k) {
-      g.bonds.tensile[k] = out_.normal_strength[k];
-      g.bonds.shear[k] = out_.shear_strength[k];
-    }
+    g.set_bond_strengths(out_.normal_strength, out_.shear_strength);
     if (!friction_control) {
       settle(g, mat.friction, stress);
     } else {
@@ -427,7 +424,7 @@ private:
 
   void cycle_at_stress(System& g, StageReport& rep) {
     const bool servo = sp_.initial_stress > 0;
-    cycle(g, 3, su_.grain.ball_diameter, su_.grain.material.kn, rep, [&](const Measures& m) {
+    cycle(g, kInitialStress, su_.grain.ball_diameter, su_.grain.material.kn, rep, [&](const Measures& m) {
       if (servo) {
         for (const auto& ws : g.wall_states())
           if (std::abs(ws.stress - sp_.initial_stress) >

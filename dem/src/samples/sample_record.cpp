@@ -130,8 +130,8 @@ void write_prepare_record(RecordWriter& w, const PrepareSetup& setup, const Prep
     pair.push_back(s.balls.id[s.bonds.j[k]]);
   }
   w.write("final/bonds/ball_id", pair);
-  w.write("final/bonds/normal_strength", s.bonds.tensile);
-  w.write("final/bonds/shear_strength", s.bonds.shear);
+  w.write("final/bonds/normal_strength", s.bonds.normal_strength);
+  w.write("final/bonds/shear_strength", s.bonds.shear_strength);
   std::vector<double> alive(s.bonds.alive.begin(), s.bonds.alive.end());
   w.write("final/bonds/bond_alive", alive);
 }

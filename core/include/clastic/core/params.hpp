@@ -100,6 +100,14 @@ public:
   [[nodiscard]] const std::string& doc() const { return doc_; }
   [[nodiscard]] const std::vector<ParamSpec>& specs() const { return specs_; }
   [[nodiscard]] const ParamSpec* find(const std::string& name) const;
+  /// Declare that key `old_name` of earlier inputs is now `new_name` (a declared parameter):
+  /// an input that still uses the old key gets an InputError naming the new one, never the
+  /// plain "unknown key". Chains on a temporary: `ParamTable(...).renamed("kt", "ks")`.
+  [[nodiscard]] ParamTable&& renamed(std::string old_name, std::string new_name) &&;
+  /// The renamed keys, old name first.
+  [[nodiscard]] const std::vector<std::pair<std::string, std::string>>& renamed_keys() const {
+    return renamed_;
+  }
 
   /// Read `sec` against this table. `extra_keys` are keys handled by the caller (e.g. nested
   /// sections) and are not reported as unknown.
@@ -121,6 +129,10 @@ public:
 private:
   std::string section_, doc_;
   std::vector<ParamSpec> specs_;
+  std::vector<std::pair<std::string, std::string>> renamed_;
+  /// Throws the "renamed" InputError when `key` is an old name (`where`, `path`: the key's).
+  void check_renamed(const std::string& key, const SourceLocation& where,
+                     const std::string& path) const;
 };
 
 /// Text for one Markdown table cell: '|' escaped so it cannot split the row.

@@ -41,15 +41,15 @@ struct BondList {
   std::vector<std::uint32_t> i, j;  ///< ball indices, i < j
   std::vector<double> d0;           ///< reference centre distance (zero force) [m]
   std::vector<double> kn, ks;       ///< stiffness [N/m]
-  std::vector<double> tensile;      ///< tensile strength [N]
-  std::vector<double> shear;        ///< shear strength [N]
+  std::vector<double> normal_strength; ///< normal (tensile) strength [N]
+  std::vector<double> shear_strength;  ///< shear strength [N]
   std::vector<Vec3> us;             ///< shear displacement history [m]
   std::vector<std::uint8_t> alive;
   std::vector<std::int32_t> grain;  ///< grain the bond belongs to (-1 none)
 
   [[nodiscard]] std::size_t size() const { return i.size(); }
   void add(std::uint32_t a, std::uint32_t b, double ref_distance, double k_n, double k_s,
-           double tensile_strength, double shear_strength, std::int32_t grain_id = -1);
+           double normal, double shear, std::int32_t grain_id = -1);
   [[nodiscard]] std::size_t n_intact() const;
 };
 
@@ -64,7 +64,7 @@ struct BondForce {
 
 /// The contact-bond law for separation d = x_i - x_j. Shear is incremental as in the linear
 /// contact (rotated into the contact plane), never limited by friction while intact.
-inline BondForce contact_bond(double kn, double ks, double d0, double tensile, double shear_strength,
+inline BondForce contact_bond(double kn, double ks, double d0, double normal_strength, double shear_strength,
                               const Vec3& d, double ri, double rj, const Vec3& vi, const Vec3& vj,
                               const Vec3& wi, const Vec3& wj, double dt, Vec3& us) {
   BondForce out;
@@ -78,7 +78,7 @@ inline BondForce contact_bond(double kn, double ks, double d0, double tensile, d
   out.fn = kn * (d0 - r);
   const Vec3 ft = -ks * us;
   out.fs = norm(ft);
-  if (-out.fn >= tensile) {
+  if (-out.fn >= normal_strength) {
     out.broken = int(BreakMode::Tensile);
   } else if (out.fs >= shear_strength) {
     out.broken = int(BreakMode::Shear);

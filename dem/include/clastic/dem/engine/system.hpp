@@ -125,6 +125,13 @@ public:
   /// walled sample equals the boundary's sum x_c (x) F in static equilibrium.
   [[nodiscard]] std::array<double, 6> wall_virial() const;
 
+  /// Every bond's normal and shear strength [N], indexed in the order the bonds were added to
+  /// `bonds` (init() sorts them by ball pair; this follows the sort). A protocol that changes
+  /// strengths during a run (the preparation's stage 3 factor) goes through here, never by
+  /// index into `bonds`. After load_state() the order added is the saved (sorted) order.
+  /// Throws std::invalid_argument unless both lists hold one value per bond.
+  void set_bond_strengths(const std::vector<double>& normal, const std::vector<double>& shear);
+
   /// First neighbour build and force evaluation; call after the balls and the box are set.
   void init();
   void step();
@@ -219,6 +226,7 @@ private:
 
   // Bonds: per-ball list of (bond << 1 | second-member flag), in bond order.
   std::vector<std::uint32_t> bond_first_, bond_of_ball_;
+  std::vector<std::uint32_t> bond_added_; // for each bond, its index in the order added
   std::vector<BondSlot> bond_slot_;
   std::vector<std::int8_t> bond_broke_;
   struct Pending {
