@@ -211,6 +211,12 @@ ParamValues ParamTable::defaults() const {
   return v;
 }
 
+ParamTable ParamTable::renamed(std::string old_name, std::string new_name) const {
+  ParamTable t = *this;
+  t.renamed_.emplace_back(std::move(old_name), std::move(new_name));
+  return t;
+}
+
 ParamValues ParamTable::read(const Section& sec, const std::vector<std::string>& extra_keys) const {
   ParamValues v;
   v.prefix_ = sec.path();
@@ -226,6 +232,10 @@ ParamValues ParamTable::read(const Section& sec, const std::vector<std::string>&
       const auto key = kv.first.as<std::string>();
       if (find(key) || std::find(extra_keys.begin(), extra_keys.end(), key) != extra_keys.end())
         continue;
+      for (const auto& [from, to] : renamed_)
+        if (key == from)
+          throw InputError(sec.where(kv.first), "", "",
+                           "key " + sec.key_path(from) + " was renamed to " + sec.key_path(to), "");
       std::vector<std::string> names;
       for (const auto& s : specs_) names.push_back(s.name);
       names.insert(names.end(), extra_keys.begin(), extra_keys.end());

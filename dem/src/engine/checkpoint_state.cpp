@@ -11,6 +11,10 @@
 #include "clastic/dem/engine/checkpoint_io.hpp"
 #include "clastic/dem/engine/system.hpp"
 
+#include "clastic/core/error.hpp"
+
+#include <fmt/format.h>
+
 namespace clastic::dem {
 
 namespace {
@@ -55,7 +59,10 @@ void System::save_state(StateWriter& o) const {
   o.put(box);
   put_bonds(o, bonds);
   o.put(walls);
-  o.put(law_), o.put(fx_), o.put(dt_), o.put(step_), o.put(time_), o.put(gravity_);
+  // The contact law: its index in ContactLaw (contact_law.hpp), then its parameters.
+  o.put(std::uint32_t(law_.index()));
+  std::visit([&o](const auto& l) { o.put(l); }, law_);
+  o.put(fx_), o.put(dt_), o.put(step_), o.put(time_), o.put(gravity_);
   o.put(alpha_), o.put(box_velocity_), o.put(cell_servo_);
   ns_.save_state(o);
   put_pairs(o, pairs_);
@@ -70,7 +77,14 @@ void System::load_state(StateReader& in) {
   in.get(box);
   get_bonds(in, bonds);
   in.get(walls);
-  in.get(law_), in.get(fx_), in.get(dt_), in.get(step_), in.get(time_), in.get(gravity_);
+  std::uint32_t law_index = 0;
+  in.get(law_index);
+  if (law_index >= std::variant_size_v<ContactLaw>)
+    throw IoError(fmt::format("contact law {} in the saved state: this build knows {} laws",
+                              law_index, std::variant_size_v<ContactLaw>));
+  law_ = contact_law_of_index(law_index);
+  std::visit([&in](auto& l) { in.get(l); }, law_);
+  in.get(fx_), in.get(dt_), in.get(step_), in.get(time_), in.get(gravity_);
   in.get(alpha_), in.get(box_velocity_), in.get(cell_servo_);
   ns_.load_state(in);
   get_pairs(in, pairs_);

@@ -28,11 +28,13 @@ Measures measure(const System& s, double volume) {
     m.stress[5] += 0.5 * (d.x * f.y + d.y * f.x);
     sum_fc += norm(f);
     const double delta = rs - norm(d);
-    m.strain_energy += 0.5 * law.kn * delta * delta;
-    if (s.effects().tangential) {
-      const Vec3 u = s.shear_history()[q];
-      m.strain_energy += 0.5 * law.kt * dot(u, u);
-    }
+    const double ri = p.r[pairs.i[q]], rj = p.r[pairs.j[q]];
+    std::visit(
+        [&](const auto& l) {
+          l.add_strain_energy(m.strain_energy, delta, ri * rj / (ri + rj), s.shear_history()[q],
+                              s.effects().tangential);
+        },
+        law);
   }
   // Bonds carry force too (bonded pairs are not in the pair list): the same Love-Weber term
   // d_a F_b, d the bond's nearest-image separation as in the bond pass, F the force its slot

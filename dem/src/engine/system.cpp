@@ -1,7 +1,6 @@
 #include "clastic/dem/engine/system.hpp"
 
 #include "clastic/core/error.hpp"
-#include "clastic/dem/engine/contact_linear_batch.hpp"
 #include "clastic/dem/engine/dispatch.hpp"
 
 #include <fmt/format.h>
@@ -13,15 +12,16 @@
 
 namespace clastic::dem {
 
-void System::set_contact_law(const LinearContact& law) {
-  if (!(law.kn > 0)) throw NumericalError(fmt::format("contact kn = {:g}: must be > 0", law.kn));
-  if (law.mu > 0 && !(law.kt > 0))
-    throw NumericalError(
-        fmt::format("contact friction mu = {:g} needs a tangential stiffness kt > 0", law.mu));
+void System::set_contact_law(const ContactLaw& law) {
+  std::visit(
+      [this](const auto& l) {
+        if (const std::string p = l.problem(); !p.empty()) throw NumericalError(p);
+        fx_.tangential = l.tangential();
+        fx_.viscous = l.viscous();
+      },
+      law);
   law_ = law;
   fx_.contact = true;
-  fx_.tangential = law.mu > 0 && law.kt > 0;
-  fx_.viscous = law.gamma_n > 0 || law.gamma_t > 0;
 }
 
 void System::set_gravity(Vec3 g) {
@@ -140,7 +140,7 @@ bool System::bonded(std::uint32_t i, std::uint32_t j) const {
   return false;
 }
 
-template <bool V> void System::bond_pass() {
+template <class L, bool V> void System::bond_pass() {
   const std::size_t nb = bonds.size();
   const bool par = nb >= min_parallel_;
   const Vec3* x = balls.x.data();
@@ -148,7 +148,7 @@ template <bool V> void System::bond_pass() {
   const Vec3* w = balls.w.data();
   const double* r = balls.r.data();
   const double* inv_m = balls.inv_m.data();
-  const LinearContact law = law_;
+  const L law = std::get<L>(law_);
   const double dt = dt_;
   const Vec3 len = box.length();
 #pragma omp parallel for schedule(static) if (par)
@@ -173,8 +173,8 @@ template <bool V> void System::bond_pass() {
       const Vec3 n = d * (1.0 / norm(d));
       const Vec3 vr = v[i] - v[j];
       const double vn = dot(vr, n);
-      const Vec3 vt = vr - vn * n + cross(n, r[i] * w[i] + r[j] * w[j]);
-      const Vec3 fd = -(meff * law.gamma_n * vn) * n - (meff * law.gamma_t) * vt;
+      const Vec3 vt = tangential_velocity(vr, vn, n, r[i] * w[i] + r[j] * w[j]);
+      const Vec3 fd = law.bond_dashpot(meff, vn, n, vt);
       bf.f += fd;
       bf.nxft += cross(n, fd);
     }
@@ -230,9 +230,9 @@ template <bool V> void System::bond_pass() {
     if (ev.mode == BreakMode::Shear && fn > 0 && fx_.contact) {
       // Contact history: the same shear force under the contact's stiffness, at most mu F_n.
       us = bonds.us[k];
-      const double lim = law_.mu * fn;
+      const double lim = law.mu * fn;
       if (ev.fs > lim && ev.fs > 0) us = (lim / ev.fs) * us;
-      if (law_.kt > 0) us = (bonds.ks[k] / law_.kt) * us;
+      us = law.history_from_bond(us, bonds.ks[k], bonds.d0[k] - norm(d), r[i] * r[j] / (r[i] + r[j]));
     }
     added_.push_back(ap);
     added_shear_.push_back(us);
@@ -442,16 +442,17 @@ System::PairInputs System::pair_inputs() const {
 }
 
 // Cross pairs [a, b) of the plan with the scalar kernel (the pass with energy terms).
-template <bool V, bool T, bool E> void System::cross_pairs(std::size_t a, std::size_t b) {
+template <class L, bool V, bool T, bool E> void System::cross_pairs(std::size_t a, std::size_t b) {
   const auto [x, v, w, r, pj, img, shift] = pair_inputs();
+  const L law = std::get<L>(law_);
   for (std::size_t k = a; k < b; ++k) {
     const std::uint32_t q = cross_.q[k];
     CrossContact& o = cross_.out[k];
     const std::uint32_t i = o.i, j = pj[q];
     const Vec3 d = x[i] - x[j] + shift[img[q]];
     ContactForce c;
-    o.touch = linear_contact<V, T, E>(law_, d, r[i], r[j], v[i], v[j], w[i], w[j], meff_[q], dt_,
-                                      shear_[q], c)
+    o.touch = law.template pair<V, T, E>(d, r[i], r[j], v[i], v[j], w[i], w[j], meff_[q], dt_,
+                                         shear_[q], c)
                   ? 1u
                   : 0u;
     if (!o.touch) {
@@ -469,8 +470,9 @@ template <bool V, bool T, bool E> void System::cross_pairs(std::size_t a, std::s
 
 // Cross pairs [a, b) of the plan in SIMD batches (the pass without energy terms): the same
 // overlap test and kernel as contact_pass(), so bitwise the scalar results.
-template <bool V, bool T> void System::cross_pairs_batch(std::size_t a, std::size_t b) {
+template <class L, bool V, bool T> void System::cross_pairs_batch(std::size_t a, std::size_t b) {
   const auto [x, v, w, r, pj, img, shift] = pair_inputs();
+  const L law = std::get<L>(law_);
   const std::uint32_t* cq = cross_.q.data();
   CrossContact* out = cross_.out.data();
   ContactBatch bt;
@@ -496,6 +498,7 @@ template <bool V, bool T> void System::cross_pairs_batch(std::size_t a, std::siz
       const Vec3 vr = v[i] - v[j];
       bt.vx[e] = vr.x, bt.vy[e] = vr.y, bt.vz[e] = vr.z;
       bt.meff[e] = meff_[q];
+      if constexpr (L::kReducedRadius) bt.rr[e] = r[i] * r[j] / (r[i] + r[j]);
       if constexpr (T) {
         const Vec3 ws = r[i] * w[i] + r[j] * w[j];
         bt.wx[e] = ws.x, bt.wy[e] = ws.y, bt.wz[e] = ws.z;
@@ -503,7 +506,7 @@ template <bool V, bool T> void System::cross_pairs_batch(std::size_t a, std::siz
         bt.ux[e] = u.x, bt.uy[e] = u.y, bt.uz[e] = u.z;
       }
     }
-    linear_contact_batch<V, T>(law_, dt_, m, bt);
+    law.template batch<V, T>(dt_, m, bt);
     for (int e = 0; e < m; ++e) {
       const std::uint32_t q = cq[bk[e]], j = pj[q];
       CrossContact& o = out[bk[e]];
@@ -541,7 +544,7 @@ void System::start_sums(std::size_t lo, std::size_t hi, int tid) {
 // every thread takes the same branch), the cross pairs evaluated by all threads, a barrier,
 // and this thread's sums started. Returns the start of this thread's kept cross-pair forces in
 // cross_.out; ce is their end.
-template <bool V, bool T, bool E>
+template <class L, bool V, bool T, bool E>
 std::size_t System::open_range(bool plan_ok, int plan_nt, std::size_t& lo, std::size_t& hi,
                                std::size_t& ce) {
   const int nt = omp_get_num_threads(), tid = omp_get_thread_num();
@@ -555,9 +558,9 @@ std::size_t System::open_range(bool plan_ok, int plan_nt, std::size_t& lo, std::
     const std::size_t a = nc * std::size_t(tid) / std::size_t(nt);
     const std::size_t b = nc * std::size_t(tid + 1) / std::size_t(nt);
     if constexpr (E)
-      cross_pairs<V, T, E>(a, b);
+      cross_pairs<L, V, T, E>(a, b);
     else
-      cross_pairs_batch<V, T>(a, b);
+      cross_pairs_batch<L, V, T>(a, b);
 #pragma omp barrier
   }
   start_sums(lo, hi, tid);
@@ -565,7 +568,7 @@ std::size_t System::open_range(bool plan_ok, int plan_nt, std::size_t& lo, std::
   return cross_.own[std::size_t(tid)];
 }
 
-template <bool V, bool T, bool E> void System::force_pass() {
+template <class L, bool V, bool T, bool E> void System::force_pass() {
   const bool par = balls.size() >= min_parallel_;
   const Vec3* x = balls.x.data();
   const Vec3* v = balls.v.data();
@@ -580,7 +583,7 @@ template <bool V, bool T, bool E> void System::force_pass() {
   Vec3* shear = shear_.data();
   Reaction* slot = slot_.data();
   const Vec3* shift = shifts_.s.data();
-  const LinearContact law = law_;
+  const L law = std::get<L>(law_);
   const double dt = dt_;
   double* dfric = E ? diss_fric_.data() : nullptr;
   double* dvisc = E ? diss_visc_.data() : nullptr;
@@ -589,7 +592,7 @@ template <bool V, bool T, bool E> void System::force_pass() {
 #pragma omp parallel if (par)
   {
     std::size_t lo, hi, ce;
-    std::size_t ck = open_range<V, T, E>(plan_ok, plan_nt, lo, hi, ce); // next kept cross force
+    std::size_t ck = open_range<L, V, T, E>(plan_ok, plan_nt, lo, hi, ce); // next kept cross force
     const CrossContact* cross = cross_.out.data();
     const double t_own = omp_get_wtime();
     // Indices of this ball's touching pairs: the overlap test runs branch-free over all listed
@@ -619,7 +622,7 @@ template <bool V, bool T, bool E> void System::force_pass() {
         const std::uint32_t j = pj[q];
         const Vec3 d = xi - x[j] + shift[img[q]];
         ContactForce c;
-        linear_contact<V, T, E>(law, d, ri, r[j], vi, v[j], wi, w[j], meff[q], dt, shear[q], c);
+        law.template pair<V, T, E>(d, ri, r[j], vi, v[j], wi, w[j], meff[q], dt, shear[q], c);
         fi += c.f;
         slot[q].f = -c.f;
         f[j] += slot[q].f;
@@ -659,7 +662,7 @@ template <bool V, bool T, bool E> void System::force_pass() {
 // ones into a ContactBatch (structure of arrays), linear_contact_batch() evaluates the batch,
 // and the results are scattered in batch (= pair) order to both members, so the results are
 // bitwise those of force_pass<V, T, false> (test EngineForcePass.*).
-template <bool V, bool T> void System::contact_pass() {
+template <class L, bool V, bool T> void System::contact_pass() {
   const bool par = balls.size() >= min_parallel_;
   const Vec3* x = balls.x.data();
   const Vec3* v = balls.v.data();
@@ -675,14 +678,14 @@ template <bool V, bool T> void System::contact_pass() {
   Vec3* shear = shear_.data();
   Reaction* slot = slot_.data();
   const Vec3* shift = shifts_.s.data();
-  const LinearContact law = law_;
+  const L law = std::get<L>(law_);
   const double dt = dt_;
   const bool plan_ok = cross_plan_current();
   const int plan_nt = cross_.nt;
 #pragma omp parallel if (par)
   {
     std::size_t lo, hi, ce;
-    std::size_t ck = open_range<V, T, false>(plan_ok, plan_nt, lo, hi, ce); // next kept cross force
+    std::size_t ck = open_range<L, V, T, false>(plan_ok, plan_nt, lo, hi, ce); // next kept cross force
     const CrossContact* cross = cross_.out.data();
     const double t_own = omp_get_wtime();
     ContactBatch b;
@@ -700,7 +703,7 @@ template <bool V, bool T> void System::contact_pass() {
     // both members, then add the pending cross-pair forces. (m is passed by value: a captured
     // counter would live in memory.)
     auto flush = [&](int m) {
-      linear_contact_batch<V, T>(law, dt, m, b);
+      law.template batch<V, T>(dt, m, b);
       for (int k = 0; k < m; ++k) {
         const std::uint32_t q = bq[k], i = pi[q], j = pj[q];
         const Vec3 fk{b.fx[k], b.fy[k], b.fz[k]};
@@ -768,6 +771,7 @@ template <bool V, bool T> void System::contact_pass() {
           const Vec3 vr = vi - v[j];
           b.vx[k] = vr.x, b.vy[k] = vr.y, b.vz[k] = vr.z;
           b.meff[k] = meff[qk];
+          if constexpr (L::kReducedRadius) b.rr[k] = ri * r[j] / (ri + r[j]);
           if constexpr (T) {
             const Vec3 ws = ri * wi + r[j] * w[j];
             b.wx[k] = ws.x, b.wy[k] = ws.y, b.wz[k] = ws.z;
@@ -813,17 +817,28 @@ void System::forces() {
     acc += t1 - t0;
     t0 = t1;
   };
-  if (fx_.energy)
-    dispatch([this](auto V, auto T) { force_pass<decltype(V)::value, decltype(T)::value, true>(); },
-             fx_.viscous, fx_.tangential);
-  else
-    dispatch([this](auto V, auto T) { contact_pass<decltype(V)::value, decltype(T)::value>(); },
-             fx_.viscous, fx_.tangential);
+  // The law and the effects become template arguments once per pass (no per-contact test).
+  std::visit(
+      [this](const auto& law) {
+        using L = std::decay_t<decltype(law)>;
+        if (fx_.energy)
+          dispatch([this](auto V, auto T) { force_pass<L, decltype(V)::value, decltype(T)::value, true>(); },
+                   fx_.viscous, fx_.tangential);
+        else
+          dispatch([this](auto V, auto T) { contact_pass<L, decltype(V)::value, decltype(T)::value>(); },
+                   fx_.viscous, fx_.tangential);
+      },
+      law_);
   lap(times_.contacts);
   if (fx_.walls) wall_pass();
   lap(times_.walls);
   if (fx_.bonds)
-    dispatch([this](auto V) { bond_pass<decltype(V)::value>(); }, fx_.viscous);
+    std::visit(
+        [this](const auto& law) {
+          using L = std::decay_t<decltype(law)>;
+          dispatch([this](auto V) { bond_pass<L, decltype(V)::value>(); }, fx_.viscous);
+        },
+        law_);
   lap(times_.bonds);
 }
 
@@ -1053,9 +1068,13 @@ void System::cell_virial(double vs[3], double k[3]) const {
     if (fq == Vec3{}) continue;
     const Vec3 d = pair_separation(q);
     const double d2 = dot(d, d);
+    const double ri = balls.r[pairs_.i[q]], rj = balls.r[pairs_.j[q]];
+    const double kn = std::visit(
+        [&](const auto& l) { return l.normal_stiffness(ri + rj - std::sqrt(d2), ri * rj / (ri + rj)); },
+        law_);
     for (int a = 0; a < 3; ++a) {
       vs[a] += d[a] * fq[a];
-      k[a] += law_.kn * d[a] * d[a] * d[a] * d[a] / d2;
+      k[a] += kn * d[a] * d[a] * d[a] * d[a] / d2;
     }
   }
   if (!fx_.bonds) return;

@@ -13,7 +13,8 @@
 namespace clastic::dem {
 
 // Per ball and axis a, translational K_a = sum kn n_a^2 + kt (1 - n_a^2) and rotational
-// K_rot,a = sum kt r^2 (1 - n_a^2) over touching contacts, intact bonds and walls.
+// K_rot,a = sum kt r^2 (1 - n_a^2) over touching contacts, intact bonds and walls, kn and kt
+// the tangent stiffnesses of the contact law at each contact's overlap (linear: kn, kt).
 void System::stiffness(std::vector<Vec3>& kt, std::vector<Vec3>& kr) const {
   const std::size_t n = balls.size();
   kt.assign(n, Vec3{});
@@ -25,14 +26,18 @@ void System::stiffness(std::vector<Vec3>& kt, std::vector<Vec3>& kr) const {
       kr[b][a] += k_t * balls.r[b] * balls.r[b] * (1 - na2);
     }
   };
-  const double ktc = fx_.tangential ? law_.kt : 0.0;
+  std::visit([&](const auto& law) {
   for (std::size_t q = 0; q < pairs_.size(); ++q) {
     const Vec3 d = pair_separation(q);
-    const double rs = balls.r[pairs_.i[q]] + balls.r[pairs_.j[q]];
+    const double ri = balls.r[pairs_.i[q]], rj = balls.r[pairs_.j[q]];
+    const double rs = ri + rj;
     if (dot(d, d) >= rs * rs) continue;
     const Vec3 u = d * (1.0 / norm(d));
-    add(pairs_.i[q], u, law_.kn, ktc);
-    add(pairs_.j[q], u, law_.kn, ktc);
+    const double delta = rs - norm(d), rstar = ri * rj / rs;
+    const double kn = law.normal_stiffness(delta, rstar);
+    const double ktc = fx_.tangential ? law.tangential_stiffness(delta, rstar) : 0.0;
+    add(pairs_.i[q], u, kn, ktc);
+    add(pairs_.j[q], u, kn, ktc);
   }
   for (std::size_t k = 0; k < bonds.size(); ++k) {
     if (!bonds.alive[k]) continue;
@@ -44,13 +49,22 @@ void System::stiffness(std::vector<Vec3>& kt, std::vector<Vec3>& kr) const {
     add(bonds.i[k], u, bonds.kn[k], bonds.ks[k]);
     add(bonds.j[k], u, bonds.kn[k], bonds.ks[k]);
   }
-  for (std::size_t w = 0; w < walls.size() && w < wall_cand_.size(); ++w)
-    for (std::uint32_t b : wall_cand_[w])
-      if (dot(balls.x[b] - walls[w].point, walls[w].normal) < balls.r[b])
-        add(b, walls[w].normal, walls[w].kn, walls[w].mu > 0 ? walls[w].kt : 0.0);
-  // A ball without contacts: one contact of stiffness kn (it will collide).
-  for (std::size_t b = 0; b < n; ++b)
-    for (int a = 0; a < 3; ++a) kt[b][a] = std::max(kt[b][a], law_.kn);
+  for (std::size_t w = 0; w < walls.size() && w < wall_cand_.size(); ++w) {
+    const auto wlaw = law.wall(walls[w]);
+    for (std::uint32_t b : wall_cand_[w]) {
+      const double delta = balls.r[b] - dot(balls.x[b] - walls[w].point, walls[w].normal);
+      if (delta > 0)
+        add(b, walls[w].normal, wlaw.normal_stiffness(delta, balls.r[b]),
+            walls[w].mu > 0 ? wlaw.tangential_stiffness(delta, balls.r[b]) : 0.0);
+    }
+  }
+  // A ball without contacts: one contact of the law's free stiffness (linear: kn; it will
+  // collide).
+  for (std::size_t b = 0; b < n; ++b) {
+    const double kf = law.free_stiffness(balls.r[b]);
+    for (int a = 0; a < 3; ++a) kt[b][a] = std::max(kt[b][a], kf);
+  }
+  }, law_);
 }
 
 double System::critical_time_step() const {
@@ -104,7 +118,12 @@ std::pair<double, double> System::mass_scale() const {
 
 // Combinations that cannot work are rejected here, naming both effects.
 void System::validate() const {
-  if (!(law_.kn > 0)) throw NumericalError("no contact law set (linear contact kn must be > 0)");
+  std::visit(
+      [](const auto& l) {
+        if (const std::string p = l.problem(); !p.empty())
+          throw NumericalError("no contact law set (" + p + ")");
+      },
+      law_);
   if (fx_.auto_dt && fx_.density_scaling)
     throw NumericalError("automatic time step and density scaling are incompatible: density "
                          "scaling fixes dt and scales masses, the automatic step fixes masses");

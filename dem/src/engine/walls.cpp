@@ -39,9 +39,16 @@ void System::wall_candidates() {
 }
 
 void System::wall_pass() {
+  std::visit([this](const auto& law) { wall_pass_law(law); }, law_);
+}
+
+// Each wall with the wall form of the contact law (its own kn, kt, mu for the linear law).
+template <class L> void System::wall_pass_law(const L& law) {
   const double dt = dt_;
   for (std::size_t k = 0; k < walls.size(); ++k) {
     const Wall wl = walls[k];
+    const L wlaw = law.wall(wl);
+    const bool tangential = wlaw.tangential();
     const auto& cand = wall_cand_[k];
     auto& shear = wall_shear_[k];
     const std::size_t nc = cand.size();
@@ -60,24 +67,12 @@ void System::wall_pass() {
         continue;
       }
       const Vec3 n = wl.normal;
-      const double fn = wl.kn * delta;
-      Vec3 f = fn * n;
-      if (wl.mu > 0 && wl.kt > 0) {
-        const Vec3 vr = balls.v[b] - wl.velocity;
-        const Vec3 vt = vr - dot(vr, n) * n + rb * cross(n, balls.w[b]);
-        shear[c] += dt * vt;
-        shear[c] -= dot(shear[c], n) * n;
-        Vec3 ft = -wl.kt * shear[c];
-        const double lim = wl.mu * fn, mag = norm(ft);
-        if (mag > lim) {
-          shear[c] = (lim / mag) * shear[c];
-          ft = (lim / mag) * ft;
-        }
-        f += ft;
-        balls.t[b] -= rb * cross(n, ft);
-      }
-      balls.f[b] += f;
-      wall_force_[c] = f;
+      const WallContactForce wf = wlaw.wall_contact(delta, n, rb, 1.0 / balls.inv_m[b],
+                                                    balls.v[b] - wl.velocity, balls.w[b], dt,
+                                                    shear[c]);
+      if (tangential) balls.t[b] -= rb * cross(n, wf.ft);
+      balls.f[b] += wf.f;
+      wall_force_[c] = wf.f;
     }
     WallState& st = wall_state_[k];
     st.force = {};
@@ -94,6 +89,7 @@ void System::wall_pass() {
 
 std::array<double, 6> System::wall_virial() const {
   std::array<double, 6> out{};
+  std::visit([&](const auto& law) {
   for (std::size_t k = 0; k < walls.size() && k < wall_cand_.size(); ++k) {
     const Wall& wl = walls[k];
     const auto& cand = wall_cand_[k];
@@ -102,10 +98,9 @@ std::array<double, 6> System::wall_virial() const {
       const double dist = dot(balls.x[b] - wl.point, wl.normal);
       const double delta = balls.r[b] - dist;
       if (delta <= 0) continue;
-      // The force of wall_pass: kn delta n plus the tangential spring, whose stored history is
-      // already limited to mu F_n.
-      Vec3 f = (wl.kn * delta) * wl.normal;
-      if (wl.mu > 0 && wl.kt > 0) f += -wl.kt * wall_shear_[k][c];
+      // The elastic force of wall_pass (linear: kn delta n plus the tangential spring), whose
+      // stored history is already limited to mu F_n.
+      const Vec3 f = law.wall(wl).elastic_force(delta, balls.r[b], wl.normal, wall_shear_[k][c]);
       // Compression positive, as the pair term d (x) F with d = x_i - x_j: each contact of a
       // ball adds -(x_c - x_b) (x) F, here (dist n) (x) F.
       const Vec3 d = dist * wl.normal;
@@ -117,6 +112,7 @@ std::array<double, 6> System::wall_virial() const {
       out[5] += 0.5 * (d.x * f.y + d.y * f.x);
     }
   }
+  }, law_);
   return out;
 }
 

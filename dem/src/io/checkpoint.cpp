@@ -12,7 +12,8 @@ namespace clastic::dem {
 
 namespace {
 constexpr char kMagic[] = "clastic-dem-checkpoint";
-constexpr std::uint32_t kVersion = 3; // 2: wall stress beside Love-Weber in the series; 3: checksum
+constexpr std::uint32_t kVersion = 4; // 2: wall stress beside Love-Weber in the series; 3: checksum;
+                                     // 4: the contact law (index, parameters)
 
 void put_series(StateWriter& o, const RunState& st) {
   for (const auto& c : st.series.col) o.put(c);

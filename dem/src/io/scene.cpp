@@ -157,9 +157,10 @@ void read_walls(const Section& sec, Scene& sc) {
     // A unit normal is required by the engine; accept any length and say so in the docs.
     w.normal = w.normal * (1.0 / len);
     w.kn = wv.real("kn");
-    w.kt = wv.real("kt");
+    w.kt = wv.real("ks");
     w.mu = wv.real("mu");
-    wv.require(!(w.mu > 0) || w.kt > 0, "mu", "friction needs a tangential stiffness", "kt > 0");
+    wv.require(!(w.mu > 0) || w.kt > 0 || !std::holds_alternative<LinearContact>(sc.system.contact_law()),
+               "mu", "friction needs a tangential stiffness", "ks > 0");
     w.servo = wv.boolean("servo");
     wv.require(!(w.servo && wv.given("speed")), "speed", "a servo wall has no imposed speed",
                "speed or servo, not both");
@@ -232,10 +233,7 @@ Scene read_scene(const InputFile& input) {
   const Section csec = root.child("contact");
   const auto cv = csec.read(scene_contact_param_table());
   sc.values.push_back(cv);
-  cv.require(!(cv.real("mu") > 0) || cv.real("kt") > 0, "mu",
-             "friction needs a tangential stiffness", "kt > 0 (contact.kt)");
-  s.set_contact_law({cv.real("kn"), cv.real("kt"), cv.real("gamma_n"), cv.real("gamma_t"),
-                     cv.real("mu")});
+  s.set_contact_law(read_contact_law(cv));
 
   if (root.has("bonds")) read_bonds(root.child("bonds"), sc);
   if (root.has("walls")) read_walls(root.child("walls"), sc);

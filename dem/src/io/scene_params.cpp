@@ -2,6 +2,8 @@
 // wall point and normal, inline balls) are read by scene.cpp as lists and named in the docs.
 #include "clastic/dem/io/scene.hpp"
 
+#include "clastic/dem/engine/contact_law.hpp"
+
 namespace clastic::dem {
 
 const ParamTable& scene_particles_param_table() {
@@ -40,16 +42,14 @@ const ParamTable& scene_generate_param_table() {
 }
 
 const ParamTable& scene_contact_param_table() {
-  static const ParamTable t(
-      "contact", "PFC linear contact (docs/dem.md): normal spring, incremental shear spring with "
-                 "Coulomb limit, optional viscous dashpots.",
-      {
-          positive("kn", "N/m", std::nullopt, "normal stiffness"),
-          real("kt", "N/m", 0.0, 0.0, 1e30, "tangential stiffness (0: no tangential force)"),
-          real("mu", "-", 0.0, 0.0, 100.0, "Coulomb friction coefficient"),
-          real("gamma_n", "1/s", 0.0, 0.0, 1e30, "normal viscous damping rate (m_eff gamma_n v_n)"),
-          real("gamma_t", "1/s", 0.0, 0.0, 1e30, "tangential viscous damping rate"),
-      });
+  static const ParamTable t =
+      ParamTable("contact",
+                 "The contact law (docs/dem.md, \"Contact laws\"): `law: linear` (default), PFC "
+                 "linear contact: normal spring, incremental shear spring with Coulomb limit, "
+                 "optional viscous dashpots; `law: hertz_mindlin`: Hertz normal force, no-slip "
+                 "Mindlin shear stiffness, Coulomb limit, Tsuji damping from a restitution.",
+                 contact_law_specs())
+          .renamed("kt", "ks");
   return t;
 }
 
@@ -68,12 +68,14 @@ const ParamTable& scene_bonds_param_table() {
 }
 
 const ParamTable& scene_wall_param_table() {
-  static const ParamTable t(
+  static const ParamTable t = ParamTable(
       "walls[]", "One planar wall: `point` and unit `normal` (into the sample) as lists of 3; "
-                 "velocity-controlled (speed along the normal) or a stress servo.",
+                 "velocity-controlled (speed along the normal) or a stress servo. With "
+                 "contact.law hertz_mindlin the wall is of the balls' material (its kn, ks give "
+                 "only the servo's gain), its friction mu.",
       {
           positive("kn", "N/m", std::nullopt, "wall normal stiffness"),
-          real("kt", "N/m", 0.0, 0.0, 1e30, "wall tangential stiffness"),
+          real("ks", "N/m", 0.0, 0.0, 1e30, "wall shear (tangential) stiffness"),
           real("mu", "-", 0.0, 0.0, 100.0, "wall friction coefficient"),
           real("speed", "m/s", 0.0, -1e30, 1e30, "velocity along the normal (into the sample "
                                                  "positive), velocity control"),
@@ -82,7 +84,7 @@ const ParamTable& scene_wall_param_table() {
           positive("area", "m^2", 1.0, "area the wall stress refers to"),
           real("alpha", "-", 0.5, 0.0, 1.0, "servo relaxation factor", true, false),
           real("v_max", "m/s", 1.0, 0.0, 1e30, "servo velocity cap", true, false),
-      });
+      }).renamed("kt", "ks");
   return t;
 }
 

@@ -18,7 +18,7 @@ namespace clastic::dem {
 namespace {
 
 constexpr char kMagic[] = "clastic-lab-checkpoint";
-constexpr std::uint32_t kVersion = 2; // 2: checksum at the end
+constexpr std::uint32_t kVersion = 3; // 2: checksum at the end; 3: contact law index and parameters
 constexpr std::uint8_t kRun = 0, kProbe = 1;
 
 static_assert(std::is_trivially_copyable_v<StageCursor>);

@@ -19,7 +19,7 @@ namespace clastic::dem {
 
 namespace {
 constexpr char kMagic[] = "clastic-dem-sample";
-constexpr std::uint32_t kVersion = 2; // 2: checksum at the end
+constexpr std::uint32_t kVersion = 3; // 2: checksum at the end; 3: contact law index and parameters
 } // namespace
 
 double ball_void_ratio(const System& s) {

@@ -107,7 +107,7 @@ double remove_unresisted_spin(System& s) {
     couple(bonds.i[k], d);
     couple(bonds.j[k], d);
   }
-  const LinearContact& law = s.contact_law();
+  const LinearContact& law = std::get<LinearContact>(s.contact_law()); // samples are linear
   if (s.effects().tangential && law.kt > 0 && law.mu > 0) {
     const PairList& pairs = s.pairs();
     for (std::size_t q = 0; q < pairs.size(); ++q) {
@@ -344,7 +344,7 @@ public:
     // m/s for 0.1 d); so the contact (and wall) stiffness grows geometrically from
     // kn x relax_stiffness_start to kn over relax_steps, the time step following it, and the
     // overlaps relax quasi-statically.
-    const LinearContact relax_law = g.contact_law();
+    const LinearContact relax_law = std::get<LinearContact>(g.contact_law());
     const long ramp = sp_.relax_steps;
     const long ramp_every = 100;
     for (long k = 0; k < ramp; ++k) {

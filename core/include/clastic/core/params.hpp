@@ -118,9 +118,15 @@ public:
   /// Markdown table of the declarations.
   [[nodiscard]] std::string markdown() const;
 
+  /// The same table where key `old_name`, renamed to `new_name`, is an error naming the new key
+  /// ("scene.yaml:12: key contact.kt was renamed to contact.ks"):
+  /// `static const ParamTable t = ParamTable(...).renamed("kt", "ks");`
+  [[nodiscard]] ParamTable renamed(std::string old_name, std::string new_name) const;
+
 private:
   std::string section_, doc_;
   std::vector<ParamSpec> specs_;
+  std::vector<std::pair<std::string, std::string>> renamed_; // (old, new)
 };
 
 /// Text for one Markdown table cell: '|' escaped so it cannot split the row.

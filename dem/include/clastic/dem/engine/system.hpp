@@ -18,7 +18,7 @@
 
 #include "clastic/dem/engine/bonds.hpp"
 #include "clastic/dem/engine/box.hpp"
-#include "clastic/dem/engine/contact_linear.hpp"
+#include "clastic/dem/engine/contact_law.hpp"
 #include "clastic/dem/engine/neighbor.hpp"
 #include "clastic/dem/engine/particles.hpp"
 #include "clastic/dem/engine/walls.hpp"
@@ -34,9 +34,9 @@ class StateReader;
 
 /// Which effects run. A disabled effect costs nothing in the step loop.
 struct Effects {
-  bool contact = true;        ///< linear contact (kn, with kt/mu where tangential)
-  bool viscous = false;       ///< viscous normal/tangential damping (gamma_n, gamma_t)
-  bool tangential = false;    ///< tangential spring with Coulomb friction (kt, mu)
+  bool contact = true;        ///< contact law (contact_law.hpp; the law is System::contact_law())
+  bool viscous = false;       ///< the law's dashpots (linear gamma_n, gamma_t; Hertz restitution < 1)
+  bool tangential = false;    ///< tangential spring with Coulomb friction (mu > 0)
   bool gravity = false;       ///< body force m g
   bool local_damping = false; ///< PFC local damping F (1 - alpha sgn(F v)) per component
   bool energy = false;        ///< accumulate friction and damping dissipation every step
@@ -62,7 +62,9 @@ public:
   BondList bonds; ///< set before init(); sorted by (i, j) there
   std::vector<Wall> walls; ///< set before init(); their positions and velocities evolve
 
-  void set_contact_law(const LinearContact& law);
+  /// The contact law of every ball pair (contact_law.hpp); walls take its wall form.
+  void set_contact_law(const ContactLaw& law);
+  void set_contact_law(const LinearContact& law) { set_contact_law(ContactLaw(law)); }
   void set_time_step(double dt) { dt_ = dt; }
   void set_skin(double skin) { ns_.set_skin(skin); }
   void set_gravity(Vec3 g);
@@ -116,7 +118,8 @@ public:
   [[nodiscard]] std::pair<double, double> mass_scale() const;
   /// Critical time step min_b sqrt(m_b / K_b) over translation and rotation, K_b the summed
   /// stiffness of the ball's contacts, bonds and walls per axis (as YADE's
-  /// GlobalStiffnessTimeStepper); a ball without contacts counts one contact of stiffness kn.
+  /// GlobalStiffnessTimeStepper), each contact's tangent stiffness at its overlap from the law;
+  /// a ball without contacts counts one contact of the law's free_stiffness (linear: kn).
   [[nodiscard]] double critical_time_step() const;
   [[nodiscard]] const std::vector<WallState>& wall_states() const { return wall_state_; }
   /// Love-Weber sum of the wall contacts, Voigt xx yy zz yz xz xy [N m], compression positive:
@@ -137,7 +140,7 @@ public:
   void load_state(StateReader& in);
 
   [[nodiscard]] const Effects& effects() const { return fx_; }
-  [[nodiscard]] const LinearContact& contact_law() const { return law_; }
+  [[nodiscard]] const ContactLaw& contact_law() const { return law_; }
   [[nodiscard]] double dt() const { return dt_; }
   [[nodiscard]] long step_count() const { return step_; }
   [[nodiscard]] double time() const { return time_; }
@@ -183,7 +186,7 @@ public:
   }
 
 private:
-  LinearContact law_;
+  ContactLaw law_;
   Effects fx_;
   Vec3 escape_lo_{-std::numeric_limits<double>::max(), -std::numeric_limits<double>::max(),
                   -std::numeric_limits<double>::max()};
@@ -246,11 +249,12 @@ private:
   void update_time_step();
   void wall_candidates();
   void wall_pass();
+  template <class L> void wall_pass_law(const L& law);
   void move_walls();
 
   void setup_bonds();
   [[nodiscard]] bool bonded(std::uint32_t i, std::uint32_t j) const;
-  template <bool V> void bond_pass();
+  template <class L, bool V> void bond_pass();
   void rebuild();
   void forces();
   // Cross pairs (see the force passes in system.cpp): pairs whose second member lies in a
@@ -300,14 +304,14 @@ private:
     const Vec3* shift;
   };
   [[nodiscard]] PairInputs pair_inputs() const;
-  template <bool V, bool T, bool E> void cross_pairs(std::size_t a, std::size_t b);
-  template <bool V, bool T> void cross_pairs_batch(std::size_t a, std::size_t b);
+  template <class L, bool V, bool T, bool E> void cross_pairs(std::size_t a, std::size_t b);
+  template <class L, bool V, bool T> void cross_pairs_batch(std::size_t a, std::size_t b);
   void start_sums(std::size_t lo, std::size_t hi, int tid);
-  template <bool V, bool T, bool E>
+  template <class L, bool V, bool T, bool E>
   std::size_t open_range(bool plan_ok, int plan_nt, std::size_t& lo, std::size_t& hi,
                          std::size_t& ce);
-  template <bool V, bool T, bool E> void force_pass();
-  template <bool V, bool T> void contact_pass();
+  template <class L, bool V, bool T, bool E> void force_pass();
+  template <class L, bool V, bool T> void contact_pass();
   template <bool G, bool D, bool E, bool B> void finish_pass(double kick);
   void finish(double kick);
   void deform();
