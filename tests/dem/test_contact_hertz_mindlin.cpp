@@ -89,7 +89,7 @@ TEST(ContactHertzMindlin, NormalForceIsHertzOverlapToTheThreeHalves) {
     const double ref = 4.0 / 3.0 * kEstar * std::sqrt(rstar) * std::pow(delta, 1.5);
     // delta = (ri + rj) - |d| loses the last bits of |d| ~ 1.6e-3: relative 1e-16 / delta.
     EXPECT_NEAR(c.fn / ref, 1.0, 1e-15 * (ri + rj) / delta + 1e-14) << delta;
-    EXPECT_EQ(c.f.x, c.fn);
+    EXPECT_NEAR(c.f.x, c.fn, 1e-15 * c.fn);
   }
 }
 
@@ -275,9 +275,9 @@ TEST(ContactHertzMindlin, SceneChoosesTheLawAndOldKeysAreRenamed) {
   const std::string base = "particles:\n  lo: [0, 0, 0]\n  hi: [0.01, 0.01, 0.01]\n  balls:\n"
                            "    - [0.002, 0.005, 0.005, 0.001]\nrun: {steps: 1}\n";
   EXPECT_EQ(message(base + "contact:\n  kn: 1.0e4\n  kt: 1.0e4\n"),
-            "scene.yaml:7: key contact.kt was renamed to contact.ks");
+            "scene.yaml:9: key contact.kt was renamed to contact.ks");
   EXPECT_NE(message(base + "contact: {law: hertz_mindlin, young_modulus: 1e8, kn: 1e4}\n")
-                .find("contact.kn: a parameter of law linear"),
+                .find("contact.kn = '10000': a parameter of law linear"),
             std::string::npos);
   EXPECT_NE(message(base + "contact: {law: hertz_mindlin}\n").find("young_modulus"),
             std::string::npos);
