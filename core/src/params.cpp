@@ -189,7 +189,7 @@ void ParamTable::check_renamed(const std::string& key, const SourceLocation& whe
     if (key == from) {
       std::string to_path = path;
       to_path.replace(to_path.size() - from.size(), from.size(), to);
-      throw InputError(where, path, "", "this key was renamed", "write " + to_path);
+      throw InputError(where, path, "", "this key was renamed to " + to_path, "");
     }
 }
 

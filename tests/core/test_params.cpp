@@ -70,7 +70,7 @@ TEST(Params, ARenamedKeyNamesItsNewName) {
   EXPECT_NE(msg.find("old.yaml:3"), std::string::npos) << msg;
   EXPECT_NE(msg.find("sim.contact.kt"), std::string::npos) << msg;
   EXPECT_NE(msg.find("renamed"), std::string::npos) << msg;
-  EXPECT_NE(msg.find("write sim.contact.ks"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("renamed to sim.contact.ks"), std::string::npos) << msg;
   EXPECT_EQ(msg.find("unknown key"), std::string::npos) << msg;
   // The new name reads; a rename to an undeclared name or of a declared one is a logic error.
   auto g = InputFile::parse("contact:\n  ks: 5.0\n", "new.yaml");

@@ -59,7 +59,7 @@ TEST(Scene, TheOldBondStrengthKeyNamesItsNewName) {
       kBase + "bonds: {kn: 1.0e4, ks: 1.0e4, tensile_strength: 1, shear_strength: 1}\n");
   EXPECT_NE(m.find("scene.yaml:9"), std::string::npos) << m;
   EXPECT_NE(m.find("bonds.tensile_strength"), std::string::npos) << m;
-  EXPECT_NE(m.find("write bonds.normal_strength"), std::string::npos) << m;
+  EXPECT_NE(m.find("renamed to bonds.normal_strength"), std::string::npos) << m;
 }
 
 TEST(Scene, BadValueNamedWithAllowedRange) {
@@ -71,7 +71,7 @@ TEST(Scene, BadValueNamedWithAllowedRange) {
   EXPECT_NE(m2.find("contact.kn"), std::string::npos) << m2;
   const std::string m3 = message_of(
       std::string(kBase).replace(kBase.find("{kn: 1.0e4}"), 11, "{kn: 1.0e4, mu: 0.5}"));
-  EXPECT_NE(m3.find("kt > 0"), std::string::npos) << m3;
+  EXPECT_NE(m3.find("ks > 0"), std::string::npos) << m3; // contact.kt was renamed ks (issue 18)
 }
 
 TEST(Scene, OverlappingBallsAreImpossibleGeometryNamingThem) {
