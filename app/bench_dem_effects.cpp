@@ -82,7 +82,7 @@ void run_effects(const Opts& o) {
       {"bonds", [r_min](dem::System& s) {
          for (const auto& [i, j] : dem::pairs_within_gap(s.balls, s.box, 0.2 * r_min)) {
            const dem::Vec3 d = dem::nearest_separation(s.box, s.balls.x[i], s.balls.x[j]);
-           s.bonds.add(i, j, norm(d), g::kn, g::kt, 1e3, 1e3);
+           s.bonds.add(i, j, norm(d), g::kn, g::ks, 1e3, 1e3);
          }
        }}};
   std::vector<double> best(variants.size(), 0.0), best_cpu(variants.size(), 0.0);

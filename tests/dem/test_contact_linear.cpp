@@ -54,7 +54,7 @@ TEST(LinearContact, NormalForceIsSpringPlusDashpotWithoutClamp) {
 TEST(LinearContact, ShearSpringSlipsAtTheCoulombLimitAndStaysInThePlane) {
   const double r = 0.5e-3, delta = 2e-6;
   const Vec3 d{0, 0, 2 * r - delta}; // n = +z
-  const LinearContact law{kLaw.kn, kLaw.kt, 0, 0, kLaw.mu};
+  const LinearContact law{kLaw.kn, kLaw.ks, 0, 0, kLaw.mu};
   Vec3 s{};
   const Vec3 vi{0.01, 0.0, 0.0}; // steady sliding of i over j along x
   const double fn = law.kn * delta;
@@ -70,7 +70,7 @@ TEST(LinearContact, ShearSpringSlipsAtTheCoulombLimitAndStaysInThePlane) {
   }
   // Elastic until kt u = mu Fn (u = v t): 0.01 m/s reaches 1.75e-6 m in 175 steps < 2000.
   EXPECT_NEAR(last_ft, law.mu * fn, 1e-12 * fn);
-  EXPECT_NEAR(std::abs(s.x), law.mu * fn / law.kt, 1e-12 * std::abs(s.x));
+  EXPECT_NEAR(std::abs(s.x), law.mu * fn / law.ks, 1e-12 * std::abs(s.x));
 }
 
 TEST(LinearContact, RelativeVelocityIncludesBothSpins) {
@@ -96,7 +96,7 @@ TEST(LinearContact, ViscousSlipLeavesTheSpringTheLimitLessTheDashpot) {
   // limit by m_eff gamma_t |v_t|. Closed forms, not the kernel against itself.
   const double r = 0.5e-3, delta = 2e-6;
   const Vec3 d{0, 0, 2 * r - delta}; // n = +z
-  const LinearContact law{kLaw.kn, kLaw.kt, 0, 1.0e4, kLaw.mu};
+  const LinearContact law{kLaw.kn, kLaw.ks, 0, 1.0e4, kLaw.mu};
   const double fn = law.kn * delta, lim = law.mu * fn, v = 0.01;
   const double dash = kMeff * law.gamma_t * v; // 6.5e-5 N: 3 % of the limit
   Vec3 s{};
@@ -109,10 +109,10 @@ TEST(LinearContact, ViscousSlipLeavesTheSpringTheLimitLessTheDashpot) {
     EXPECT_LT(c.f.x, 0.0);
     if (ft > lim * (1 - 1e-12)) { // a slipping step
       ++slipping;
-      EXPECT_NEAR(law.kt * s.x, lim - dash, 1e-12 * lim) << "step " << step;
+      EXPECT_NEAR(law.ks * s.x, lim - dash, 1e-12 * lim) << "step " << step;
     } else { // elastic: u = v (step + 1) dt, F_t = -kt u - m_eff gamma_t v
       EXPECT_NEAR(s.x, v * (step + 1) * kDt, 1e-12 * v * (step + 1) * kDt) << "step " << step;
-      EXPECT_NEAR(c.f.x, -law.kt * s.x - dash, 1e-12 * lim) << "step " << step;
+      EXPECT_NEAR(c.f.x, -law.ks * s.x - dash, 1e-12 * lim) << "step " << step;
     }
     EXPECT_EQ(s.y, 0.0);
     EXPECT_EQ(s.z, 0.0);

@@ -29,7 +29,7 @@ System granular_box() {
   Wall bottom, top;
   bottom.normal = {0, 0, 1};
   bottom.kn = 4000;
-  bottom.kt = 1000;
+  bottom.ks = 1000;
   bottom.mu = 0.3;
   top = bottom;
   top.point = {0, 0, l};

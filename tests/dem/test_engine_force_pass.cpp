@@ -46,7 +46,7 @@ template <bool V, bool T> void check_batch(std::uint64_t seed) {
     c.vj = {0.01 * u(g), 0.01 * u(g), 0.01 * u(g)};
     c.wi = {10 * u(g), 10 * u(g), 10 * u(g)};
     c.wj = {10 * u(g), 10 * u(g), 10 * u(g)};
-    const double slip_len = kLaw.mu * kLaw.kn * overlap / kLaw.kt;
+    const double slip_len = kLaw.mu * kLaw.kn * overlap / kLaw.ks;
     c.u = (4 * slip_len * pos(g)) * Vec3{u(g), u(g), u(g)};
     c.meff = 0.5 * 1.309e-6 * (0.5 + pos(g));
     b.dx[k] = c.d.x, b.dy[k] = c.d.y, b.dz[k] = c.d.z, b.rs[k] = c.ri + c.rj;

@@ -57,7 +57,7 @@ TEST(LocalDamping, ASpinAgainstItsTorqueSlowsByOnePlusAlpha) {
   floor.point = {0, 0, 0};
   floor.normal = {0, 0, 1};
   floor.kn = kn;
-  floor.kt = kn;
+  floor.ks = kn;
   floor.mu = mu;
   s.walls.push_back(floor);
   s.set_time_step(dt);

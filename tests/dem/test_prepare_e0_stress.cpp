@@ -135,7 +135,7 @@ TEST(PrepareE0Stress, ReachableE0IsMetAtTheStressAfterTheFrictionIsRestored) {
       EXPECT_GE(std::abs(ev.e - e0), std::abs(e - e0)) << "a closer evaluation was not kept";
     // The grains' own contact law, not the compaction's.
     EXPECT_EQ(std::get<LinearContact>(sys.contact_law()).mu, su.grain.material.friction);
-    EXPECT_EQ(std::get<LinearContact>(sys.contact_law()).kt, su.grain.material.ks);
+    EXPECT_EQ(std::get<LinearContact>(sys.contact_law()).ks, su.grain.material.ks);
     EXPECT_TRUE(sys.effects().tangential);
     // The time step within the critical one of the restored law (kt on: a step left from a
     // frictionless compaction would exceed it).

@@ -34,7 +34,7 @@ System ball_on_incline(double theta, double mu) {
   w.point = {0, 0, 0};
   w.normal = n;
   w.kn = kn;
-  w.kt = kn;
+  w.ks = kn;
   w.mu = mu;
   s.walls.push_back(w);
   s.set_contact_law({kn, 0, 0, 0, 0});

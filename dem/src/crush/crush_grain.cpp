@@ -41,7 +41,7 @@ CrushRun crush_grain(const GrainSpec& spec, const BondStrengthSpec& bspec, const
   upper.velocity = {0, 0, -platen.speed};
   for (Wall* w : {&lower, &upper}) {
     w->kn = platen.kn;
-    w->kt = platen.ks;
+    w->ks = platen.ks;
     w->mu = platen.friction;
   }
   s.walls = {lower, upper};

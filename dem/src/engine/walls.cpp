@@ -42,7 +42,7 @@ void System::wall_pass() {
   std::visit([this](const auto& law) { wall_pass_law(law); }, law_);
 }
 
-// Each wall with the wall form of the contact law (its own kn, kt, mu for the linear law).
+// Each wall with the wall form of the contact law (its own kn, ks, mu for the linear law).
 template <class L> void System::wall_pass_law(const L& law) {
   const double dt = dt_;
   for (std::size_t k = 0; k < walls.size(); ++k) {

@@ -5,7 +5,7 @@ namespace clastic::dem::granular20k {
 void setup(System& s, const BallFile& initial, double skin, long n_steps_a) {
   s.balls = initial.balls;
   s.box = initial.box;
-  s.set_contact_law({kn, kt, gamma_n, gamma_t, mu});
+  s.set_contact_law({kn, ks, gamma_n, gamma_t, mu});
   s.set_time_step(dt);
   s.set_skin(skin);
   // The edge shrinks linearly in time: constant edge velocity (LAMMPS fix deform "final").

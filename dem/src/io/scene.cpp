@@ -157,9 +157,9 @@ void read_walls(const Section& sec, Scene& sc) {
     // A unit normal is required by the engine; accept any length and say so in the docs.
     w.normal = w.normal * (1.0 / len);
     w.kn = wv.real("kn");
-    w.kt = wv.real("ks");
+    w.ks = wv.real("ks");
     w.mu = wv.real("mu");
-    wv.require(!(w.mu > 0) || w.kt > 0 || !std::holds_alternative<LinearContact>(sc.system.contact_law()),
+    wv.require(!(w.mu > 0) || w.ks > 0 || !std::holds_alternative<LinearContact>(sc.system.contact_law()),
                "mu", "friction needs a tangential stiffness", "ks > 0");
     w.servo = wv.boolean("servo");
     wv.require(!(w.servo && wv.given("speed")), "speed", "a servo wall has no imposed speed",

@@ -20,7 +20,7 @@ const std::vector<double>& LabSeries::operator[](const std::string& name) const 
 void configure_lab_walls(System& s, const LabWalls& lw) {
   for (Wall& w : s.walls) {
     w.kn = lw.kn;
-    w.kt = lw.kt;
+    w.ks = lw.ks;
     w.mu = lw.mu;
     w.alpha = lw.alpha;
     w.v_max = lw.v_max;

@@ -38,13 +38,13 @@ const ParamTable& sample_table() {
 }
 
 const ParamTable& lab_table() {
-  static const ParamTable t(
+  static const ParamTable t = ParamTable(
       "lab",
       "Walls of the box (z axial, x and y lateral), servo v = -G (sigma - target), "
       "G = alpha A / (kn N_c dt) (walls.hpp), record cadence, threads of a probe fan.",
       {
           positive("wall_kn", "N/m", 4e7, "wall normal stiffness"),
-          real("wall_kt", "N/m", 0.0, 0.0, 1e30, "wall shear stiffness"),
+          real("wall_ks", "N/m", 0.0, 0.0, 1e30, "wall shear stiffness"),
           real("wall_mu", "-", 0.0, 0.0, 10.0,
                "wall friction (0: smooth walls; the Love-Weber wall term then is exact)"),
           real("servo_alpha", "-", 0.5, 0.0, 1.0, "servo relaxation factor", true, false),
@@ -59,7 +59,7 @@ const ParamTable& lab_table() {
                   "lab --checkpoint, default <record>.ckpt; continue with --resume"),
           real("checkpoint_minutes", "min", 0.0, 0.0, 1e6,
                "checkpoint after this many wall-clock minutes since the last one (0: off)"),
-      });
+      }).renamed("wall_kt", "wall_ks");
   return t;
 }
 
@@ -272,10 +272,10 @@ LabSetup read_lab_setup(const InputFile& input) {
   out.values.push_back(lv);
   LabWalls& w = out.control.walls;
   w.kn = lv.real("wall_kn");
-  w.kt = lv.real("wall_kt");
+  w.ks = lv.real("wall_ks");
   w.mu = lv.real("wall_mu");
-  lv.require(!(w.mu > 0) || w.kt > 0, "wall_mu", "friction needs a shear stiffness",
-             "wall_kt > 0");
+  lv.require(!(w.mu > 0) || w.ks > 0, "wall_mu", "friction needs a shear stiffness",
+             "wall_ks > 0");
   w.alpha = lv.real("servo_alpha");
   w.v_max = lv.real("servo_v_max");
   out.control.measure_every = lv.integer("measure_every");

@@ -24,7 +24,7 @@ using Clock = std::chrono::steady_clock;
 constexpr std::uint64_t kPlacementStream = 0x706C616365000000ULL; // "place"
 
 /// Six walls of the cube [0, edge]^3 in BoxWall order, normals inward.
-std::vector<Wall> cube_walls(double edge, double kn, double kt, double mu) {
+std::vector<Wall> cube_walls(double edge, double kn, double ks, double mu) {
   std::vector<Wall> w(6);
   for (int a = 0; a < 3; ++a) {
     Wall& lo = w[std::size_t(2 * a)];
@@ -39,7 +39,7 @@ std::vector<Wall> cube_walls(double edge, double kn, double kt, double mu) {
   }
   for (auto& x : w) {
     x.kn = kn;
-    x.kt = kt;
+    x.ks = ks;
     x.mu = mu;
     x.area = edge * edge;
   }
@@ -108,7 +108,7 @@ double remove_unresisted_spin(System& s) {
     couple(bonds.j[k], d);
   }
   const LinearContact& law = std::get<LinearContact>(s.contact_law()); // samples are linear
-  if (s.effects().tangential && law.kt > 0 && law.mu > 0) {
+  if (s.effects().tangential && law.ks > 0 && law.mu > 0) {
     const PairList& pairs = s.pairs();
     for (std::size_t q = 0; q < pairs.size(); ++q) {
       const auto i = pairs.i[q], j = pairs.j[q];
@@ -120,7 +120,7 @@ double remove_unresisted_spin(System& s) {
     }
   }
   for (const Wall& w : s.walls) {
-    if (!(w.kt > 0 && w.mu > 0)) continue;
+    if (!(w.ks > 0 && w.mu > 0)) continue;
     for (std::size_t b = 0; b < n; ++b)
       if (dot(s.balls.x[b] - w.point, w.normal) < s.balls.r[b]) couple(b, w.normal);
   }
@@ -409,7 +409,7 @@ private:
     g.set_contact_law({mat.kn, mat.ks, 0, 0, friction});
     const bool servo = sp_.initial_stress > 0;
     for (auto& w : g.walls) {
-      w.kt = mat.ks;
+      w.ks = mat.ks;
       w.mu = sp_.wall_friction;
       w.servo = servo;
       w.target = sp_.initial_stress;

@@ -8,15 +8,15 @@
 // contact point v = (v_i - v_j) + n x (r_i w_i + r_j w_j) (rigid-body kinematics):
 //   F_n  = (kn delta - m_eff gamma_n (v . n)) n         (no clamp: may pull while separating)
 //   u_s += v_t dt, then u_s -= (u_s . n) n              (rotated into the contact plane)
-//   F_t  = -kt u_s - m_eff gamma_t v_t,  |F_t| <= mu |F_n|; on slip the spring is rescaled so
-//          that F_t sits on the limit (u_s = s (u_s + m_eff gamma_t v_t / kt) - m_eff gamma_t
-//          v_t / kt, s = mu |F_n| / |F_t|).
+//   F_t  = -ks u_s - m_eff gamma_t v_t,  |F_t| <= mu |F_n|; on slip the spring is rescaled so
+//          that F_t sits on the limit (u_s = s (u_s + m_eff gamma_t v_t / ks) - m_eff gamma_t
+//          v_t / ks, s = mu |F_n| / |F_t|).
 // Force on i is F_n + F_t, on j its opposite; torques -r_i n x F_t on i, -r_j n x F_t on j.
 // The kernel is symmetric in the pair: swapping i and j flips d, n, v and F (tested).
 //
 // Everything the engine needs of the law is here: the scalar kernel linear_contact<Viscous,
 // Tangential, Energy>, the SIMD batch kernel linear_contact_batch (bitwise the scalar one), the
-// (wall, ball) form with the wall's own kn, kt, mu (walls.cpp), the stiffness the critical time
+// (wall, ball) form with the wall's own kn, ks, mu (walls.cpp), the stiffness the critical time
 // step and the cell servo read, the strain energy, and the bond-to-contact hand-over.
 #pragma once
 
@@ -35,7 +35,7 @@ struct LinearContact {
   static constexpr bool kReducedRadius = false; // the batch kernel reads no ContactBatch::rr
 
   double kn = 0;      ///< normal stiffness [N/m]
-  double kt = 0;      ///< tangential (shear) stiffness [N/m] (scene key contact.ks)
+  double ks = 0;      ///< tangential (shear) stiffness [N/m] (scene key contact.ks)
   double gamma_n = 0; ///< normal viscous damping rate [1/s], force m_eff gamma_n v_n
   double gamma_t = 0; ///< tangential viscous damping rate [1/s]
   double mu = 0;      ///< Coulomb friction coefficient [-]
@@ -46,7 +46,7 @@ struct LinearContact {
   [[nodiscard]] static LinearContact from_params(const ParamValues& v);
   /// What is wrong with the parameters (empty when they can be used).
   [[nodiscard]] std::string problem() const;
-  [[nodiscard]] bool tangential() const { return mu > 0 && kt > 0; }
+  [[nodiscard]] bool tangential() const { return mu > 0 && ks > 0; }
   [[nodiscard]] bool viscous() const { return gamma_n > 0 || gamma_t > 0; }
   /// Scalar kernel: linear_contact().
   template <bool Viscous, bool Tangential, bool Energy>
@@ -54,8 +54,8 @@ struct LinearContact {
             const Vec3& wj, double meff, double dt, Vec3& shear, ContactForce& out) const;
   /// Batch kernel: linear_contact_batch().
   template <bool Viscous, bool Tangential> void batch(double dt, int m, ContactBatch& b) const;
-  /// The law of a (wall, ball) contact: the wall's own kn, kt and mu, no dashpots.
-  [[nodiscard]] LinearContact wall(const Wall& w) const { return {w.kn, w.kt, 0.0, 0.0, w.mu}; }
+  /// The law of a (wall, ball) contact: the wall's own kn, ks and mu, no dashpots.
+  [[nodiscard]] LinearContact wall(const Wall& w) const { return {w.kn, w.ks, 0.0, 0.0, w.mu}; }
   /// A wall law's force on a ball of radius rb, mass mb at overlap delta > 0, n the wall's
   /// normal, vr = v_b - v_wall: kn delta n plus the incremental shear spring with Coulomb limit
   /// (the wall's shear history u_s updated).
@@ -63,22 +63,22 @@ struct LinearContact {
                                               const Vec3& vr, const Vec3& wb, double dt,
                                               Vec3& shear) const;
   /// Elastic force of a contact from its overlap and history (the stored history is already
-  /// within the Coulomb limit): kn delta n - kt u_s.
+  /// within the Coulomb limit): kn delta n - ks u_s.
   [[nodiscard]] Vec3 elastic_force(double delta, double, const Vec3& n, const Vec3& shear) const {
     Vec3 f = (kn * delta) * n;
-    if (tangential()) f += -kt * shear;
+    if (tangential()) f += -ks * shear;
     return f;
   }
-  /// Adds the contact's strain energy 0.5 kn delta^2 (+ 0.5 kt |u_s|^2 with tangential forces).
+  /// Adds the contact's strain energy 0.5 kn delta^2 (+ 0.5 ks |u_s|^2 with tangential forces).
   void add_strain_energy(double& acc, double delta, double, const Vec3& shear,
                          bool with_tangential) const {
     acc += 0.5 * kn * delta * delta;
-    if (with_tangential) acc += 0.5 * kt * dot(shear, shear);
+    if (with_tangential) acc += 0.5 * ks * dot(shear, shear);
   }
   /// Tangent normal and tangential stiffness at overlap delta, reduced radius rstar (critical
   /// time step, cell servo).
   [[nodiscard]] double normal_stiffness(double, double) const { return kn; }
-  [[nodiscard]] double tangential_stiffness(double, double) const { return kt; }
+  [[nodiscard]] double tangential_stiffness(double, double) const { return ks; }
   /// The stiffness a ball of radius r without contacts counts (it will collide): kn.
   [[nodiscard]] double free_stiffness(double) const { return kn; }
   /// Dashpot force on i of a bonded pair (PFC applies viscous damping at every contact).
@@ -89,7 +89,7 @@ struct LinearContact {
   /// -ks_bond us (us already limited to mu F_n), at overlap delta: the same force under this
   /// law's stiffness.
   [[nodiscard]] Vec3 history_from_bond(const Vec3& us, double ks_bond, double, double) const {
-    return kt > 0 ? (ks_bond / kt) * us : us;
+    return ks > 0 ? (ks_bond / ks) * us : us;
   }
 };
 
@@ -116,17 +116,17 @@ inline bool linear_contact(const LinearContact& law, const Vec3& d, double ri, d
   if constexpr (Energy && Viscous) out.visc_work = meff * law.gamma_n * vn * vn * dt;
   if constexpr (Tangential) {
     const Vec3 vt = tangential_velocity(vr, vn, n, ri * wi + rj * wj);
-    [[maybe_unused]] const double e_before = Energy ? 0.5 * law.kt * dot(shear, shear) : 0.0;
+    [[maybe_unused]] const double e_before = Energy ? 0.5 * law.ks * dot(shear, shear) : 0.0;
     shear += dt * vt;
     shear -= dot(shear, n) * n;
-    Vec3 ft = -law.kt * shear;
+    Vec3 ft = -law.ks * shear;
     if constexpr (Viscous) ft -= (meff * law.gamma_t) * vt;
     const double ft2 = dot(ft, ft);
     const double fmax = law.mu * std::abs(fn);
     if (ft2 > fmax * fmax) {
       const double s = fmax / std::sqrt(ft2);
       if constexpr (Viscous) {
-        const Vec3 c = (meff * law.gamma_t / law.kt) * vt;
+        const Vec3 c = (meff * law.gamma_t / law.ks) * vt;
         shear = s * (shear + c) - c;
       } else {
         shear = s * shear;
@@ -135,7 +135,7 @@ inline bool linear_contact(const LinearContact& law, const Vec3& d, double ri, d
       // While sliding, the work of the tangential force on the contact, less what the spring
       // stores, is dissipated by friction (the dashpot's share is not separable then).
       if constexpr (Energy)
-        out.slip_work = -dot(ft, vt) * dt - (0.5 * law.kt * dot(shear, shear) - e_before);
+        out.slip_work = -dot(ft, vt) * dt - (0.5 * law.ks * dot(shear, shear) - e_before);
     } else if constexpr (Energy && Viscous) {
       out.visc_work += meff * law.gamma_t * dot(vt, vt) * dt;
     }
@@ -152,7 +152,7 @@ inline bool linear_contact(const LinearContact& law, const Vec3& d, double ri, d
 /// built with -ffp-contract=off; test EngineContactBatch.*).
 template <bool Viscous, bool Tangential>
 inline void linear_contact_batch(const LinearContact& law, double dt, int m, ContactBatch& b) {
-  const double kn = law.kn, mkt = -law.kt, gn = law.gamma_n, gt = law.gamma_t, kt = law.kt;
+  const double kn = law.kn, mks = -law.ks, gn = law.gamma_n, gt = law.gamma_t, ks = law.ks;
   const double mu = law.mu;
 #pragma omp simd
   for (int k = 0; k < m; ++k) {
@@ -176,7 +176,7 @@ inline void linear_contact_batch(const LinearContact& law, double dt, int m, Con
       double ux = b.ux[k] + dt * vtx, uy = b.uy[k] + dt * vty, uz = b.uz[k] + dt * vtz;
       const double un = ux * nx + uy * ny + uz * nz;
       ux = ux - un * nx, uy = uy - un * ny, uz = uz - un * nz;
-      double ftx = mkt * ux, fty = mkt * uy, ftz = mkt * uz;
+      double ftx = mks * ux, fty = mks * uy, ftz = mks * uz;
       if constexpr (Viscous) {
         const double c = b.meff[k] * gt;
         ftx = ftx - c * vtx, fty = fty - c * vty, ftz = ftz - c * vtz;
@@ -187,7 +187,7 @@ inline void linear_contact_batch(const LinearContact& law, double dt, int m, Con
       // Coulomb limit: rescale the spring so that F_t sits on mu |F_n| (see linear_contact).
       const double s = fmax / std::sqrt(slip ? ft2 : 1.0);
       if constexpr (Viscous) {
-        const double c = b.meff[k] * gt / kt;
+        const double c = b.meff[k] * gt / ks;
         const double cx = c * vtx, cy = c * vty, cz = c * vtz;
         ux = slip ? s * (ux + cx) - cx : ux;
         uy = slip ? s * (uy + cy) - cy : uy;
@@ -229,7 +229,7 @@ inline LinearContact LinearContact::from_params(const ParamValues& v) {
 
 inline std::string LinearContact::problem() const {
   if (!(kn > 0)) return "linear contact: kn must be > 0";
-  if (mu > 0 && !(kt > 0)) return "linear contact: friction mu > 0 needs a shear stiffness ks > 0";
+  if (mu > 0 && !(ks > 0)) return "linear contact: friction mu > 0 needs a shear stiffness ks > 0";
   return {};
 }
 
@@ -258,7 +258,7 @@ inline WallContactForce LinearContact::wall_contact(double delta, const Vec3& n,
     const Vec3 vt = vr - dot(vr, n) * n + rb * cross(n, wb);
     shear += dt * vt;
     shear -= dot(shear, n) * n;
-    Vec3 ft = -kt * shear;
+    Vec3 ft = -ks * shear;
     const double lim = mu * fn, mag = norm(ft);
     if (mag > lim) {
       shear = (lim / mag) * shear;

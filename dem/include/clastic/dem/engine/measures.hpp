@@ -23,7 +23,7 @@ struct Measures {
   long n_contacts = 0;       ///< touching pairs
   double coordination = 0;   ///< 2 n_contacts / n_balls
   double kinetic_energy = 0; ///< translational + rotational [J]
-  double strain_energy = 0;  ///< in contact springs: kn delta^2 / 2 + |kt u_s|^2 / (2 kt) [J]
+  double strain_energy = 0;  ///< in contact springs: kn delta^2 / 2 + ks |u_s|^2 / 2 (linear law) [J]
   double bond_energy = 0;    ///< in intact bonds: kn (d0 - |d|)^2 / 2 + ks |u_s|^2 / 2 [J]
   double porosity = 0;       ///< 1 - solid volume / box volume (periodic box)
   double unbalanced = 0;     ///< mean |F_ball| / mean |F_contact|

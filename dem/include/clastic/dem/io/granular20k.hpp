@@ -11,7 +11,7 @@
 namespace clastic::dem::granular20k {
 
 inline constexpr double kn = 2000.0;          // N/m
-inline constexpr double kt = 2.0 / 7.0 * kn;  // N/m
+inline constexpr double ks = 2.0 / 7.0 * kn;  // N/m
 inline constexpr double gamma_n = 2.0e4;      // 1/s
 inline constexpr double gamma_t = 1.0e4;      // 1/s
 inline constexpr double mu = 0.5;

@@ -2,7 +2,7 @@
 //
 // Top-level sections, each read against a declared table (`clastic params`):
 //   particles  (required) from a CSV file, an inline list, or generated at random in a box
-//   contact    (required) linear contact kn, kt, mu, viscous damping
+//   contact    (required) the contact law (linear: kn, ks, mu, viscous damping; hertz_mindlin)
 //   bonds      contact bonds between every pair closer than a gap (PFC contact bonds)
 //   walls      list of planar walls, each velocity- or stress-controlled
 //   periodic   fully periodic cell, per-axis strain rate or stress control

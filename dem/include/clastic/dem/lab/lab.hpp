@@ -89,7 +89,7 @@ struct Stage {
 /// Walls of the laboratory box: stiffness, friction and servo (walls.hpp).
 struct LabWalls {
   double kn = 4e7;    ///< [N/m]
-  double kt = 0;      ///< [N/m]
+  double ks = 0;      ///< [N/m]
   double mu = 0;      ///< smooth walls by default [-]
   double alpha = 0.5; ///< servo relaxation factor [-]
   double v_max = 1.0; ///< servo velocity cap [m/s]

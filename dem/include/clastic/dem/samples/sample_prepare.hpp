@@ -127,8 +127,8 @@ const ParamTable& sample_param_table();
 
 /// Spin that nothing resists, set to zero; returns the rotational energy removed [J]. A ball's
 /// spin is resisted only by its interactions that carry a tangential force: intact bonds with
-/// ks > 0, touching contacts where the law has kt > 0 and mu > 0 (tangential on), touching walls
-/// with kt > 0 and mu > 0. Without any, the whole spin is removed; with all of them along one
+/// ks > 0, touching contacts where the law has ks > 0 and mu > 0 (tangential on), touching walls
+/// with ks > 0 and mu > 0. Without any, the whole spin is removed; with all of them along one
 /// normal n, its component along n (a twist about a lone bond or contact, n x w = 0); else
 /// nothing. No force of the next step changes (the removed part enters none), but local damping,
 /// which acts through the torque, can never slow it, so left alone it holds the kinetic energy
