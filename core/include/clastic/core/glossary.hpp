@@ -7,11 +7,19 @@
 
 namespace clastic {
 
+/// How a record stores a name's datasets (docs/records.md): integer quantities (steps, counts,
+/// ids, seeds, codes, flags) as int64, everything measured as float64, words as strings.
+enum class Storage { Real, Integer, Text };
+
 struct GlossaryEntry {
   std::string name;
   std::string unit;
   std::string description;
+  Storage storage = Storage::Real;
 };
+
+/// "float64", "int64" or "string".
+const char* storage_name(Storage s);
 
 /// Every entry, in documentation order.
 const std::vector<GlossaryEntry>& glossary();
