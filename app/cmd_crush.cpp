@@ -63,10 +63,10 @@ void add_crush_command(CLI::App& app) {
     w.provenance(input.get(), command_line());
     write_crush_record(w, setup, c);
     w.attribute("/", "run_seconds", secs);
-    w.attribute("/", "mpi_ranks", double(mpi::size()));
+    w.attribute("/", "mpi_ranks", std::int64_t(mpi::size()));
     // The values used, command-line overrides included (/parameters holds the file's).
     w.attribute("/", "platen_speed", setup.platen.speed);
-    w.attribute("/", "n_grains", double(setup.n_grains));
+    w.attribute("/", "n_grains", std::int64_t(setup.n_grains));
     w.commit();
     const auto& p = c.population;
     log.info(fmt::format("  {} of {} grains failed; {:.3g} s ({:.3g} s per grain)", p.n_failed,

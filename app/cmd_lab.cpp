@@ -122,7 +122,7 @@ void add_lab_command(CLI::App& app) {
       w.attribute("/", "run_seconds", secs);
       if (!resume.empty()) {
         w.attribute("/", "resumed_from", resume);
-        w.attribute("/", "resumed_at_step", double(run.resumed_at));
+        w.attribute("/", "resumed_at_step", std::int64_t(run.resumed_at));
       }
       w.commit();
       if (!save_sample.empty()) {

@@ -82,7 +82,7 @@ void add_prepare_command(CLI::App& app) {
     w.provenance(input.get(), command_line());
     write_prepare_record(w, setup, p);
     w.attribute("/", "run_seconds", secs);
-    w.attribute("/", "threads", double(omp_get_max_threads()));
+    w.attribute("/", "threads", std::int64_t(omp_get_max_threads()));
     w.commit();
     if (!vtk.empty()) dem::write_vtp(vtk, p.sample.system);
 

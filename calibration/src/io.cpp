@@ -330,11 +330,12 @@ void write_calibration_record(RecordWriter& w, const CalibrationInput& in, const
   w.attribute("/fit", "model", in.setup.model);
   w.attribute("/fit", "residual_variance", r.residual_variance);
   w.attribute("/fit", "condition_number", r.condition_number);
-  w.attribute("/fit", "n_residuals", double(r.n_residuals));
-  w.attribute("/fit", "evaluations", double(r.evaluations));
-  w.attribute("/fit", "starts_at_optimum", double(r.starts_at_optimum));
+  w.attribute("/fit", "n_residuals", std::int64_t(r.n_residuals));
+  w.attribute("/fit", "evaluations", std::int64_t(r.evaluations));
+  w.attribute("/fit", "starts_at_optimum", std::int64_t(r.starts_at_optimum));
   // The multi-start table (rows: starts; columns: the free parameters).
-  std::vector<double> st, en, obj, ev;
+  std::vector<double> st, en, obj;
+  std::vector<std::int64_t> ev;
   std::vector<std::string> method;
   for (const auto& s : r.starts) {
     st.insert(st.end(), s.start.begin(), s.start.end());
@@ -423,8 +424,9 @@ std::vector<std::pair<double, double>> model_yield_at_levels(const CalibrationIn
 
 void write_contours(RecordWriter& w, const CalibrationInput& in, const FitResult& r,
                     const ContourComparison& c) {
-  std::vector<double> pc, pc_lo, pc_hi, m_sep, m_sep_lo, m_sep_hi, pc_sep, m_alg, pc_alg, npts,
-      m_model, pc_model;
+  std::vector<double> pc, pc_lo, pc_hi, m_sep, m_sep_lo, m_sep_hi, pc_sep, m_alg, pc_alg, m_model,
+      pc_model;
+  std::vector<std::int64_t> npts;
   for (std::size_t i = 0; i < c.levels.size(); ++i) {
     pc.push_back(c.shared.pc[i].value);
     pc_lo.push_back(c.shared.pc[i].lower);
@@ -435,7 +437,7 @@ void write_contours(RecordWriter& w, const CalibrationInput& in, const FitResult
     pc_sep.push_back(c.separate[i].pc[0].value);
     m_alg.push_back(c.algebraic[i].valid ? c.algebraic[i].M : std::nan(""));
     pc_alg.push_back(c.algebraic[i].valid ? c.algebraic[i].pc : std::nan(""));
-    npts.push_back(double(c.points[i].size()));
+    npts.push_back(std::int64_t(c.points[i].size()));
   }
   for (const auto& [m, p] : model_yield_at_levels(in, r, c)) {
     m_model.push_back(m);

@@ -13,15 +13,9 @@ void write_element_test_record(RecordWriter& w, const ElementTestSetup& setup,
                                const ElementTestResult& r) {
   for (const auto& v : setup.values) w.parameters(v);
 
-  for (const auto& name : element_test_series_names(r)) {
-    const std::vector<double> col = element_test_series(r, name);
-    if (name == "step" || name == "stage") {
-      std::vector<std::int64_t> ints(col.begin(), col.end());
-      w.write("series/" + name, std::span<const std::int64_t>(ints));
-    } else {
-      w.write("series/" + name, std::span<const double>(col));
-    }
-  }
+  // The glossary's integer quantities (step, stage, iterations, substeps, cuts) go in as int64.
+  for (const auto& name : element_test_series_names(r))
+    w.write("series/" + name, std::span<const double>(element_test_series(r, name)));
   // Tensors, steps x 6 (Voigt xx yy zz yz xz xy, engineering shear strain).
   const std::size_t n = r.steps.size();
   std::vector<double> sig(6 * n), eps(6 * n);
@@ -45,10 +39,11 @@ void write_element_test_record(RecordWriter& w, const ElementTestSetup& setup,
   w.write("stages/stage_message", messages);
   for (std::size_t k = 0; k < r.stages.size(); ++k) {
     w.attribute("/stages", "goal_" + std::to_string(k), r.stages[k].goal);
-    w.attribute("/stages", "first_step_" + std::to_string(k), double(r.stages[k].first_step));
+    w.attribute("/stages", "first_step_" + std::to_string(k),
+                std::int64_t(r.stages[k].first_step));
   }
   w.attribute("/", "completed", std::string(r.completed() ? "true" : "false"));
-  w.attribute("/", "material_evaluations", double(r.evaluations));
+  w.attribute("/", "material_evaluations", std::int64_t(r.evaluations));
 }
 
 void write_element_test_csv(const std::string& path, const ElementTestResult& r) {

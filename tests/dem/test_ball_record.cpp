@@ -113,6 +113,7 @@ TEST(BallRecord, AwkwardNumbersComeBackBitwise) {
   EXPECT_TRUE(std::signbit(g.balls.x[0].y)); // -0 stays -0
   for (std::size_t b = 0; b < 4; ++b) EXPECT_EQ(bits(g.balls.m[b]), bits(f.balls.m[b]));
   const RecordReader rr(path);
+  EXPECT_EQ(rr.layout_problems(), std::vector<std::string>{}); // docs/records.md, layout 2
   EXPECT_EQ(rr.attribute("/", "kind"), "ball_state");
   EXPECT_EQ(rr.attribute("/", "source"), "test");
   std::filesystem::remove(path);

@@ -85,6 +85,26 @@ TEST(CrushGrain, PopulationIsTheSameOnOneAndTwoThreadsAndRecorded) {
     w.commit();
   }
   RecordReader r("crush_test/c.h5");
+  EXPECT_EQ(r.layout_problems(), std::vector<std::string>{}); // docs/records.md, layout 2
+  // The one /breaks layout: ball pairs n x 2 and the grain's index in the population.
+  std::vector<std::int64_t> pairs, grain;
+  std::vector<double> fn;
+  for (std::size_t i = 0; i < two.runs.size(); ++i)
+    for (const auto& e : two.runs[i].breaks) {
+      pairs.insert(pairs.end(), {e.ball_i, e.ball_j});
+      grain.push_back(std::int64_t(i));
+      fn.push_back(e.fn);
+    }
+  ASSERT_FALSE(grain.empty());
+  EXPECT_EQ(r.shape("breaks/ball_id"), (std::vector<std::size_t>{grain.size(), 2}));
+  EXPECT_EQ(r.integers("breaks/ball_id"), pairs);
+  EXPECT_EQ(r.integers("breaks/grain_id"), grain);
+  EXPECT_EQ(r.reals("breaks/normal_force"), fn);
+  EXPECT_EQ(r.integers("grains/n_fragments").size(), 3u);
+  // Seeds bit for bit, above 2^63 too (stored as the int64 of the same bits).
+  const auto seeds = r.integers("grains/seed");
+  for (std::size_t i = 0; i < seeds.size(); ++i)
+    EXPECT_EQ(static_cast<std::uint64_t>(seeds[i]), two.population.grains[i].seed);
   EXPECT_EQ(r.reals("grains/peak_force").size(), 3u);
   EXPECT_EQ(r.reals("weibull/rank/strength").size(), two.population.n_failed);
   EXPECT_EQ(r.reals("curves/grain_1/force"), two.runs[1].curve.force);

@@ -140,6 +140,9 @@ TEST(LabFan, RecordHoldsOneGroupPerProbe) {
     w.commit();
   }
   RecordReader r(path);
+  EXPECT_EQ(r.layout_problems(), std::vector<std::string>{}); // docs/records.md, layout 2
+  EXPECT_EQ(r.reals("series/step"), ps.series["step"]);      // int64, the same steps
+  EXPECT_EQ(r.integer_attribute("/", "n_balls"), std::int64_t(ps.sample.system.balls.size()));
   EXPECT_EQ(r.reals("series/p").size(), ps.series.rows());
   EXPECT_EQ(r.shape("series/sigma_wall"), (std::vector<std::size_t>{ps.series.rows(), 6}));
   for (const auto& pr : run.probes) {

@@ -43,7 +43,8 @@ TEST(Run, RecordLayoutUnitsAndBreakEvent) {
   EXPECT_EQ(r.attribute("series/p", "unit"), "Pa");
   EXPECT_EQ(r.attribute("series/time", "unit"), "s");
   EXPECT_EQ(r.attribute("series/kinetic_energy", "unit"), "J");
-  EXPECT_EQ(r.attribute("breaks/force", "unit"), "N");
+  EXPECT_EQ(r.attribute("breaks/normal_force", "unit"), "N");
+  EXPECT_EQ(r.layout_problems(), std::vector<std::string>{}); // docs/records.md, layout 2
   EXPECT_EQ(r.attribute("/", "kind"), "dem_run");
   // 30000 steps at 1000 per row, plus the initial row.
   EXPECT_EQ(r.reals("series/step").size(), 31u);
@@ -54,10 +55,13 @@ TEST(Run, RecordLayoutUnitsAndBreakEvent) {
   const auto mode = r.integers("breaks/mode");
   ASSERT_EQ(mode.size(), 1u);
   EXPECT_EQ(mode[0], 0);
-  const auto f = r.reals("breaks/force");
+  const auto f = r.reals("breaks/normal_force");
   EXPECT_LE(-f[0], 0.01 + 2e-4);
   EXPECT_GE(-f[0], 0.01);
+  EXPECT_EQ(r.shape("breaks/ball_id"), (std::vector<std::size_t>{1, 2}));
   EXPECT_EQ(r.integers("breaks/ball_id"), (std::vector<std::int64_t>{0, 1}));
+  EXPECT_EQ(r.integers("breaks/step").size(), 1u);
+  EXPECT_EQ(r.integer_attribute("/", "n_balls"), 2);
   const auto intact = r.reals("series/bonds_intact");
   EXPECT_EQ(intact.front(), 1.0);
   EXPECT_EQ(intact.back(), 0.0);

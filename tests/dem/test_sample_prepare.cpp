@@ -170,8 +170,12 @@ TEST(SamplePrepare, ZeroInitialStressLeavesTheSampleAtRestInTheE0Box) {
       w.commit();
     }
     RecordReader r(path);
-    EXPECT_EQ(r.reals("summary/n_grain_contacts").at(0), double(p.contacts.grain_grain));
-    EXPECT_EQ(r.reals("summary/n_wall_contacts").at(0), double(p.contacts.wall));
+    EXPECT_EQ(r.layout_problems(), std::vector<std::string>{}); // docs/records.md, layout 2
+    EXPECT_EQ(r.integers("summary/n_grain_contacts").at(0), std::int64_t(p.contacts.grain_grain));
+    EXPECT_EQ(r.integers("summary/n_wall_contacts").at(0), std::int64_t(p.contacts.wall));
+    EXPECT_EQ(r.integer_attribute("/", "seed"), std::int64_t(p.sample.seed));
+    EXPECT_EQ(r.shape("final/bonds/ball_id"),
+              (std::vector<std::size_t>{p.sample.system.bonds.size(), 2}));
     EXPECT_EQ(r.reals("summary/e_macro").at(0), macro_void_ratio(p.sample));
     EXPECT_EQ(r.reals("stages/kinetic_energy_limit").size(), 4u);
     std::filesystem::remove(path);

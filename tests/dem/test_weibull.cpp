@@ -153,6 +153,8 @@ TEST(Weibull, WritesBothFitsToARecord) {
     w.commit();
   }
   RecordReader rd("weibull_test/w.h5");
+  EXPECT_EQ(rd.layout_problems(), std::vector<std::string>{}); // docs/records.md, layout 2
+  EXPECT_EQ(rd.integer_attribute("/weibull/mle", "n"), std::int64_t(f.n));
   EXPECT_EQ(rd.reals("weibull/rank/weibull_modulus"), std::vector<double>{r.m});
   EXPECT_EQ(rd.reals("weibull/mle/weibull_scale_ci"),
             (std::vector<double>{f.sigma0_lo, f.sigma0_hi}));

@@ -205,6 +205,9 @@ TEST(FemMcc, FailedRunSavesLastConvergedState) {
   const auto rep = run_yaml(yaml, MPI_COMM_WORLD, true);
   ASSERT_EQ(rep.status, RunStatus::Failed);
   const RecordReader r(dir.record());
+  EXPECT_EQ(r.layout_problems(), std::vector<std::string>{}); // docs/records.md, layout 2
+  EXPECT_EQ(r.integers("series/iterations").size(), rep.steps.size());
+  EXPECT_GT(r.integer_attribute("/", "dofs"), 0);
   EXPECT_EQ(r.attribute("/", "status"), "failed");
   EXPECT_EQ(r.attribute("/", "message"), rep.message);
   const auto t = r.reals("series/time");

@@ -317,9 +317,9 @@ void Solver<dim>::write_record(const FemReport& rep, const InputFile* input,
   for (std::size_t k = 0; k < ivs.size(); ++k) w.write("final/" + ivs[k].name, fiv[k]);
   w.attribute("/", "status", rep.status == RunStatus::Completed ? "completed" : "failed");
   w.attribute("/", "message", rep.message);
-  w.attribute("/", "dofs", static_cast<double>(rep.n_dofs));
-  w.attribute("/", "cells", static_cast<double>(rep.n_cells));
-  w.attribute("/", "ranks", static_cast<double>(rep.n_ranks));
+  w.attribute("/", "dofs", static_cast<std::int64_t>(rep.n_dofs));
+  w.attribute("/", "cells", static_cast<std::int64_t>(rep.n_cells));
+  w.attribute("/", "ranks", static_cast<std::int64_t>(rep.n_ranks));
   w.attribute("/", "monitor_face", cfg_.output.monitor_face);
   w.commit();
 }

@@ -2,6 +2,7 @@
 #include "clastic/core/mpi.hpp"
 #include "clastic/core/record.hpp"
 #include "clastic/dem/crush/crush.hpp"
+#include "clastic/dem/io/run.hpp"
 
 #include <fmt/format.h>
 
@@ -44,23 +45,28 @@ void write_crush_record(RecordWriter& w, const CrushSetup& setup, const CrushPop
       out.push_back(static_cast<double>(get(x)));
     return out;
   };
+  const auto count = [&](auto get) {
+    std::vector<std::int64_t> out;
+    out.reserve(g.size());
+    for (const auto& x : g)
+      out.push_back(static_cast<std::int64_t>(get(x)));
+    return out;
+  };
   w.write("grains/strength", column([](const CrushOutcome& o) { return o.strength; }));
   w.write("grains/peak_force", column([](const CrushOutcome& o) { return o.peak_force; }));
   w.write("grains/peak_displacement",
           column([](const CrushOutcome& o) { return o.peak_displacement; }));
   w.write("grains/initial_gap", column([](const CrushOutcome& o) { return o.initial_gap; }));
-  w.write("grains/bonds_broken", column([](const CrushOutcome& o) { return o.bonds_broken; }));
-  w.write("grains/n_fragments", column([](const CrushOutcome& o) { return o.n_fragments; }));
+  w.write("grains/bonds_broken", count([](const CrushOutcome& o) { return o.bonds_broken; }));
+  w.write("grains/n_fragments", count([](const CrushOutcome& o) { return o.n_fragments; }));
   w.write("grains/largest_fragment",
-          column([](const CrushOutcome& o) { return o.largest_fragment; }));
-  w.write("grains/failed", column([](const CrushOutcome& o) { return o.failed ? 1 : 0; }));
-  std::vector<std::int64_t> seeds;
-  for (const auto& x : g)
-    seeds.push_back(static_cast<std::int64_t>(x.seed));
-  w.write("grains/seed", seeds);
+          count([](const CrushOutcome& o) { return o.largest_fragment; }));
+  w.write("grains/failed", count([](const CrushOutcome& o) { return o.failed ? 1 : 0; }));
+  // uint64 seeds: the int64 of the same bits (above 2^63 - 1 negative; glossary "seed").
+  w.write("grains/seed", count([](const CrushOutcome& o) { return o.seed; }));
   if (!c.runs.empty()) {
-    w.attribute("/grains", "n_balls", double(c.runs.front().n_balls));
-    w.attribute("/grains", "n_bonds", double(c.runs.front().n_bonds));
+    w.attribute("/grains", "n_balls", std::int64_t(c.runs.front().n_balls));
+    w.attribute("/grains", "n_bonds", std::int64_t(c.runs.front().n_bonds));
     w.attribute("/grains", "bounding_diameter", c.runs.front().bounding_diameter);
   }
   w.attribute("/grains", "strength_definition",
@@ -80,26 +86,15 @@ void write_crush_record(RecordWriter& w, const CrushSetup& setup, const CrushPop
     w.attribute("/" + p.substr(0, p.size() - 1), "time_step", c.runs[i].dt);
   }
 
-  // Every break of every grain, in grain order then time order.
-  std::vector<std::int64_t> grain, step, mode;
-  std::vector<double> time, pos, fn, fs;
+  // Every break of every grain, in grain order then time order; grain_id is the grain's
+  // index in the population (the row of grains/*).
+  std::vector<BreakEvent> breaks;
   for (std::size_t i = 0; i < c.runs.size(); ++i)
-    for (const auto& e : c.runs[i].breaks) {
-      grain.push_back(static_cast<std::int64_t>(i));
-      step.push_back(e.step);
-      mode.push_back(static_cast<std::int64_t>(e.mode));
-      time.push_back(e.time);
-      pos.insert(pos.end(), {e.position.x, e.position.y, e.position.z});
-      fn.push_back(e.fn);
-      fs.push_back(e.fs);
+    for (BreakEvent e : c.runs[i].breaks) {
+      e.grain = static_cast<std::int32_t>(i);
+      breaks.push_back(e);
     }
-  w.write("breaks/grain_id", grain);
-  w.write("breaks/step", step);
-  w.write("breaks/mode", mode);
-  w.write("breaks/time", time);
-  w.write("breaks/position", pos, time.size(), 3);
-  w.write("breaks/normal_force", fn);
-  w.write("breaks/shear_force", fs);
+  write_break_events(w, "breaks", breaks);
 }
 
 } // namespace clastic::dem

@@ -16,14 +16,14 @@ void write_weibull(RecordWriter& w, const std::string& group, const WeibullRankF
   w.attribute("/" + r, "estimator",
               "rank: P_s,i = i / (N + 1), i = 1 strongest; least squares "
               "of ln(-ln P_s) on ln sigma");
-  w.attribute("/" + r, "n", double(rank.n));
+  w.attribute("/" + r, "n", std::int64_t(rank.n));
   w.write(m + "/weibull_modulus", one(mle.m));
   w.write(m + "/weibull_scale", one(mle.sigma0));
   w.write(m + "/weibull_modulus_ci", std::vector<double>{mle.m_lo, mle.m_hi});
   w.write(m + "/weibull_scale_ci", std::vector<double>{mle.sigma0_lo, mle.sigma0_hi});
   w.attribute("/" + m, "estimator", "maximum likelihood; intervals from the profile likelihood");
   w.attribute("/" + m, "confidence", mle.confidence);
-  w.attribute("/" + m, "n", double(mle.n));
+  w.attribute("/" + m, "n", std::int64_t(mle.n));
   w.attribute("/" + m, "log_likelihood", mle.log_likelihood);
 }
 

@@ -7,28 +7,27 @@ namespace clastic::dem {
 
 void write_break_events(RecordWriter& w, const std::string& group,
                         const std::vector<BreakEvent>& ev) {
-  std::vector<double> step, time, pos, force;
-  std::vector<std::int64_t> ids, grain, mode;
+  std::vector<double> time, pos, fn, fs;
+  std::vector<std::int64_t> step, ids, grain, mode;
   for (const auto& e : ev) {
-    step.push_back(double(e.step));
+    step.push_back(e.step);
     time.push_back(e.time);
-    ids.push_back(e.ball_i);
-    ids.push_back(e.ball_j);
+    ids.insert(ids.end(), {e.ball_i, e.ball_j});
     grain.push_back(e.grain);
     mode.push_back(std::int64_t(e.mode));
     pos.insert(pos.end(), {e.position.x, e.position.y, e.position.z});
-    force.insert(force.end(), {e.fn, e.fs});
+    fn.push_back(e.fn);
+    fs.push_back(e.fs);
   }
   w.write(group + "/step", step);
   w.write(group + "/time", time);
-  w.write(group + "/ball_id", ids); // pairs (i, j), row-major n x 2
+  w.write(group + "/ball_id", ids, ev.size(), 2); // (ball i, ball j) per row
   w.write(group + "/grain_id", grain);
   w.write(group + "/mode", mode); // 0 tensile, 1 shear
   w.write(group + "/position", pos, ev.size(), 3);
-  w.write(group + "/force", force, ev.size(), 2); // (F_n at break, |F_s| at break)
-  w.attribute("/" + group, "ball_id_shape", "n x 2 (ball i, ball j), row-major");
+  w.write(group + "/normal_force", fn); // at the break, compression positive
+  w.write(group + "/shear_force", fs);  // |F_s| at the break
   w.attribute("/" + group, "mode_codes", "0 tensile, 1 shear");
-  w.attribute("/" + group, "force_columns", "normal force (compression positive), shear force");
 }
 
 void write_run_record(RecordWriter& w, const Scene& sc, const RunState& st) {
@@ -66,9 +65,9 @@ void write_run_record(RecordWriter& w, const Scene& sc, const RunState& st) {
     std::vector<std::int64_t> alive(s.bonds.alive.begin(), s.bonds.alive.end());
     w.write("final/bond_alive", alive);
   }
-  w.attribute("/", "n_balls", double(n));
-  w.attribute("/", "n_bonds", double(s.bonds.size()));
-  w.attribute("/", "n_rebuilds", double(s.n_rebuilds()));
+  w.attribute("/", "n_balls", std::int64_t(n));
+  w.attribute("/", "n_bonds", std::int64_t(s.bonds.size()));
+  w.attribute("/", "n_rebuilds", std::int64_t(s.n_rebuilds()));
   const auto [mx, mean] = s.mass_scale();
   w.attribute("/", "mass_scale_max", mx);
   w.attribute("/", "mass_scale_mean", mean);

@@ -237,14 +237,15 @@ void write_lab_record(RecordWriter& w, const LabSetup& setup, const Sample& samp
   const System& s = sample.system;
   write_series(w, "series", run.series);
   std::vector<std::string> type, name, reason;
-  std::vector<double> first, last, steps, secs;
+  std::vector<std::int64_t> first, last, steps;
+  std::vector<double> secs;
   for (std::size_t i = 0; i < run.stages.size(); ++i) {
     type.push_back(stage_kind_name(setup.stages[i].kind));
     name.push_back(run.stages[i].name);
     reason.push_back(run.stages[i].stop_reason);
-    first.push_back(double(run.stages[i].first_row));
-    last.push_back(double(run.stages[i].last_row));
-    steps.push_back(double(run.stages[i].steps));
+    first.push_back(std::int64_t(run.stages[i].first_row));
+    last.push_back(std::int64_t(run.stages[i].last_row));
+    steps.push_back(std::int64_t(run.stages[i].steps));
     secs.push_back(run.stages[i].wall_seconds);
   }
   w.write("stages/stage_type", type);
@@ -269,20 +270,20 @@ void write_lab_record(RecordWriter& w, const LabSetup& setup, const Sample& samp
                         (st.control == ProbeControl::Auto && a1 > 0);
     w.attribute("/" + g, "control", strain ? "strain" : "stress");
     w.attribute("/" + g, "stop_reason", pr.stage.stop_reason);
-    w.attribute("/" + g, "steps", double(pr.stage.steps));
+    w.attribute("/" + g, "steps", std::int64_t(pr.stage.steps));
     w.attribute("/" + g, "wall_time", pr.stage.wall_seconds);
   }
   if (!run.probes.empty()) {
     w.attribute("/probes", "fan", setup.fan_name);
     w.attribute("/probes", "fan_wall_time", run.fan_seconds);
-    w.attribute("/probes", "mpi_ranks", double(mpi::size()));
+    w.attribute("/probes", "mpi_ranks", std::int64_t(mpi::size()));
   }
-  w.attribute("/", "n_grains", double(sample.n_grains));
+  w.attribute("/", "n_grains", std::int64_t(sample.n_grains));
   w.attribute("/", "grain_diameter", sample.grain_diameter);
   w.attribute("/", "ball_diameter", sample.ball_diameter);
-  w.attribute("/", "n_balls", double(s.balls.size()));
-  w.attribute("/", "n_bonds", double(s.bonds.size()));
-  w.attribute("/", "sample_seed", double(sample.seed));
+  w.attribute("/", "n_balls", std::int64_t(s.balls.size()));
+  w.attribute("/", "n_bonds", std::int64_t(s.bonds.size()));
+  w.attribute("/", "sample_seed", std::int64_t(sample.seed)); // seeds: glossary "seed"
   w.attribute("/", "sample_source", setup.sample_file.empty() ? "grid" : setup.sample_file);
 }
 

@@ -10,7 +10,7 @@
 //                bonds_broken
 //   /exo/position        exo-sphere centres kept after the expansion (n x 3)
 //   /final/*     position (n x 3), radius, grain_id, ball_id of the balls; per bond ball_id
-//                pairs, normal_strength, shear_strength, bond_alive
+//                (n x 2: ball i, ball j), normal_strength, shear_strength, bond_alive
 //   /e_control/* e_control friction at initial_stress > 0 only: one entry per evaluation of the
 //                compaction friction search, in the order they ran: compaction_friction,
 //                e_compaction (before the friction is restored), e_macro (after: compared with
@@ -46,31 +46,33 @@ void write_prepare_record(RecordWriter& w, const PrepareSetup& setup, const Prep
   w.write("summary/kinetic_energy", std::vector<double>{m.kinetic_energy});
   w.write("summary/box_size", std::vector<double>{L.x, L.y, L.z});
   w.write("summary/coordination", std::vector<double>{m.coordination});
-  w.write("summary/n_contacts", std::vector<double>{double(m.n_contacts)});
-  w.write("summary/n_grain_contacts", std::vector<double>{double(p.contacts.grain_grain)});
-  w.write("summary/n_wall_contacts", std::vector<double>{double(p.contacts.wall)});
-  w.write("summary/bonds_broken", std::vector<double>{double(s.bonds.size() - s.bonds.n_intact())});
-  w.attribute("/", "n_grains", double(p.sample.n_grains));
-  w.attribute("/", "n_balls", double(s.balls.size()));
-  w.attribute("/", "n_bonds", double(s.bonds.size()));
+  const auto one = [](auto x) { return std::vector<std::int64_t>{std::int64_t(x)}; };
+  w.write("summary/n_contacts", one(m.n_contacts));
+  w.write("summary/n_grain_contacts", one(p.contacts.grain_grain));
+  w.write("summary/n_wall_contacts", one(p.contacts.wall));
+  w.write("summary/bonds_broken", one(s.bonds.size() - s.bonds.n_intact()));
+  w.attribute("/", "n_grains", std::int64_t(p.sample.n_grains));
+  w.attribute("/", "n_balls", std::int64_t(s.balls.size()));
+  w.attribute("/", "n_bonds", std::int64_t(s.bonds.size()));
   w.attribute("/", "grain_diameter", p.sample.grain_diameter);
   w.attribute("/", "ball_diameter", p.sample.ball_diameter);
   w.attribute("/", "exo_diameter", p.exo_diameter);
   w.attribute("/", "placement_diameter", p.placement_diameter);
   w.attribute("/", "box_edge_e0", p.edge0);
   w.attribute("/", "box_edge_start", p.edge_start);
-  w.attribute("/", "seed", std::to_string(p.sample.seed));
+  w.attribute("/", "seed", std::int64_t(p.sample.seed)); // seeds: glossary "seed"
 
   std::vector<std::string> names;
-  std::vector<double> steps, conv, unb, secs, broken, ke, ke_limit, res;
+  std::vector<std::int64_t> steps, conv, broken;
+  std::vector<double> unb, secs, ke, ke_limit, res;
   for (const auto& st : p.stages) {
     names.push_back(st.name);
-    steps.push_back(double(st.steps));
+    steps.push_back(std::int64_t(st.steps));
     conv.push_back(st.converged ? 1 : 0);
     unb.push_back(st.unbalanced);
     res.push_back(st.residual);
     secs.push_back(st.seconds);
-    broken.push_back(double(st.bonds_broken));
+    broken.push_back(std::int64_t(st.bonds_broken));
     ke.push_back(st.kinetic_energy);
     ke_limit.push_back(st.kinetic_limit);
   }
@@ -96,14 +98,15 @@ void write_prepare_record(RecordWriter& w, const PrepareSetup& setup, const Prep
   w.write("series/bonds_broken", h.bonds_broken);
 
   if (const auto& ev = p.compaction.evaluations; !ev.empty()) {
-    std::vector<double> mu, ec, e, st, cv, bb, ws;
+    std::vector<double> mu, ec, e, ws;
+    std::vector<std::int64_t> st, cv, bb;
     for (const auto& x : ev) {
       mu.push_back(x.friction);
       ec.push_back(x.e_compaction);
       e.push_back(x.e);
-      st.push_back(double(x.steps));
+      st.push_back(std::int64_t(x.steps));
       cv.push_back(x.converged ? 1 : 0);
-      bb.push_back(double(x.bonds_broken));
+      bb.push_back(std::int64_t(x.bonds_broken));
       ws.push_back(x.seconds);
     }
     w.write("e_control/compaction_friction", mu);
@@ -114,8 +117,8 @@ void write_prepare_record(RecordWriter& w, const PrepareSetup& setup, const Prep
     w.write("e_control/bonds_broken", bb);
     w.write("e_control/wall_time", ws);
     w.write("summary/compaction_friction", std::vector<double>{p.compaction.kept().friction});
-    w.attribute("/", "e_control_met", p.compaction.met ? 1.0 : 0.0);
-    w.attribute("/", "e_control_kept", double(p.compaction.best));
+    w.attribute("/", "e_control_met", std::int64_t(p.compaction.met ? 1 : 0));
+    w.attribute("/", "e_control_kept", std::int64_t(p.compaction.best));
   }
   w.write("exo/position", xyz(p.exo_centres), p.exo_centres.size(), 3);
   w.write("final/position", xyz(s.balls.x), s.balls.size(), 3);
@@ -129,10 +132,10 @@ void write_prepare_record(RecordWriter& w, const PrepareSetup& setup, const Prep
     pair.push_back(s.balls.id[s.bonds.i[k]]);
     pair.push_back(s.balls.id[s.bonds.j[k]]);
   }
-  w.write("final/bonds/ball_id", pair);
+  w.write("final/bonds/ball_id", pair, s.bonds.size(), 2); // (ball i, ball j) per row
   w.write("final/bonds/normal_strength", s.bonds.tensile);
   w.write("final/bonds/shear_strength", s.bonds.shear);
-  std::vector<double> alive(s.bonds.alive.begin(), s.bonds.alive.end());
+  std::vector<std::int64_t> alive(s.bonds.alive.begin(), s.bonds.alive.end());
   w.write("final/bonds/bond_alive", alive);
 }
 

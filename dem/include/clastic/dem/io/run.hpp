@@ -58,8 +58,9 @@ bool run_scene(Scene& sc, RunState& state, const RunOutput& out, const Log& log)
 
 /// The record of a finished run: provenance, parameters, /series, /breaks, /final.
 void write_run_record(RecordWriter& w, const Scene& sc, const RunState& state);
-/// Break events as datasets of `group` (step, time, ball_id n x 2, grain_id, mode, position
-/// n x 3, force n x 2), the layout shared by run and laboratory records (docs/dem-scenes.md).
+/// Break events as datasets of `group`: step, time, ball_id (n x 2), grain_id, mode, position
+/// (n x 3), normal_force, shear_force; the one /breaks layout of run, laboratory and crush
+/// records (docs/records.md).
 void write_break_events(RecordWriter& w, const std::string& group,
                         const std::vector<BreakEvent>& ev);
 
