@@ -113,10 +113,12 @@ std::vector<Path> read_lab_record(const std::string& file, const Selection& sel,
   std::vector<Path> out;
   // Stages: names, types and row ranges.
   std::vector<std::string> stage_names, stage_types;
-  std::vector<double> first, last;
+  std::vector<std::int64_t> first, last;
   if (!sel.stages.empty()) {
-    first = need(r, "stages/first_row", file, where);
-    last = need(r, "stages/last_row", file, where);
+    (void)need(r, "stages/first_row", file, where); // present, or a message naming the file
+    (void)need(r, "stages/last_row", file, where);
+    first = r.integers("stages/first_row");
+    last = r.integers("stages/last_row");
     stage_names = r.strings("stages/stage_name");
     stage_types = r.strings("stages/stage_type");
   }

@@ -36,6 +36,10 @@ def main():
     ap.add_argument("output")
     ap.add_argument("--every", type=int, default=1)
     a = ap.parse_args()
+    with h5py.File(a.record, "r") as f:
+        if int(f.attrs.get("layout_version", 1)) != 2:
+            raise SystemExit(f"{a.record}: not record layout 2 (docs/records.md): written by an "
+                             "older clastic; convert with tools/upgrade_records.py")
     with h5py.File(a.record, "r") as f, h5py.File(a.output, "w") as g:
         copy_attrs(f, g)
         g.attrs["reduced_from"] = a.record
@@ -54,7 +58,7 @@ def main():
             d = st.create_dataset(name, data=f["stages/" + name][:])
             copy_attrs(f["stages/" + name], d)
         for name, rows in (("first_row", first), ("last_row", last)):
-            d = st.create_dataset(name, data=index[rows].astype(float))
+            d = st.create_dataset(name, data=index[rows].astype(np.int64))  # layout 2
             copy_attrs(f["stages/" + name], d)
         for name in f.get("probes", {}):
             src = f["probes/" + name]

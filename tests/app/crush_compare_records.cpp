@@ -29,10 +29,15 @@ bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {
 int main(int argc, char** argv) try {
   if (argc != 5) return fail("usage: crush_compare_records A.h5 B.h5 RANKS_A RANKS_B");
   const clastic::RecordReader a(argv[1]), b(argv[2]);
-  const double ranks_a = std::stod(argv[3]), ranks_b = std::stod(argv[4]);
-  if (a.real_attribute("/", "mpi_ranks") != ranks_a)
+  // Both in record layout 2 (docs/records.md): integer quantities int64, one /breaks layout.
+  for (const auto* r : {&a, &b})
+    if (const auto bad = r->layout_problems(); !bad.empty())
+      return fail(r->path() + ": not record layout 2: " + bad.front() +
+                  (bad.size() > 1 ? " (and " + std::to_string(bad.size() - 1) + " more)" : ""));
+  const std::int64_t ranks_a = std::stoll(argv[3]), ranks_b = std::stoll(argv[4]);
+  if (a.integer_attribute("/", "mpi_ranks") != ranks_a)
     return fail(std::string(argv[1]) + " was not written by a run on " + argv[3] + " ranks");
-  if (b.real_attribute("/", "mpi_ranks") != ranks_b)
+  if (b.integer_attribute("/", "mpi_ranks") != ranks_b)
     return fail(std::string(argv[2]) + " was not written by a run on " + argv[4] + " ranks");
 
   std::vector<std::string> groups = {"grains", "weibull/rank", "weibull/mle", "breaks"};

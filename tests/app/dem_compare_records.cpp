@@ -23,6 +23,11 @@ int fail(const std::string& why) {
 int main(int argc, char** argv) try {
   if (argc != 3 && argc != 4) return fail("usage: dem_compare_records A.h5 B.h5 [STEP]");
   const clastic::RecordReader a(argv[1]), b(argv[2]);
+  // Both in record layout 2 (docs/records.md): integer quantities int64, one /breaks layout.
+  for (const auto* r : {&a, &b})
+    if (const auto bad = r->layout_problems(); !bad.empty())
+      return fail(r->path() + ": not record layout 2: " + bad.front() +
+                  (bad.size() > 1 ? " (and " + std::to_string(bad.size() - 1) + " more)" : ""));
   std::size_t n_sets = 0, n_values = 0;
   for (const std::string g : {"series", "breaks", "final"}) {
     if (a.has(g) != b.has(g)) return fail("group /" + g + " is in one record only");

@@ -11,6 +11,7 @@
 // Exit 0 when all holds, 1 with the first difference otherwise (tests/app/lab_resume.cmake).
 #include <hdf5.h>
 
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <map>
@@ -121,10 +122,20 @@ Content read_record(const std::string& file) {
   return c;
 }
 
+/// A numeric dataset's values as doubles: float64 as they are, int64 (steps, rows: record
+/// layout 2, docs/records.md) converted.
 std::vector<double> reals(const Content& c, const std::string& path) {
   const Item& it = c.datasets.at(path);
-  std::vector<double> v(it.bytes.size() / sizeof(double));
-  std::memcpy(v.data(), it.bytes.data(), v.size() * sizeof(double));
+  std::vector<double> v(it.bytes.size() / 8);
+  if (it.type == std::to_string(int(H5T_INTEGER)) + "/8") {
+    std::vector<std::int64_t> n(v.size());
+    std::memcpy(n.data(), it.bytes.data(), n.size() * sizeof(std::int64_t));
+    for (std::size_t i = 0; i < n.size(); ++i) v[i] = double(n[i]);
+  } else if (it.type == std::to_string(int(H5T_FLOAT)) + "/8") {
+    std::memcpy(v.data(), it.bytes.data(), v.size() * sizeof(double));
+  } else {
+    throw std::runtime_error(path + ": neither int64 nor float64");
+  }
   return v;
 }
 
