@@ -11,6 +11,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <unistd.h>
 
@@ -126,6 +127,24 @@ TEST(Calibration, IsotropicDataAloneDoNotIdentifyM) {
   EXPECT_TRUE(said) << "warnings: " << ::testing::PrintToString(r.warnings);
   EXPECT_TRUE(std::isinf(r.upper[2]));
   std::filesystem::remove(rec);
+}
+
+// The committed reference record (tests/calibration/data/lab_demo.h5), converted from layout 1
+// by tools/upgrade_records.py, follows layout 2 (docs/records.md): steps, stages and rows as
+// int64, counts and the seed as int64 attributes.
+TEST(Calibration, ReferenceLabRecordIsLayout2) {
+  const RecordReader r(std::string(CLASTIC_TEST_DATA_DIR) + "/lab_demo.h5");
+  EXPECT_EQ(r.layout_problems(), std::vector<std::string>{});
+  EXPECT_EQ(r.attribute("/", "kind"), "lab");
+  const auto step = r.integers("series/step");
+  ASSERT_FALSE(step.empty());
+  EXPECT_TRUE(std::is_sorted(step.begin(), step.end()));
+  const auto last = r.integers("stages/last_row");
+  ASSERT_EQ(last.size(), 3u);
+  EXPECT_EQ(std::size_t(last.back()) + 1, step.size());
+  EXPECT_EQ(r.integer_attribute("/", "sample_seed"), 7);
+  EXPECT_EQ(r.integer_attribute("/", "n_grains"), 27);
+  EXPECT_EQ(r.integer_attribute("/probes/a", "steps"), 12420);
 }
 
 // The README main job's DEM laboratory record (27 grains; reduced to the calibration's columns,
@@ -316,6 +335,8 @@ TEST(Calibration, ContoursSectionFitsAndRecordsTheBreakageContours) {
     w.commit();
   }
   const RecordReader rr(file);
+  EXPECT_EQ(rr.layout_problems(), std::vector<std::string>{}); // docs/records.md, layout 2
+  EXPECT_EQ(rr.integers("contours/evaluations").size(), 2u);
   const auto pc = rr.reals("contours/pc"), lo = rr.reals("contours/lower"), hi = rr.reals("contours/upper");
   ASSERT_EQ(pc.size(), 2u);
   for (std::size_t i = 0; i < 2; ++i) {
