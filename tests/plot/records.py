@@ -58,7 +58,13 @@ def run(cmd, cwd):
 def root(f, kind):
     f.attrs["kind"] = kind
     f.attrs["clastic_version"] = "test"
+    f.attrs["layout_version"] = np.int64(2)  # docs/records.md
     f.attrs["units"] = "SI"
+
+
+def integers(*names, **columns):
+    """The columns, those named (integer quantities of the glossary) as int64."""
+    return {k: np.asarray(v, dtype=np.int64 if k in names else float) for k, v in columns.items()}
 
 
 def write_lab_1d(path):
@@ -75,14 +81,15 @@ def write_lab_1d(path):
     b = np.concatenate([np.zeros(n_iso), np.linspace(0, 0.1, n_1d), np.full(n_un, 0.1)])
     with h5py.File(path, "w") as f:
         root(f, "lab")
-        for k, v in dict(p=p, q=q, sigma_v=sv, sigma_h=sh, k0=k0, eps_v=ev, eps_1=ev,
-                         breakage=b, e_macro=0.6 - 1.6 * ev, step=np.arange(len(p))).items():
-            f[f"series/{k}"] = np.asarray(v, dtype=float)
+        for k, v in integers("step", p=p, q=q, sigma_v=sv, sigma_h=sh, k0=k0, eps_v=ev, eps_1=ev,
+                             breakage=b, e_macro=0.6 - 1.6 * ev, step=np.arange(len(p))).items():
+            f[f"series/{k}"] = v
         f.create_dataset("stages/stage_type", data=["isotropic", "oedometer", "oedometer"],
                          dtype=STR)
         f.create_dataset("stages/stage_name", data=["pack", "load_1d", "unload_1d"], dtype=STR)
-        f["stages/first_row"] = np.array([0.0, n_iso - 1, n_iso + n_1d - 1])
-        f["stages/last_row"] = np.array([n_iso - 1, n_iso + n_1d - 1, n_iso + n_1d + n_un - 1])
+        f["stages/first_row"] = np.array([0, n_iso - 1, n_iso + n_1d - 1], dtype=np.int64)
+        f["stages/last_row"] = np.array([n_iso - 1, n_iso + n_1d - 1, n_iso + n_1d + n_un - 1],
+                                        dtype=np.int64)
 
 
 def write_crush(path, n=30, seed=3):
@@ -147,11 +154,12 @@ def write_sample(path):
     stage = np.repeat([1.0, 2.0, 3.0], 10)
     with h5py.File(path, "w") as f:
         root(f, "sample")
-        for k, v in dict(stage=stage, step=100.0 * np.arange(n), time=1e-6 * np.arange(n),
-                         unbalanced=np.geomspace(1.0, 1e-3, n),
-                         e_macro=np.linspace(0.8, 0.5, n), p=np.geomspace(1e3, 1e5, n),
-                         kinetic_energy=np.geomspace(1e-6, 1e-12, n),
-                         bonds_broken=np.floor(np.linspace(0, 3, n))).items():
+        for k, v in integers("stage", "step", "bonds_broken", stage=stage,
+                             step=100 * np.arange(n), time=1e-6 * np.arange(n),
+                             unbalanced=np.geomspace(1.0, 1e-3, n),
+                             e_macro=np.linspace(0.8, 0.5, n), p=np.geomspace(1e3, 1e5, n),
+                             kinetic_energy=np.geomspace(1e-6, 1e-12, n),
+                             bonds_broken=np.floor(np.linspace(0, 3, n))).items():
             f[f"series/{k}"] = v
         f.create_dataset("stages/stage_name", data=["placement", "expansion", "strong_bonds",
                                                     "initial_stress"], dtype=STR)
@@ -163,12 +171,13 @@ def write_dem_run(path):
     t = np.linspace(0, 1e-3, n)
     with h5py.File(path, "w") as f:
         root(f, "dem_run")
-        for k, v in dict(step=np.arange(n) * 10.0, time=t, p=1e5 * (1 + t / 1e-3),
-                         q=2e4 * t / 1e-3, kinetic_energy=1e-6 * np.exp(-t / 1e-4),
-                         strain_energy=1e-5 * t / 1e-3, boundary_work=1.2e-5 * t / 1e-3,
-                         unbalanced=np.geomspace(1, 1e-4, n),
-                         bonds_broken=np.floor(np.linspace(0, 5, n)),
-                         n_contacts=np.full(n, 40.0)).items():
+        for k, v in integers("step", "bonds_broken", "n_contacts", step=np.arange(n) * 10,
+                             time=t, p=1e5 * (1 + t / 1e-3),
+                             q=2e4 * t / 1e-3, kinetic_energy=1e-6 * np.exp(-t / 1e-4),
+                             strain_energy=1e-5 * t / 1e-3, boundary_work=1.2e-5 * t / 1e-3,
+                             unbalanced=np.geomspace(1, 1e-4, n),
+                             bonds_broken=np.floor(np.linspace(0, 5, n)),
+                             n_contacts=np.full(n, 40)).items():
             f[f"series/{k}"] = v
 
 

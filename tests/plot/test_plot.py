@@ -385,6 +385,14 @@ def test_cli():
     check("no such file" in msg, msg)
     msg = plot("element", work("lab_demo.h5"), "-o", work("out", "x.png"), expect=2)
     check("kind 'lab'" in msg, msg)
+    # A record of the older layout (no layout_version) is refused, naming the file and the fix.
+    old = fresh(work("out", "old_layout.h5"))
+    with h5py.File(old, "w") as f:
+        f.attrs["kind"] = "lab"
+        f.attrs["clastic_version"] = "0.0"
+        f["series/step"] = np.arange(3, dtype=float)
+    msg = plot("lab", old, "-o", work("out", "old.png"), expect=2)
+    check(old in msg and "older clastic" in msg and "tools/upgrade_records.py" in msg, msg)
     # The default output name is <record stem>_<command>.png in the working directory.
     r = subprocess.run([A.plot, "element", work("element.h5")], cwd=work("out"),
                        capture_output=True, text=True)

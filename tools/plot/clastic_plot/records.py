@@ -61,8 +61,26 @@ def kind_of(f):
     return text(f.attrs["kind"]) if "kind" in f.attrs else ""
 
 
+# The record layout this reader draws (root attribute layout_version, docs/records.md).
+LAYOUT = 2
+
+
+def require_layout(f, path):
+    """A RecordError naming the file unless it has this reader's record layout."""
+    v = f.attrs.get("layout_version")
+    v = 1 if v is None else int(np.asarray(v).reshape(-1)[0])
+    if v < LAYOUT:
+        raise RecordError(f"{path}: record layout {v} (no layout_version {LAYOUT}): written by an "
+                          "older clastic; convert with tools/upgrade_records.py")
+    if v > LAYOUT:
+        raise RecordError(f"{path}: record layout {v}: written by a newer clastic (this "
+                          f"clastic-plot reads layout {LAYOUT})")
+
+
 def require_kind(f, path, kinds, command):
-    """The record's kind, which must be one of `kinds` (else a RecordError naming what fits)."""
+    """The record's kind, which must be one of `kinds` (else a RecordError naming what fits),
+    in this reader's record layout (require_layout)."""
+    require_layout(f, path)
     k = kind_of(f)
     if k not in kinds:
         hint = SUBCOMMAND_OF.get(k)

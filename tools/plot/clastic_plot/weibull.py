@@ -15,6 +15,7 @@ def data(path, group="weibull"):
     """{name, sigma, ps, x = ln(sigma / scale), y = ln(-ln P_s), m_rank, s0_rank, r2, m_mle,
     s0_mle, m_ci, s0_ci, conf, scale, unit}: the points and both fitted lines, from the record."""
     with records.open_record(path) as f:
+        records.require_layout(f, path)
         if group not in f:
             kind = records.kind_of(f)
             raise records.RecordError(f"{path}: no /{group} group (a record of kind '{kind}'; "
