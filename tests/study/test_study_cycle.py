@@ -95,6 +95,47 @@ def same(a, b):
     return True
 
 
+def glossary_storage():
+    """name -> "int64" / "float64" / "string", from `clastic params --glossary-only`."""
+    out = subprocess.run([EXE, "params", "--glossary-only"], capture_output=True, text=True).stdout
+    table = {}
+    for line in out.splitlines():
+        cells = [c.strip() for c in line.strip().strip("|").split("|")]
+        if len(cells) >= 4 and cells[0].startswith("`"):
+            table[cells[0].strip("`")] = cells[2]
+    return table
+
+
+BREAK_COLUMNS = {"step", "time", "ball_id", "grain_id", "mode", "position", "normal_force",
+                 "shear_force"}
+
+
+def layout_problems(path, storage):
+    """Where a record written by a stage departs from record layout 2 (docs/records.md)."""
+    bad = []
+    with h5py.File(path) as f:
+        if int(f.attrs.get("layout_version", 1)) != 2:
+            bad.append("layout_version")
+        groups = {}
+
+        def visit(name, obj):
+            if not isinstance(obj, h5py.Dataset):
+                return
+            group, _, leaf = name.rpartition("/")
+            want = storage.get(leaf)
+            got = {"i": "int64", "f": "float64"}.get(obj.dtype.kind, "string")
+            if want is None or want != got:
+                bad.append(f"{name}: {got}, glossary {want}")
+            if group.rpartition("/")[2] == "breaks":
+                groups.setdefault(group, {})[leaf] = obj.shape
+        f.visititems(visit)
+        for g, cols in groups.items():
+            n = cols.get("step", (None,))[0]
+            if set(cols) != BREAK_COLUMNS or cols["ball_id"] != (n, 2) or cols["position"] != (n, 3):
+                bad.append(f"{g}: {sorted(cols.items())}")
+    return bad
+
+
 shutil.rmtree(WORK, ignore_errors=True)
 os.makedirs(WORK)
 A = os.path.join(WORK, "a")
@@ -109,6 +150,16 @@ log = log_since(A, 0)
 for s in ("prepare:sample", "lab:isotropic", "calibrate:mcc", "specimen:isotropic-g-mcc"):
     check(re.search(re.escape(s) + r" ran in", log) is not None, f"{s} ran")
 rec = os.path.join(A, "study.h5")
+# Every record the stages wrote (sample, lab, calibration, fem) and the study's own: integer
+# quantities int64, the one /breaks layout (record layout 2, docs/records.md).
+storage = glossary_storage()
+check(storage.get("step") == "int64" and storage.get("p") == "float64", "glossary storage read")
+with h5py.File(rec) as f:
+    stage_records = [os.path.join(A, x) for x in f["stages/record"].asstr()[()] if x]
+for r in [rec] + stage_records:
+    if r.endswith(".h5") and os.path.exists(r):
+        bad = layout_problems(r, storage)
+        check(not bad, f"{os.path.relpath(r, A)} in record layout 2 {bad[:3]}")
 with h5py.File(rec) as f:
     check(f.attrs["kind"] == b"study" or f.attrs["kind"] == "study", "record kind study")
     names = [x.decode() for x in f["stages/stage_name"][()]]
