@@ -77,7 +77,8 @@ TEST(ElementRecord, StagesParametersAndProvenance) {
   RecordReader r(x.path);
   EXPECT_EQ(r.layout_problems(), std::vector<std::string>{}); // docs/records.md, layout 2
   EXPECT_EQ(r.integers("series/iterations").size(), r.integers("series/step").size());
-  EXPECT_EQ(r.integer_attribute("/stages", "first_step_0"), 0);
+  EXPECT_EQ(r.integer_attribute("/stages", "first_step_1"),
+            std::int64_t(x.result.stages[1].first_step));
   EXPECT_EQ(r.integers("stages/stage_status"), (std::vector<std::int64_t>{0, 0}));
   EXPECT_EQ(r.attribute("/", "kind"), "element_test");
   EXPECT_EQ(r.attribute("/", "input_text"), input_text);
