@@ -232,6 +232,8 @@ void RecordWriter::write(const std::string& path, std::span<const double> data, 
     write(path, std::span<const std::int64_t>(ints), rows, cols);
     return;
   }
+  if (e && e->storage == Storage::Text)
+    throw std::logic_error("RecordWriter::write: " + path + " is stored as strings (glossary)");
   write_numeric(path, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, data.data(), rows, cols);
 }
 
@@ -277,9 +279,13 @@ void RecordWriter::write_numeric(const std::string& path, long long file_type,
 void RecordWriter::write(const std::string& path, const std::vector<std::string>& data) {
   std::string leaf;
   hid_t g = group_for(path, leaf);
-  if (!glossary_find(leaf)) {
+  const GlossaryEntry* e = glossary_find(leaf);
+  if (!e || e->storage != Storage::Text) {
     H5Gclose(g);
-    describe(-1, leaf);
+    if (!e) describe(-1, leaf); // throws
+    throw std::logic_error(fmt::format("RecordWriter::write: {} is stored as {} (glossary), "
+                                       "not as strings",
+                                       path, storage_name(e->storage)));
   }
   hid_t type = H5Tcopy(H5T_C_S1);
   H5Tset_size(type, H5T_VARIABLE);

@@ -142,6 +142,8 @@ TEST(Record, WritingAgainstTheGlossaryStorageIsALogicError) {
   EXPECT_THROW(w.write("series/step", std::vector<double>{1.5}), std::logic_error);
   EXPECT_THROW(w.write("series/n_contacts", std::vector<double>{std::nan("")}), std::logic_error);
   EXPECT_THROW(w.write("series/p", std::vector<std::int64_t>{1}), std::logic_error);
+  EXPECT_THROW(w.write("series/p", std::vector<std::string>{"1"}), std::logic_error);
+  EXPECT_THROW(w.write("stages/stage_name", std::vector<double>{1}), std::logic_error);
   EXPECT_THROW(w.write("breaks/ball_id", std::vector<std::int64_t>{1, 2, 3}, 2, 2),
                std::logic_error);
 }

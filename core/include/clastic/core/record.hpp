@@ -45,7 +45,8 @@ public:
   /// Datasets. `path` is "group/name" (groups created as needed); the last component must be a
   /// glossary name, which supplies unit, description and storage: reals given for an integer
   /// quantity are stored as int64 (each must be a whole number: std::logic_error otherwise);
-  /// integers given for a real quantity are a std::logic_error.
+  /// any other departure from the name's storage (integers for a real quantity, strings for a
+  /// number, numbers for words) is a std::logic_error.
   void write(const std::string& path, std::span<const double> data);
   void write(const std::string& path, std::span<const double> data, std::size_t rows,
              std::size_t cols);
