@@ -269,7 +269,7 @@ void add_bench_dem_bonded(CLI::App& bench) {
       ->capture_default_str()
       ->check(finite_in(0.0, 0.5));
   c->add_option("--strength", o.strength,
-                "unflawed bond strength, tensile = shear [N] (0: the table's default)")
+                "unflawed bond strength, normal = shear [N] (0: the table's default)")
       ->capture_default_str()
       ->check(finite_in(0.0, 1e30));
   c->add_option("--seed", o.seed, "base seed of the grains")->capture_default_str();
