@@ -38,15 +38,20 @@ std::vector<Path> paper_paths(double noise) {
   using synthetic::observed;
   using synthetic::template_path;
   std::vector<Path> paths;
-  paths.push_back(observed(*mat, template_path("load", Control::Isotropic, 1, 0, 5e6, 0.9, 5e6, 0, 40, 40e6), fine));
-  paths.push_back(observed(*mat, template_path("unload", Control::Isotropic, -1, 0, 40e6,
-                                               paths[0].rows.e.back(), 40e6, 0, 20, 20e6), fine));
+  paths.push_back(observed(
+      *mat, template_path("load", Control::Isotropic, 1, 0, 5e6, 0.9, 5e6, 0, 40, 40e6), fine));
+  paths.push_back(observed(*mat,
+                           template_path("unload", Control::Isotropic, -1, 0, 40e6,
+                                         paths[0].rows.e.back(), 40e6, 0, 20, 20e6),
+                           fine));
   const double e_un = paths[1].rows.e.back();
   for (const auto& pr : synthetic::paper_probes())
-    paths.push_back(observed(*mat, template_path(pr.name, pr.control, pr.dp, pr.dq, 20e6, e_un,
-                                                 40e6, 0, 30, pr.extent), fine));
+    paths.push_back(observed(
+        *mat, template_path(pr.name, pr.control, pr.dp, pr.dq, 20e6, e_un, 40e6, 0, 30, pr.extent),
+        fine));
   std::mt19937 rng(1);
-  for (auto& p : paths) synthetic::add_noise(p, noise, rng);
+  for (auto& p : paths)
+    synthetic::add_noise(p, noise, rng);
   return paths;
 }
 
@@ -54,7 +59,8 @@ CalibrationSetup paper_setup(int increments) {
   CalibrationSetup s;
   s.model = "mcc";
   s.fixed = {{"M", 1.0}, {"lambda", 0.3}, {"kappa", 0.045}, {"nu", 0.25}};
-  s.free = {{"lambda", 0.05, 0.6, true, ""}, {"kappa", 0.01, 0.5, true, "lambda"},
+  s.free = {{"lambda", 0.05, 0.6, true, ""},
+            {"kappa", 0.01, 0.5, true, "lambda"},
             {"M", 0.6, 2.0, true, ""}};
   s.paths = paper_paths(0.01);
   s.forward.increments = increments;
@@ -64,7 +70,8 @@ CalibrationSetup paper_setup(int increments) {
 double worst_error(const FitResult& r) {
   const double truth[] = {0.2, 0.02, 1.25};
   double w = 0;
-  for (std::size_t i = 0; i < 3; ++i) w = std::max(w, std::abs(r.estimate[i] - truth[i]) / truth[i]);
+  for (std::size_t i = 0; i < 3; ++i)
+    w = std::max(w, std::abs(r.estimate[i] - truth[i]) / truth[i]);
   return w;
 }
 
@@ -81,8 +88,9 @@ void add_bench_calibrate(CLI::App& bench) {
     fmt::print("# clastic bench calibrate\n\nsynthetic MCC truth (M 1.25, lambda 0.2, kappa 0.02), "
                "the paper's protocol: 10 paths (isotropic load, unload, probes a..h), 1 %% noise; "
                "free lambda, kappa/lambda, M\n\n");
-    fmt::print("## 1. One objective evaluation over the 10 paths\n\n| increments per path | ms per "
-               "evaluation (best of 20) | worst parameter error of the fit (1 start) |\n|---|---|---|\n");
+    fmt::print(
+        "## 1. One objective evaluation over the 10 paths\n\n| increments per path | ms per "
+        "evaluation (best of 20) | worst parameter error of the fit (1 start) |\n|---|---|---|\n");
     for (int inc : {50, 100, 200, 400, 800}) {
       CalibrationSetup s = paper_setup(inc);
       const std::vector<double> x = {0.2, 0.1, 1.25};
@@ -99,8 +107,9 @@ void add_bench_calibrate(CLI::App& bench) {
       fmt::print("| {} | {:.2f} | {:.3e} |\n", inc, 1e3 * best, worst_error(r));
       std::fflush(stdout);
     }
-    fmt::print("\n## 2. Parameter error against forward runs (200 increments, one start)\n\n| "
-               "max evaluations | evaluations | objective | worst parameter error |\n|---|---|---|---|\n");
+    fmt::print(
+        "\n## 2. Parameter error against forward runs (200 increments, one start)\n\n| "
+        "max evaluations | evaluations | objective | worst parameter error |\n|---|---|---|---|\n");
     for (int cap : {10, 20, 40, 80, 160, 320, 1000}) {
       CalibrationSetup s = paper_setup(200);
       s.optimiser.starts = 1;
@@ -108,12 +117,14 @@ void add_bench_calibrate(CLI::App& bench) {
       s.optimiser.profiles = false;
       s.optimiser.max_evaluations = cap;
       const FitResult r = calibrate(s);
-      fmt::print("| {} | {} | {:.6g} | {:.3e} |\n", cap, r.evaluations, r.objective, worst_error(r));
+      fmt::print("| {} | {} | {:.6g} | {:.3e} |\n", cap, r.evaluations, r.objective,
+                 worst_error(r));
       std::fflush(stdout);
     }
-    fmt::print("\n## 3. The whole calibration with intervals and profiles (200 increments, 20 starts, "
-               "CRS2)\n\n| threads | wall s | evaluations | starts at the optimum | worst error | "
-               "M 95 %% interval |\n|---|---|---|---|---|---|\n");
+    fmt::print(
+        "\n## 3. The whole calibration with intervals and profiles (200 increments, 20 starts, "
+        "CRS2)\n\n| threads | wall s | evaluations | starts at the optimum | worst error | "
+        "M 95 %% interval |\n|---|---|---|---|---|---|\n");
     for (int t : {1, threads}) {
       CalibrationSetup s = paper_setup(200);
       s.optimiser.threads = t;

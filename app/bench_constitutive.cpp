@@ -56,10 +56,10 @@ struct Row {
   int steps = 0;
   double stol = 0; // explicit only
   double error = std::numeric_limits<double>::quiet_NaN();
-  long evaluations = 0;   // step-function calls by the driver
-  double substeps = 0;    // explicit: mean substeps per accepted update
-  double ns_update = 0;   // one mcc_step call, accepted increments replayed
-  double us_path = 0;     // the whole path through the driver
+  long evaluations = 0; // step-function calls by the driver
+  double substeps = 0;  // explicit: mean substeps per accepted update
+  double ns_update = 0; // one mcc_step call, accepted increments replayed
+  double us_path = 0;   // the whole path through the driver
   std::string note;
 };
 
@@ -113,7 +113,8 @@ Row measure(bool undrained, Integrator integ, int steps, double stol, double bud
                          std::abs(col("eps_q") - c.eps_q) / c.eps_q);
   }
   long substeps = 0;
-  for (std::size_t i = 1; i < r.steps.size(); ++i) substeps += r.steps[i].substeps;
+  for (std::size_t i = 1; i < r.steps.size(); ++i)
+    substeps += r.steps[i].substeps;
   row.substeps = double(substeps) / double(r.steps.size() - 1);
 
   // Material cost alone: replay the accepted increments from their start states.
@@ -139,8 +140,8 @@ Row measure(bool undrained, Integrator integ, int steps, double stol, double bud
       },
       budget);
   row.ns_update = 1e9 * t_mat / double(incs.size());
-  const double t_path = best_time([&] { r = run_element_test(f, s0, stages, DriverOptions{}); },
-                                  budget);
+  const double t_path =
+      best_time([&] { r = run_element_test(f, s0, stages, DriverOptions{}); }, budget);
   row.us_path = 1e6 * t_path;
   return row;
 }
@@ -160,12 +161,14 @@ std::vector<ModelCase> model_cases() {
   };
   return {
       {"mcc", with({{"lambda", 0.2}, {"kappa", 0.02}}), {{"model", "mcc"}}},
-      {"breakage_cam_clay (M_yield = M)", with({{"lambda", 0.2}, {"kappa", 0.02}}),
+      {"breakage_cam_clay (M_yield = M)",
+       with({{"lambda", 0.2}, {"kappa", 0.02}}),
        {{"model", "breakage_cam_clay"}}},
       {"breakage_cam_clay (M_yield = 0.8 M)",
        with({{"lambda", 0.2}, {"kappa", 0.02}, {"M_yield", 1.0}}),
        {{"model", "breakage_cam_clay"}}},
-      {"breakage_cam_clay (ln e - ln p)", with({{"lambda_e", 0.15}, {"kappa_e", 0.02}}),
+      {"breakage_cam_clay (ln e - ln p)",
+       with({{"lambda_e", 0.15}, {"kappa_e", 0.02}}),
        {{"model", "breakage_cam_clay"}, {"compression", "ln_e_ln_p"}}},
   };
 }
@@ -204,13 +207,14 @@ void model_table(double budget) {
     std::vector<MaterialPtr> mats;
     std::vector<ElementStep> fine;
     for (const auto& c : cases) {
-      mats.push_back(build_material(material_values(c.choices.at("model"), c.reals, c.choices),
-                                    opt));
+      mats.push_back(
+          build_material(material_values(c.choices.at("model"), c.reals, c.choices), opt));
       fine.push_back(model_run(*mats.back(), 100000).r.steps.back());
     }
     for (int steps : {10, 100, 1000}) {
       std::vector<ModelRun> runs;
-      for (const auto& m : mats) runs.push_back(model_run(*m, steps));
+      for (const auto& m : mats)
+        runs.push_back(model_run(*m, steps));
       // Interleaved rounds: every model's replay once per round, the best of each kept.
       std::vector<double> best(mats.size(), 1e300);
       const int rounds = 7;
@@ -235,8 +239,8 @@ void model_table(double budget) {
             std::abs(volumetric_strain(end.eps) - volumetric_strain(fine[k].eps)) /
                 std::abs(volumetric_strain(fine[k].eps)));
         fmt::print("| {} | {} | {} | {:.3e} | {:.0f} | {:.2f}x |{}\n", cases[k].label,
-                   integ == Integrator::Implicit ? "implicit" : "explicit (STOL 1e-6)", steps,
-                   err, 1e9 * best[k], best[k] / best[0],
+                   integ == Integrator::Implicit ? "implicit" : "explicit (STOL 1e-6)", steps, err,
+                   1e9 * best[k], best[k] / best[0],
                    runs[k].r.completed() ? "" : " (stage stopped)");
         std::fflush(stdout);
       }
@@ -270,8 +274,9 @@ void add_bench_constitutive(CLI::App& bench) {
   cmd->callback([] {
     fmt::print("# clastic bench constitutive\n\nmachine: {}; one thread\n", cpu_name());
     fmt::print("material: M 1.25, lambda 0.2, kappa 0.02, nu 0.25; p0 = 10 MPa, OCR 1, e0 0.8\n");
-    fmt::print("undrained: eps_a 0 -> 1 %, error max(|dp|/p, |dq|/q) at the end; drained: "
-               "constant cell pressure to eta = 1.0, error max(|d eps_v|/eps_v, |d eps_q|/eps_q)\n\n");
+    fmt::print(
+        "undrained: eps_a 0 -> 1 %, error max(|dp|/p, |dq|/q) at the end; drained: "
+        "constant cell pressure to eta = 1.0, error max(|d eps_v|/eps_v, |d eps_q|/eps_q)\n\n");
     fmt::print("| path | integrator | steps | STOL | error | evaluations | substeps/update | "
                "ns/update | us/path | note |\n|---|---|---|---|---|---|---|---|---|---|\n");
     // The matrix: every increment count for the implicit return; for the explicit one a STOL
@@ -279,16 +284,18 @@ void add_bench_constitutive(CLI::App& bench) {
     // and exact in the limit; 100 drained) and three STOLs across the increment counts.
     std::vector<Row> rows;
     std::vector<int> counts;
-    for (int n = 1; n <= max_steps; n *= 10) counts.push_back(n);
+    for (int n = 1; n <= max_steps; n *= 10)
+      counts.push_back(n);
     const auto emit = [&](Row r) {
       fmt::print("| {} | {} | {} | {} | {:.3e} | {} | {:.1f} | {:.0f} | {:.1f} | {} |\n", r.path,
-                 r.integrator, r.steps, r.stol > 0 ? fmt::format("{:.0e}", r.stol) : "-",
-                 r.error, r.evaluations, r.substeps, r.ns_update, r.us_path, r.note);
+                 r.integrator, r.steps, r.stol > 0 ? fmt::format("{:.0e}", r.stol) : "-", r.error,
+                 r.evaluations, r.substeps, r.ns_update, r.us_path, r.note);
       std::fflush(stdout);
       rows.push_back(std::move(r));
     };
     for (bool undrained : {true, false}) {
-      for (int n : counts) emit(measure(undrained, Integrator::Implicit, n, 0, budget));
+      for (int n : counts)
+        emit(measure(undrained, Integrator::Implicit, n, 0, budget));
       const int sweep_n = std::min(undrained ? 1 : 100, max_steps);
       for (int k = 2; k <= 10; ++k)
         emit(measure(undrained, Integrator::Explicit, sweep_n, std::pow(10.0, -k), budget));

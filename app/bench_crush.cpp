@@ -53,11 +53,16 @@ std::vector<int> parse_threads(const std::string& s) {
 
 const char* scheme_name(dem::StrengthScheme s) {
   switch (s) {
-  case dem::StrengthScheme::Constant: return "constant";
-  case dem::StrengthScheme::Flaws: return "flaws";
-  case dem::StrengthScheme::Weibull: return "weibull";
-  case dem::StrengthScheme::Normal: return "normal";
-  case dem::StrengthScheme::List: return "list";
+  case dem::StrengthScheme::Constant:
+    return "constant";
+  case dem::StrengthScheme::Flaws:
+    return "flaws";
+  case dem::StrengthScheme::Weibull:
+    return "weibull";
+  case dem::StrengthScheme::Normal:
+    return "normal";
+  case dem::StrengthScheme::List:
+    return "list";
   }
   return "?";
 }
@@ -74,10 +79,9 @@ struct Timer {
 void run_crush_bench(const Opts& o) {
   const mpi::Session session;
   const bool root = mpi::rank() == 0;
-  const auto input = o.file.empty()
-                         ? InputFile::parse("grain: {}\nbond_strength: {}\ncrush: {}\n",
-                                            "<defaults>")
-                         : InputFile::load(o.file);
+  const auto input =
+      o.file.empty() ? InputFile::parse("grain: {}\nbond_strength: {}\ncrush: {}\n", "<defaults>")
+                     : InputFile::load(o.file);
   dem::CrushSetup setup = dem::read_crush_setup(*input);
   if (o.grains > 0) setup.n_grains = std::size_t(o.grains);
   const auto threads = parse_threads(o.threads);
@@ -109,13 +113,14 @@ void run_crush_bench(const Opts& o) {
                                                dem::population_seed(setup.seed, i));
       const double wall = t.wall(), cpu = t.cpu();
       walls.push_back(wall);
-      fmt::print("{:>6} {:>9.3f} {:>9.3f} {:>9} {:>10.4g} {:>10.4g} {:>7}\n", i, wall, cpu,
-                 r.steps, double(r.steps) / wall, r.outcome.peak_force, r.outcome.bonds_broken);
+      fmt::print("{:>6} {:>9.3f} {:>9.3f} {:>9} {:>10.4g} {:>10.4g} {:>7}\n", i, wall, cpu, r.steps,
+                 double(r.steps) / wall, r.outcome.peak_force, r.outcome.bonds_broken);
       std::fflush(stdout);
     }
     std::sort(walls.begin(), walls.end());
     double sum = 0;
-    for (double w : walls) sum += w;
+    for (double w : walls)
+      sum += w;
     fmt::print("  per test: mean {:.3f} s, median {:.3f} s, range {:.3f} to {:.3f} s\n",
                sum / double(n), walls[n / 2], walls.front(), walls.back());
   }
@@ -124,8 +129,7 @@ void run_crush_bench(const Opts& o) {
   if (root) {
     fmt::print("population of {} grains:\n", setup.n_grains);
     fmt::print("{:>5} {:>7} {:>9} {:>9} {:>12} {:>8} {:>8} {:>8} {:>10}\n", "ranks", "threads",
-               "wall [s]", "CPU0 [s]", "wall/grain", "speed-up", "failed", "rank m",
-               "identical");
+               "wall [s]", "CPU0 [s]", "wall/grain", "speed-up", "failed", "rank m", "identical");
   }
   std::vector<double> first;
   double first_wall = 0;
@@ -137,13 +141,14 @@ void run_crush_bench(const Opts& o) {
     mpi::barrier();
     const double wall = t.wall(), cpu = t.cpu();
     std::vector<double> strengths;
-    for (const auto& g : c.population.grains) strengths.push_back(g.strength);
+    for (const auto& g : c.population.grains)
+      strengths.push_back(g.strength);
     if (first.empty()) {
       first = strengths;
       first_wall = wall;
     }
-    const bool same = std::memcmp(first.data(), strengths.data(),
-                                  first.size() * sizeof(double)) == 0;
+    const bool same =
+        std::memcmp(first.data(), strengths.data(), first.size() * sizeof(double)) == 0;
     if (root) {
       fmt::print("{:>5} {:>7} {:>9.2f} {:>9.2f} {:>10.3f} s {:>7.2f}x {:>8} {:>8.3f} {:>10}\n",
                  mpi::size(), nt, wall, cpu, wall / double(setup.n_grains), first_wall / wall,

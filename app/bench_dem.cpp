@@ -6,9 +6,9 @@
 #include "commands.hpp"
 
 #include "clastic/core/error.hpp"
+#include "clastic/dem/engine/measures.hpp"
 #include "clastic/dem/io/ball_csv.hpp"
 #include "clastic/dem/io/granular20k.hpp"
-#include "clastic/dem/engine/measures.hpp"
 
 #include <fmt/format.h>
 #include <omp.h>
@@ -34,7 +34,9 @@ struct Opts {
 constexpr long kSample = 100;
 
 // Touching pairs now (measure()'s count).
-double touching(const dem::System& s) { return double(dem::measure(s).n_contacts); }
+double touching(const dem::System& s) {
+  return double(dem::measure(s).n_contacts);
+}
 
 // One phase: its steps run in segments of `every`, only the steps timed (wall and CPU); the
 // contacts counted after each segment give the phase's contact-steps by the trapezoid rule.
@@ -140,10 +142,11 @@ void run_granular(const Opts& o) {
     const double tb = pb.wall;
     const double ra = n * double(o.steps_a) / ta, rb = n * double(o.steps_b) / tb;
     const double rall = n * double(o.steps_a + o.steps_b) / (ta + tb);
-    fmt::print("threads {}: (CPU time {:.1f} s: {:.3g} particle-steps per CPU second)\n", nt,
-               cpu, n * double(o.steps_a + o.steps_b) / cpu);
+    fmt::print("threads {}: (CPU time {:.1f} s: {:.3g} particle-steps per CPU second)\n", nt, cpu,
+               n * double(o.steps_a + o.steps_b) / cpu);
     fmt::print("  particle-steps/s  phase A {:.3g}  phase B {:.3g}  whole run {:.3g}  "
-               "({:.1f} s)\n", ra, rb, rall, ta + tb);
+               "({:.1f} s)\n",
+               ra, rb, rall, ta + tb);
     if (nt == 1)
       fmt::print("  peer (1 thread)   phase A {:.3g}  phase B {:.3g}  whole run {:.3g}  "
                  "-> speed-up {:.2f}x\n",
@@ -165,8 +168,8 @@ void run_granular(const Opts& o) {
       if (full)
         fmt::print("  {}: contacts {} (peer {:.0f}, {:+.2f} %), pressure {:.4g} Pa (peer {:.3g}, "
                    "{:+.1f} %), kinetic part {:.2g} Pa, coordination {:.3f}, KE {:.3g} J\n",
-                   at, m.n_contacts, pc, 100 * (double(m.n_contacts) / pc - 1), m.pressure + pk,
-                   pp, 100 * ((m.pressure + pk) / pp - 1), pk, m.coordination, m.kinetic_energy);
+                   at, m.n_contacts, pc, 100 * (double(m.n_contacts) / pc - 1), m.pressure + pk, pp,
+                   100 * ((m.pressure + pk) / pp - 1), pk, m.coordination, m.kinetic_energy);
       else
         fmt::print("  {}: contacts {}, pressure {:.4g} Pa, KE {:.3g} J\n", at, m.n_contacts,
                    m.pressure + pk, m.kinetic_energy);
@@ -189,7 +192,9 @@ void add_bench_dem(CLI::App& bench) {
                   "initial state: a ball record or CSV (default: "
                   "examples/bench/granular20k_initial.h5 of the source tree)");
   dem->add_option("--threads", o.threads, "comma-separated thread counts")->capture_default_str();
-  dem->add_option("--skin", o.skin, "Verlet skin [m]")->capture_default_str()->check(finite_in(0.0, 1.0));
+  dem->add_option("--skin", o.skin, "Verlet skin [m]")
+      ->capture_default_str()
+      ->check(finite_in(0.0, 1.0));
   dem->add_option("--steps-a", o.steps_a, "phase A steps (peer comparison only at 20000)")
       ->capture_default_str();
   dem->add_option("--steps-b", o.steps_b, "phase B steps (peer comparison only at 10000)")

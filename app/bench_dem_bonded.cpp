@@ -14,9 +14,9 @@
 #include "commands.hpp"
 
 #include "clastic/core/error.hpp"
-#include "clastic/dem/samples/bonded_lattice.hpp"
 #include "clastic/dem/engine/measures.hpp"
 #include "clastic/dem/io/vtk.hpp"
+#include "clastic/dem/samples/bonded_lattice.hpp"
 
 #include <fmt/format.h>
 #include <malloc.h>
@@ -80,9 +80,9 @@ std::size_t public_array_bytes(const dem::System& s) {
   const auto& q = s.pairs();
   return bytes(p.x) + bytes(p.v) + bytes(p.w) + bytes(p.f) + bytes(p.t) + bytes(p.r) + bytes(p.m) +
          bytes(p.inv_m) + bytes(p.inv_i) + bytes(p.id) + bytes(p.grain) + bytes(b.i) + bytes(b.j) +
-         bytes(b.d0) + bytes(b.kn) + bytes(b.ks) + bytes(b.normal_strength) + bytes(b.shear_strength) + bytes(b.us) +
-         bytes(b.alive) + bytes(b.grain) + bytes(q.i) + bytes(q.j) + bytes(q.image) +
-         bytes(q.first) + bytes(s.shear_history()) +
+         bytes(b.d0) + bytes(b.kn) + bytes(b.ks) + bytes(b.normal_strength) +
+         bytes(b.shear_strength) + bytes(b.us) + bytes(b.alive) + bytes(b.grain) + bytes(q.i) +
+         bytes(q.j) + bytes(q.image) + bytes(q.first) + bytes(s.shear_history()) +
          bytes(s.pair_reaction()) + bytes(s.bond_forces());
 }
 
@@ -199,7 +199,8 @@ void run_bonded(const Opts& o) {
                    n, lat.n_grains, lat.n_bonds, nt, row.rate, row.seconds, cpu, broken,
                    m.n_contacts, m.pressure * 1e-6, s.n_rebuilds(), heap_per_ball,
                    double(arrays) / double(n), ns_bond, ns_contact);
-        // CPU seconds per pass estimated as its wall-clock seconds times the run's CPU / wall ratio.
+        // CPU seconds per pass estimated as its wall-clock seconds times the run's CPU / wall
+        // ratio.
         const double total = pt.total();
         const double cpu_per_wall = wall > 0 ? cpu / wall : 0.0;
         auto pc = [total](double x) { return total > 0 ? 100 * x / total : 0.0; };
@@ -209,8 +210,8 @@ void run_bonded(const Opts& o) {
                    "({:.3g} ns per ball-step), drift {:.0f} %, rebuilds {:.0f} %, cell "
                    "deformation {:.0f} %; by CPU time: {:.3g} ns per bond-step, {:.3g} per "
                    "contact-step\n",
-                   ball_steps > 0 ? 1e9 * total / ball_steps : 0.0, pc(pt.bonds),
-                   pc(pt.contacts), pt.pair_steps > 0 ? 1e9 * pt.contacts / pt.pair_steps : 0.0,
+                   ball_steps > 0 ? 1e9 * total / ball_steps : 0.0, pc(pt.bonds), pc(pt.contacts),
+                   pt.pair_steps > 0 ? 1e9 * pt.contacts / pt.pair_steps : 0.0,
                    pt.steps > 0 ? contact_steps / double(pt.steps) : 0.0, pc(pt.finish),
                    ball_steps > 0 ? 1e9 * pt.finish / ball_steps : 0.0, pc(pt.drift),
                    pc(pt.rebuild), pc(pt.deform), ns_bond * cpu_per_wall,

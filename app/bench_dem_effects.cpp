@@ -1,6 +1,6 @@
 // `clastic bench dem-effects`: "a disabled effect costs nothing" (issue 3 item 3), measured.
-// The granular20k scene (examples/bench/README.md) is first compressed through its phase A to a dense
-// packing (--warm steps); every variant then starts from a copy of that state, is configured,
+// The granular20k scene (examples/bench/README.md) is first compressed through its phase A to a
+// dense packing (--warm steps); every variant then starts from a copy of that state, is configured,
 // re-initialised and stepped --steps times with the box at rest. Variants:
 //   reference          the scene as it is (linear contact, friction, dashpots)
 //   gravity 0          set_gravity({0, 0, 0})
@@ -68,7 +68,10 @@ void run_effects(const Opts& o) {
   const double r_min = *std::min_element(dense.balls.r.begin(), dense.balls.r.end());
   const std::vector<Variant> variants = {
       {"reference", [](dem::System&) {}},
-      {"gravity 0", [](dem::System& s) { s.set_gravity({0, 0, 0}); }},
+      {"gravity 0",
+       [](dem::System& s) {
+         s.set_gravity({0, 0, 0});
+       }},
       {"damping alpha 0", [](dem::System& s) { s.set_local_damping(0.0); }},
       {"empty bond list", [](dem::System& s) { s.bonds = {}; }},
       {"all zero",
@@ -96,7 +99,8 @@ void run_effects(const Opts& o) {
       const std::clock_t c0 = std::clock();
       const auto t0 = std::chrono::steady_clock::now();
       s.run(o.steps);
-      const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      const double sec =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       const double cpu = double(std::clock() - c0) / CLOCKS_PER_SEC;
       best[v] = std::max(best[v], n * double(o.steps) / sec);
       best_cpu[v] = std::max(best_cpu[v], n * double(o.steps) / std::max(cpu, 1e-9));
@@ -119,7 +123,8 @@ void add_bench_dem_effects(CLI::App& bench) {
   c->add_option("--threads", o.threads, "OpenMP threads")->capture_default_str();
   c->add_option("--warm", o.warm, "phase-A steps before the variants")->capture_default_str();
   c->add_option("--steps", o.steps, "steps per variant")->capture_default_str();
-  c->add_option("--repeats", o.repeats, "interleaved rounds (best is printed)")->capture_default_str();
+  c->add_option("--repeats", o.repeats, "interleaved rounds (best is printed)")
+      ->capture_default_str();
   c->callback([] { run_effects(o); });
 }
 

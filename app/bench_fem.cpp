@@ -48,7 +48,8 @@ boundary:
 
 void print(const char* label, const fem::FemReport& r) {
   long newton = 0;
-  for (std::size_t i = 1; i < r.steps.size(); ++i) newton += r.steps[i].newton_iterations;
+  for (std::size_t i = 1; i < r.steps.size(); ++i)
+    newton += r.steps[i].newton_iterations;
   const double steps = static_cast<double>(r.steps.size() - 1);
   fmt::print("{:>10}: ranks {} | unknowns {} | cells {} | steps {} | Newton/step {:.2f} | "
              "assembly {:.3g} unknowns/s ({} assemblies, {:.2f} s) | linear solves {:.2f} s | "
@@ -72,8 +73,9 @@ void add_bench_fem(CLI::App& bench) {
              "(run under mpirun -np 2 for the speed-up)");
   static int n = 32, degree = 1, steps = 3;
   static std::string amg = "adaptive";
-  cmd->add_option("--cells", n, "cells along x and y of the quarter footing model (default 32: "
-                                "about 1e5 unknowns with Q1)")
+  cmd->add_option("--cells", n,
+                  "cells along x and y of the quarter footing model (default 32: "
+                  "about 1e5 unknowns with Q1)")
       ->check(CLI::Range(4, 512));
   cmd->add_option("--degree", degree, "element degree 1 or 2")->check(CLI::Range(1, 2));
   cmd->add_option("--steps", steps, "fixed load steps")->check(CLI::Range(1, 100));

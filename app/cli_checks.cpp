@@ -55,7 +55,8 @@ CLI::Validator finite_in(double lo, double hi) {
         double x = 0;
         const char* end = raw.data() + raw.size();
         const auto r = std::from_chars(raw.data(), end, x);
-        if (raw.empty() || r.ec != std::errc() || r.ptr != end) return "'" + raw + "' is not a number";
+        if (raw.empty() || r.ec != std::errc() || r.ptr != end)
+          return "'" + raw + "' is not a number";
         if (!std::isfinite(x)) return "'" + raw + "' is not a finite number";
         if (x < lo || x > hi) return fmt::format("{} is outside [{:g}, {:g}]", raw, lo, hi);
         return "";
@@ -74,12 +75,14 @@ void probe_folder(const fs::path& dir, const std::string& path, const std::strin
   const fs::path d = dir.empty() ? fs::path(".") : dir;
   fs::path e = d;
   while (!fs::exists(e, ec)) {
-    const fs::path up = e.has_parent_path() && e.parent_path() != e ? e.parent_path() : fs::path(".");
+    const fs::path up =
+        e.has_parent_path() && e.parent_path() != e ? e.parent_path() : fs::path(".");
     if (up == e) break;
     e = up;
   }
   if (!fs::is_directory(e, ec))
-    throw IoError(fmt::format("{}: cannot create the {}: {}", path, folder, std::strerror(ENOTDIR)));
+    throw IoError(
+        fmt::format("{}: cannot create the {}: {}", path, folder, std::strerror(ENOTDIR)));
   if (e != d) {
     if (::access(e.c_str(), W_OK | X_OK) != 0)
       throw IoError(fmt::format("{}: cannot create the {} in {}: {}", path, folder, e.string(),

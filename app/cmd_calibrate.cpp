@@ -52,14 +52,16 @@ void add_calibrate_command(CLI::App& app) {
     if (threads > 0) in.setup.optimiser.threads = threads;
     if (output.empty()) output = std::filesystem::path(file).stem().string() + ".h5";
     std::size_t rows = 0;
-    for (const auto& p : in.setup.paths) rows += p.rows.size() - 1;
+    for (const auto& p : in.setup.paths)
+      rows += p.rows.size() - 1;
     log.info(fmt::format("calibrate: model {}, {} free parameter(s), {} path(s), {} rows; {} "
                          "starts on {} thread(s){}",
                          in.setup.model, in.setup.free.size(), in.setup.paths.size(), rows,
                          in.setup.optimiser.starts, in.setup.optimiser.threads,
                          in.setup.optimiser.global_check ? ", CRS2 cross-check" : ""));
     for (const auto& [name, v] : in.staged.values)
-      log.info(fmt::format("  staged estimate {:<8} {:.6g}  ({})", name, v, in.staged.notes.at(name)));
+      log.info(
+          fmt::format("  staged estimate {:<8} {:.6g}  ({})", name, v, in.staged.notes.at(name)));
     // The breakage contours first (their input errors before the long fit).
     std::optional<ContourComparison> contours;
     if (!in.contour_levels.empty()) {
@@ -71,7 +73,8 @@ void add_calibrate_command(CLI::App& app) {
     }
     const auto t0 = std::chrono::steady_clock::now();
     const FitResult r = calibrate(in.setup, &log);
-    const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double secs =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
     RecordWriter w(output, "calibration");
     w.provenance(input.get(), command_line());
@@ -83,13 +86,15 @@ void add_calibrate_command(CLI::App& app) {
       log.info(fmt::format("  breakage contours ({} basis): shared M {:.4g} [{:.4g}, {:.4g}]; "
                            "AICc prefers {}",
                            basis_name(c.basis), c.shared.M.value, c.shared.M.lower,
-                           c.shared.M.upper, c.shared_preferred ? "one shared M" : "one M per level"));
+                           c.shared.M.upper,
+                           c.shared_preferred ? "one shared M" : "one M per level"));
       for (std::size_t i = 0; i < c.levels.size(); ++i)
-        log.info(fmt::format("    level {:.4g}: {} points, pc {:.4g} [{:.4g}, {:.4g}] (own M "
-                             "{:.3g}); algebraic M {:.3g}, pc {:.4g}; model M_yield {:.3g}, pc {:.4g}",
-                             c.levels[i], c.points[i].size(), c.shared.pc[i].value,
-                             c.shared.pc[i].lower, c.shared.pc[i].upper, c.separate[i].M.value,
-                             c.algebraic[i].M, c.algebraic[i].pc, model[i].first, model[i].second));
+        log.info(
+            fmt::format("    level {:.4g}: {} points, pc {:.4g} [{:.4g}, {:.4g}] (own M "
+                        "{:.3g}); algebraic M {:.3g}, pc {:.4g}; model M_yield {:.3g}, pc {:.4g}",
+                        c.levels[i], c.points[i].size(), c.shared.pc[i].value, c.shared.pc[i].lower,
+                        c.shared.pc[i].upper, c.separate[i].M.value, c.algebraic[i].M,
+                        c.algebraic[i].pc, model[i].first, model[i].second));
     }
     w.attribute("/", "run_seconds", secs);
     w.commit();
@@ -105,14 +110,16 @@ void add_calibrate_command(CLI::App& app) {
                            r.lower[i], r.upper[i]));
     for (const auto& p : r.paths) {
       std::string q;
-      for (const auto& [name, v] : p.rms) q += fmt::format(" {} {:.3g}", name, v);
+      for (const auto& [name, v] : p.rms)
+        q += fmt::format(" {} {:.3g}", name, v);
       log.info(fmt::format("  path {:<10} {:>5} rows, rms (in scales):{}{}", p.name, p.rows, q,
-                           p.replay.reached < 1 ? fmt::format(" (replay reached {:.0f} %: {})",
-                                                              100 * p.replay.reached,
-                                                              p.replay.message)
-                                                : ""));
+                           p.replay.reached < 1
+                               ? fmt::format(" (replay reached {:.0f} %: {})",
+                                             100 * p.replay.reached, p.replay.message)
+                               : ""));
     }
-    for (const auto& wmsg : r.warnings) log.warn(wmsg);
+    for (const auto& wmsg : r.warnings)
+      log.warn(wmsg);
     log.info("record: " + output + (emit.empty() ? "" : ", material: " + emit));
   });
 }

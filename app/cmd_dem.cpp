@@ -33,8 +33,9 @@ void add_dem_command(CLI::App& app) {
   cmd->add_option("--checkpoint", checkpoint,
                   "checkpoint file written on run.checkpoint_every / checkpoint_minutes "
                   "(default: <record>.ckpt)");
-  cmd->add_option("--snapshots", snapshots,
-                  "folder of ParaView snapshots on run.snapshot_every (default: <record stem>_vtk)");
+  cmd->add_option(
+      "--snapshots", snapshots,
+      "folder of ParaView snapshots on run.snapshot_every (default: <record stem>_vtk)");
   cmd->add_option("-t,--threads", threads_text, "OpenMP threads (0: the default)");
   cmd->add_flag("-q,--quiet", quiet, "no progress or summary");
   cmd->callback([] {
@@ -52,9 +53,9 @@ void add_dem_command(CLI::App& app) {
     out.stem = stem;
     out.checkpoint = checkpoint.empty() ? output + ".ckpt" : checkpoint;
     if (sc.run.checkpoint_every == 0 && sc.run.checkpoint_minutes == 0) out.checkpoint.clear();
-    out.snapshot_dir = snapshots.empty()
-                           ? (std::filesystem::path(output).parent_path() / (stem + "_vtk")).string()
-                           : snapshots;
+    out.snapshot_dir =
+        snapshots.empty() ? (std::filesystem::path(output).parent_path() / (stem + "_vtk")).string()
+                          : snapshots;
     if (!out.checkpoint.empty()) check_writable_file(out.checkpoint, "checkpoint (--checkpoint)");
     if (sc.run.snapshot_every > 0) check_writable_folder(out.snapshot_dir, "snapshot folder");
     dem::RunState state;
@@ -82,14 +83,16 @@ void add_dem_command(CLI::App& app) {
     w.commit();
     const auto& r = state.series;
     const std::size_t last = r.rows() - 1;
-    log.info(fmt::format("  {:.3g} s, {:.3g} ball-steps/s; final p = {:.4g} Pa, {} contacts, "
-                         "{} bonds broken, {} rebuilds",
-                         secs, double(s.balls.size()) * double(sc.run.n_steps - start) / std::max(secs, 1e-9),
-                         r.col[3][last], r.col[5][last], s.break_events().size(), s.n_rebuilds()));
+    log.info(fmt::format(
+        "  {:.3g} s, {:.3g} ball-steps/s; final p = {:.4g} Pa, {} contacts, "
+        "{} bonds broken, {} rebuilds",
+        secs, double(s.balls.size()) * double(sc.run.n_steps - start) / std::max(secs, 1e-9),
+        r.col[3][last], r.col[5][last], s.break_events().size(), s.n_rebuilds()));
     for (std::size_t k = 0; k < r.n_walls; ++k)
-      log.info(fmt::format("  wall {}: stress {:.4g} Pa, Love-Weber {:.4g} Pa, difference {:+.2f} %",
-                           k, r.sigma_wall[last * r.n_walls + k], r.sigma_wall_lw[last * r.n_walls + k],
-                           100 * r.sigma_wall_difference[last * r.n_walls + k]));
+      log.info(
+          fmt::format("  wall {}: stress {:.4g} Pa, Love-Weber {:.4g} Pa, difference {:+.2f} %", k,
+                      r.sigma_wall[last * r.n_walls + k], r.sigma_wall_lw[last * r.n_walls + k],
+                      100 * r.sigma_wall_difference[last * r.n_walls + k]));
     log.info("record: " + output);
   });
 
@@ -103,8 +106,7 @@ void add_dem_command(CLI::App& app) {
   pack->callback([] {
     check_writable_file(pack_out, "ball record (-o)");
     const dem::BallFile state = dem::read_ball_file(pack_in);
-    dem::write_ball_record(pack_out, state,
-                           std::filesystem::path(pack_in).filename().string());
+    dem::write_ball_record(pack_out, state, std::filesystem::path(pack_in).filename().string());
     fmt::print("{}: {} balls, read back bitwise\n", pack_out, state.balls.size());
   });
 }

@@ -24,7 +24,8 @@ namespace fs = std::filesystem;
 
 std::string shell_quote(const std::string& s) {
   std::string out = "'";
-  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  for (char c : s)
+    out += c == '\'' ? std::string("'\\''") : std::string(1, c);
   return out + "'";
 }
 
@@ -66,15 +67,18 @@ void plot(const std::string& record, const std::string& png, const Log& log) {
                 " was not found (install python3 with matplotlib and h5py, e.g. apt-get install "
                 "python3-matplotlib python3-h5py, or set CLASTIC_PYTHON)");
   if (rc != 0)
-    throw Error(fmt::format("--plot: {} failed (exit code {}); the record {} was written",
-                            script, rc, record));
+    throw Error(fmt::format("--plot: {} failed (exit code {}); the record {} was written", script,
+                            rc, record));
 }
 
 const char* status_word(constitutive::StageStatus s) {
   switch (s) {
-  case constitutive::StageStatus::Completed: return "completed";
-  case constitutive::StageStatus::Stalled: return "STALLED";
-  case constitutive::StageStatus::Failed: return "FAILED";
+  case constitutive::StageStatus::Completed:
+    return "completed";
+  case constitutive::StageStatus::Stalled:
+    return "STALLED";
+  case constitutive::StageStatus::Failed:
+    return "FAILED";
   }
   return "?";
 }
@@ -119,12 +123,12 @@ void add_element_test_command(CLI::App& app) {
     check_writable_file(csv, "CSV (--csv)");
     check_writable_file(png, "plot (--plot)");
 
-    log.info(fmt::format("element test: {} stage(s) from {}, material {}, integrator {}",
-                         setup.stages.size(), input->name(), setup.material->model(),
-                         setup.integrator.integrator == Integrator::Implicit ? "implicit"
-                                                                             : "explicit"));
-    const ElementTestResult r = run_element_test(*setup.material, initial_state(setup),
-                                                 setup.stages, setup.driver, &log);
+    log.info(
+        fmt::format("element test: {} stage(s) from {}, material {}, integrator {}",
+                    setup.stages.size(), input->name(), setup.material->model(),
+                    setup.integrator.integrator == Integrator::Implicit ? "implicit" : "explicit"));
+    const ElementTestResult r =
+        run_element_test(*setup.material, initial_state(setup), setup.stages, setup.driver, &log);
 
     RecordWriter w(output, "element_test");
     w.provenance(input.get(), command_line());
@@ -135,19 +139,18 @@ void add_element_test_command(CLI::App& app) {
     for (std::size_t k = 0; k < r.stages.size(); ++k) {
       const auto& s = r.stages[k];
       const auto& last = r.steps[std::size_t(s.first_step + s.n_steps - 1)];
-      log.info(fmt::format("  stage {} {:<18} {:<34} {:>9}  {:>6} steps  p = {:.4g} MPa, q = "
-                           "{:.4g} MPa, e = {:.4f}",
-                           k + 1, s.name, s.goal, status_word(s.status), s.n_steps,
-                           mean_stress(last.sigma) * 1e-6,
-                           element_test_series(r, "q")[std::size_t(s.first_step + s.n_steps - 1)] *
-                               1e-6,
-                           last.v - 1));
+      log.info(fmt::format(
+          "  stage {} {:<18} {:<34} {:>9}  {:>6} steps  p = {:.4g} MPa, q = "
+          "{:.4g} MPa, e = {:.4f}",
+          k + 1, s.name, s.goal, status_word(s.status), s.n_steps, mean_stress(last.sigma) * 1e-6,
+          element_test_series(r, "q")[std::size_t(s.first_step + s.n_steps - 1)] * 1e-6,
+          last.v - 1));
       if (!s.message.empty()) log.warn(s.message);
     }
     if (r.stages.size() < setup.stages.size())
       log.warn(fmt::format("{} later stage(s) not run", setup.stages.size() - r.stages.size()));
-    log.info(fmt::format("record: {} ({} steps, {} material evaluations){}", output,
-                         r.steps.size(), r.evaluations, csv.empty() ? "" : ", csv: " + csv));
+    log.info(fmt::format("record: {} ({} steps, {} material evaluations){}", output, r.steps.size(),
+                         r.evaluations, csv.empty() ? "" : ", csv: " + csv));
     if (!png.empty()) {
       plot(output, png, log);
       log.info("plot: " + png);

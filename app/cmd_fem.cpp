@@ -37,12 +37,14 @@ void add_fem_command(CLI::App& app) {
     if (cfg.output.vtu || cfg.output.record)
       check_writable_folder(cfg.output.directory, "fem output folder (output.directory)");
     std::vector<const ParamValues*> pv;
-    for (const auto& v : values) pv.push_back(&v);
+    for (const auto& v : values)
+      pv.push_back(&v);
     const auto rep = fem::run_fem(cfg, MPI_COMM_WORLD, log, input.get(), pv, command_line());
     if (rank0 && !quiet) {
       const auto& last = rep.steps.back();
       std::size_t newton = 0;
-      for (const auto& s : rep.steps) newton += static_cast<std::size_t>(s.newton_iterations);
+      for (const auto& s : rep.steps)
+        newton += static_cast<std::size_t>(s.newton_iterations);
       fmt::print("fem: {} steps to t = {:.6g}, {} Newton iterations, wall {:.2f} s "
                  "(assembly {:.2f} s, linear solves {:.2f} s)\n",
                  rep.steps.size() - 1, last.time, newton, rep.wall_seconds, rep.assembly_seconds,
@@ -50,7 +52,8 @@ void add_fem_command(CLI::App& app) {
       if (!cfg.output.monitor_face.empty())
         fmt::print("fem: {} load {:.6g} N at settlement {:.6g} m\n", cfg.output.monitor_face,
                    last.load, last.settlement);
-      for (const auto& f : rep.files) fmt::print("wrote {}\n", f);
+      for (const auto& f : rep.files)
+        fmt::print("wrote {}\n", f);
     }
     if (rep.status == fem::RunStatus::Failed)
       throw NumericalError("fem: " + rep.message + " (last converged state written)");

@@ -29,7 +29,8 @@ void add_lab_command(CLI::App& app) {
   static double checkpoint_minutes = -1;
   static long checkpoint_every = -1;
   static bool quiet = false;
-  cmd->add_option("file", file, "YAML input with sections sample, grain, bond_strength, lab, stages")
+  cmd->add_option("file", file,
+                  "YAML input with sections sample, grain, bond_strength, lab, stages")
       ->required();
   cmd->add_option("-o,--output", output, "HDF5 record (default: <input stem>.h5)");
   threads_opt =
@@ -112,7 +113,8 @@ void add_lab_command(CLI::App& app) {
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (!run.complete) {
       log.info(fmt::format("lab: stopped after step {} (--stop-at-step), no record written; "
-                           "continue with --resume {}", stop_at_step, ck.path));
+                           "continue with --resume {}",
+                           stop_at_step, ck.path));
       return;
     }
     if (root) {

@@ -7,8 +7,8 @@
 #include "clastic/core/log.hpp"
 #include "clastic/core/record.hpp"
 #include "clastic/dem/engine/measures.hpp"
-#include "clastic/dem/samples/sample_prepare.hpp"
 #include "clastic/dem/io/vtk.hpp"
+#include "clastic/dem/samples/sample_prepare.hpp"
 
 #include <fmt/format.h>
 #include <omp.h>
@@ -30,8 +30,9 @@ void add_prepare_command(CLI::App& app) {
   cmd->add_option("-o,--output", output, "sample file (default: <input stem>.sample)");
   cmd->add_option("-r,--record", record, "HDF5 record (default: <input stem>.h5)");
   cmd->add_option("--vtk", vtk, "also write a ParaView snapshot (.vtp) of the prepared sample");
-  cmd->add_option("-t,--threads", threads_text, "OpenMP threads (0: the default); the sample does "
-                                           "not depend on it");
+  cmd->add_option("-t,--threads", threads_text,
+                  "OpenMP threads (0: the default); the sample does "
+                  "not depend on it");
   cmd->add_flag("-q,--quiet", quiet, "no progress or summary");
   cmd->callback([] {
     const Log log(quiet ? Verbosity::Quiet : Verbosity::Normal);
@@ -55,25 +56,27 @@ void add_prepare_command(CLI::App& app) {
     static const char* names[] = {"placement", "expansion", "strong bonds", "initial stress"};
     const auto t0 = std::chrono::steady_clock::now();
     auto last = t0;
-    const dem::PreparedSample p =
-        dem::prepare_sample(setup, [&](const dem::PrepareHistory& h) {
+    const dem::PreparedSample p = dem::prepare_sample(
+        setup,
+        [&](const dem::PrepareHistory& h) {
           const auto now = std::chrono::steady_clock::now();
           if (std::chrono::duration<double>(now - last).count() < 5.0) return;
           last = now;
           const std::size_t r = h.stage.size() - 1;
           double sw = 0;
-          for (std::size_t k = 0; k < 6; ++k) sw += h.sigma_wall[6 * r + k] / 6;
-          log.info(fmt::format("  {:>14}: {:>9} steps, unbalanced {:.3e} (target {:.1e}), e {:.4f}, "
-                               "mean wall stress {:.4g} kPa, {} bonds broken, {:.0f} s",
-                               names[int(h.stage[r])], h.step[r], h.unbalanced[r], sp.tolerance,
-                               h.e_macro[r], 1e-3 * sw, h.bonds_broken[r],
-                               std::chrono::duration<double>(now - t0).count()));
+          for (std::size_t k = 0; k < 6; ++k)
+            sw += h.sigma_wall[6 * r + k] / 6;
+          log.info(fmt::format(
+              "  {:>14}: {:>9} steps, unbalanced {:.3e} (target {:.1e}), e {:.4f}, "
+              "mean wall stress {:.4g} kPa, {} bonds broken, {:.0f} s",
+              names[int(h.stage[r])], h.step[r], h.unbalanced[r], sp.tolerance, h.e_macro[r],
+              1e-3 * sw, h.bonds_broken[r], std::chrono::duration<double>(now - t0).count()));
         },
         [&](const dem::CompactionEvaluation& ev) {
           log.info(fmt::format("  e control: compaction friction {:.6g}: e {:.4f} compacted, "
                                "{:.4f} with friction restored (target {} +- {}), {} steps{}",
-                               ev.friction, ev.e_compaction, ev.e, sp.e0, sp.e_tolerance,
-                               ev.steps, ev.converged ? "" : ", NOT CONVERGED"));
+                               ev.friction, ev.e_compaction, ev.e, sp.e0, sp.e_tolerance, ev.steps,
+                               ev.converged ? "" : ", NOT CONVERGED"));
         });
     const double secs =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -90,13 +93,12 @@ void add_prepare_command(CLI::App& app) {
     const dem::Vec3 L = dem::box_size(s);
     const dem::Measures m = dem::measure(s, L.x * L.y * L.z);
     for (const auto& st : p.stages) {
-      log.info(fmt::format("  {:>14}: {:>9} steps, {:.3g} s, residual force {:.3e}, kinetic "
-                           "energy {:.3g} J (bound {:.3g}){}{}",
-                           st.name, st.steps, st.seconds, st.residual, st.kinetic_energy,
-                           st.kinetic_limit,
-                           st.bonds_broken ? fmt::format(", {} bonds broken", st.bonds_broken)
-                                           : std::string(),
-                           st.converged ? "" : "  NOT CONVERGED"));
+      log.info(fmt::format(
+          "  {:>14}: {:>9} steps, {:.3g} s, residual force {:.3e}, kinetic "
+          "energy {:.3g} J (bound {:.3g}){}{}",
+          st.name, st.steps, st.seconds, st.residual, st.kinetic_energy, st.kinetic_limit,
+          st.bonds_broken ? fmt::format(", {} bonds broken", st.bonds_broken) : std::string(),
+          st.converged ? "" : "  NOT CONVERGED"));
       if (!st.converged)
         log.warn(fmt::format("stage {} stopped at sample.max_steps = {} before equilibrium",
                              st.name, sp.max_steps));
@@ -133,9 +135,10 @@ void add_prepare_command(CLI::App& app) {
                          1e-3 * ws[0].stress, 1e-3 * ws[1].stress, 1e-3 * ws[2].stress,
                          1e-3 * ws[3].stress, 1e-3 * ws[4].stress, 1e-3 * ws[5].stress,
                          1e-3 * m.pressure, m.coordination));
-    log.info(fmt::format("  unbalanced force ratio {:.3e}; wall time {:.3g} s", m.unbalanced,
-                         secs));
-    log.info("sample: " + output + "; record: " + record + (vtk.empty() ? "" : "; snapshot: " + vtk));
+    log.info(
+        fmt::format("  unbalanced force ratio {:.3e}; wall time {:.3g} s", m.unbalanced, secs));
+    log.info("sample: " + output + "; record: " + record +
+             (vtk.empty() ? "" : "; snapshot: " + vtk));
   });
 }
 

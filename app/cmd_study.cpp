@@ -46,7 +46,8 @@ std::string find_plot_tool(const fs::path& exe) {
 
 int run_process(const std::vector<std::string>& args) {
   std::vector<char*> argv;
-  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  for (const auto& a : args)
+    argv.push_back(const_cast<char*>(a.c_str()));
   argv.push_back(nullptr);
   const pid_t pid = fork();
   if (pid == 0) {
@@ -96,7 +97,8 @@ void add_study_command(CLI::App& app) {
     const study::StudyResult res = study::run_study(spec, opt, log);
     if (!root) return;
     std::vector<std::string> dirs;
-    for (const auto& o : res.stages) dirs.push_back((fs::path(opt.out_dir) / o.dir).string());
+    for (const auto& o : res.stages)
+      dirs.push_back((fs::path(opt.out_dir) / o.dir).string());
     study::write_comparison(spec, dirs, res.stages, opt.out_dir, *input, command_line());
     if (prune) {
       std::size_t removed = 0;
@@ -108,7 +110,8 @@ void add_study_command(CLI::App& app) {
       }
       log.info(fmt::format("study: pruned {} stage folder(s) the study no longer uses", removed));
     }
-    const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double secs =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     log.info(fmt::format("study: record {} ({:.3g} s)", res.record, secs));
     if (no_report) return;
     const std::string tool = find_plot_tool(opt.exe);

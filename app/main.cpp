@@ -26,12 +26,15 @@ int& exit_code() {
   static int code = 0;
   return code;
 }
-const std::string& command_line() { return g_command_line; }
+const std::string& command_line() {
+  return g_command_line;
+}
 } // namespace clastic::app
 
 int main(int argc, char** argv) {
   using namespace clastic;
-  for (int i = 0; i < argc; ++i) app::g_command_line += (i ? " " : "") + std::string(argv[i]);
+  for (int i = 0; i < argc; ++i)
+    app::g_command_line += (i ? " " : "") + std::string(argv[i]);
 
   CLI::App cli{"Clastic: DEM of crushable soils linked to continuum plasticity"};
   cli.set_version_flag("--version", std::string("clastic ") + version_string());
@@ -76,8 +79,10 @@ int main(int argc, char** argv) {
                        "fewer balls, grains or cells)\n");
     return 1;
   } catch (const std::length_error& e) {
-    fmt::print(stderr, "error: out of memory: an array larger than any machine holds was asked "
-                       "for ({}; fewer balls, grains or cells)\n", app::clip(e.what()));
+    fmt::print(stderr,
+               "error: out of memory: an array larger than any machine holds was asked "
+               "for ({}; fewer balls, grains or cells)\n",
+               app::clip(e.what()));
     return 1;
   } catch (const std::exception& e) {
     // deal.II exceptions carry a stack dump after their message: the message is what helps.

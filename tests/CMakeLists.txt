@@ -24,7 +24,7 @@ foreach(np 1 2 3)
                        ENVIRONMENT CLASTIC_EXPECT_RANKS=${np})
 endforeach()
 
-foreach(module constitutive dem fem calibration fuzz study app plot tools)
+foreach(module constitutive dem fem calibration fuzz study app plot tools format)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
   endif()

@@ -25,8 +25,12 @@ constexpr double kPenalty = 1e30; // an objective no admissible fit reaches
 
 /// The optimisation variable of each free parameter: log(value) or value (fractions: of the
 /// fraction).
-double to_var(const FreeParameter& f, double v) { return f.log ? std::log(v) : v; }
-double from_var(const FreeParameter& f, double y) { return f.log ? std::exp(y) : y; }
+double to_var(const FreeParameter& f, double v) {
+  return f.log ? std::log(v) : v;
+}
+double from_var(const FreeParameter& f, double y) {
+  return f.log ? std::exp(y) : y;
+}
 
 /// Every real value of the trial material: the fixed ones, then the free ones (fractions after
 /// the parameter they refer to).
@@ -46,7 +50,8 @@ constitutive::MaterialPtr material_at(const CalibrationSetup& s, const std::vect
 
 double rms_of(const std::vector<double>& r) {
   double a = 0;
-  for (double x : r) a += x * x;
+  for (double x : r)
+    a += x * x;
   return r.empty() ? 0.0 : std::sqrt(a / double(r.size()));
 }
 
@@ -73,14 +78,19 @@ double objective(const CalibrationSetup& setup, const std::vector<double>& x,
     const std::size_t n = path.rows.size() - 1; // row 0 is the start
     const double w = 1.0 / std::sqrt(double(n));
     // The quantities each control measures (the control variable itself is not a residual).
-    std::vector<std::pair<const char*, std::pair<const std::vector<double>*, const std::vector<double>*>>> q;
-    const auto add = [&](const char* name, const std::vector<double>& m, const std::vector<double>& o) {
+    std::vector<
+        std::pair<const char*, std::pair<const std::vector<double>*, const std::vector<double>*>>>
+        q;
+    const auto add = [&](const char* name, const std::vector<double>& m,
+                         const std::vector<double>& o) {
       q.push_back({name, {&m, &o}});
     };
     const Rows& o = path.rows;
     const Rows& m = rep.rows;
     switch (path.control) {
-    case Control::Isotropic: add("e", m.e, o.e); break;
+    case Control::Isotropic:
+      add("e", m.e, o.e);
+      break;
     case Control::Oedometric:
       add("p", m.p, o.p);
       add("q", m.q, o.q);
@@ -111,7 +121,8 @@ double objective(const CalibrationSetup& setup, const std::vector<double>& x,
                            : nm == "q"     ? setup.scales.q
                                            : setup.scales.breakage;
       std::vector<double> r;
-      for (std::size_t i = 1; i <= n; ++i) r.push_back(((*mo.first)[i] - (*mo.second)[i]) / scale);
+      for (std::size_t i = 1; i <= n; ++i)
+        r.push_back(((*mo.first)[i] - (*mo.second)[i]) / scale);
       for (double ri : r) {
         share += w * w * ri * ri;
         if (residuals) residuals->push_back(w * ri);
@@ -138,7 +149,8 @@ struct Context {
 double nlopt_objective(const std::vector<double>& y, std::vector<double>&, void* data) {
   const auto* c = static_cast<const Context*>(data);
   std::vector<double> x(y.size());
-  for (std::size_t i = 0; i < y.size(); ++i) x[i] = from_var(c->setup->free[i], y[i]);
+  for (std::size_t i = 0; i < y.size(); ++i)
+    x[i] = from_var(c->setup->free[i], y[i]);
   ++*c->evaluations;
   return objective(*c->setup, x);
 }
@@ -183,7 +195,8 @@ StartResult local(const CalibrationSetup& s, const std::vector<double>& y0,
       f = o.last_optimum_value();
     }
     out.end.resize(k);
-    for (std::size_t i = 0; i < k; ++i) out.end[i] = y[i];
+    for (std::size_t i = 0; i < k; ++i)
+      out.end[i] = y[i];
     out.objective = f;
     out.evaluations = static_cast<int>(evals.load() - before);
     out.method = alg == nlopt::LN_BOBYQA ? "bobyqa" : "sbplx";
@@ -219,7 +232,8 @@ FitResult calibrate(const CalibrationSetup& setup, const Log* log) {
                        "lo must be below hi", fmt::format("lo < {}", f.hi));
     if (f.log && !(f.lo > 0))
       throw InputError({"calibration", 0, 0}, key + ".lo", fmt::format("{}", f.lo),
-                       "a log-scaled parameter needs a positive lower bound", "lo > 0, or scale: linear");
+                       "a log-scaled parameter needs a positive lower bound",
+                       "lo > 0, or scale: linear");
     if (f.fraction_of.empty()) {
       const auto outside = [&](double v) {
         const bool below = spec->lo_open ? !(v > spec->lo) : !(v >= spec->lo);
@@ -240,7 +254,8 @@ FitResult calibrate(const CalibrationSetup& setup, const Log* log) {
       if (!f.fraction_of.empty()) v /= setup.fixed.at(f.fraction_of);
       if (!(v >= f.lo && v <= f.hi))
         throw InputError({"calibration", 0, 0}, "material." + f.name, fmt::format("{}", it->second),
-                         "start value outside the free bounds", fmt::format("[{}, {}]", f.lo, f.hi));
+                         "start value outside the free bounds",
+                         fmt::format("[{}, {}]", f.lo, f.hi));
       y_start[i] = to_var(f, v);
     } else {
       y_start[i] = 0.5 * (lo[i] + hi[i]);
@@ -252,7 +267,8 @@ FitResult calibrate(const CalibrationSetup& setup, const Log* log) {
   std::mt19937 rng(setup.optimiser.seed);
   std::uniform_real_distribution<double> u01(0, 1);
   std::vector<double> shift(k);
-  for (auto& x : shift) x = u01(rng);
+  for (auto& x : shift)
+    x = u01(rng);
   std::vector<std::vector<double>> y0(std::size_t(n_starts), y_start);
   for (int s = 1; s < n_starts; ++s)
     for (std::size_t i = 0; i < k; ++i) {
@@ -282,9 +298,11 @@ FitResult calibrate(const CalibrationSetup& setup, const Log* log) {
   };
   const int nt = std::clamp(setup.optimiser.threads, 1, n_starts);
   std::vector<std::thread> pool;
-  for (int t = 1; t < nt; ++t) pool.emplace_back(worker);
+  for (int t = 1; t < nt; ++t)
+    pool.emplace_back(worker);
   worker();
-  for (auto& t : pool) t.join();
+  for (auto& t : pool)
+    t.join();
 
   if (setup.optimiser.global_check) {
     // CRS2 (controlled random search with local mutation, Kaelo & Ali 2006) over the box,
@@ -328,7 +346,8 @@ FitResult calibrate(const CalibrationSetup& setup, const Log* log) {
 
   const std::vector<double> x_best = res.starts[best].end;
   std::vector<double> y_best(k);
-  for (std::size_t i = 0; i < k; ++i) y_best[i] = to_var(setup.free[i], x_best[i]);
+  for (std::size_t i = 0; i < k; ++i)
+    y_best[i] = to_var(setup.free[i], x_best[i]);
 
   // Uncertainty: Jacobian of the residuals in the variables by central differences.
   std::vector<double> r0;
@@ -337,7 +356,8 @@ FitResult calibrate(const CalibrationSetup& setup, const Log* log) {
   res.n_residuals = n;
   Eigen::MatrixXd J(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(k));
   for (std::size_t i = 0; i < k; ++i) {
-    const double h = 1e-5 * std::max(1.0, std::abs(y_best[i])) * (setup.free[i].log ? 1.0 : (hi[i] - lo[i]));
+    const double h =
+        1e-5 * std::max(1.0, std::abs(y_best[i])) * (setup.free[i].log ? 1.0 : (hi[i] - lo[i]));
     std::vector<double> xp = x_best, xm = x_best, rp, rm;
     xp[i] = from_var(setup.free[i], y_best[i] + h);
     xm[i] = from_var(setup.free[i], y_best[i] - h);
@@ -356,15 +376,16 @@ FitResult calibrate(const CalibrationSetup& setup, const Log* log) {
   // A parameter whose effect on the weighted residuals (per unit of its optimisation variable,
   // log for most: per relative change) is below a millionth of the largest one's is taken as
   // one the data do not see (round-off in the driver's held conditions gives ~1e-9).
-  for (std::size_t i = 0; i < k; ++i) insensitive[i] = !(d[long(i)] > 1e-6 * dmax);
+  for (std::size_t i = 0; i < k; ++i)
+    insensitive[i] = !(d[long(i)] > 1e-6 * dmax);
   Eigen::MatrixXd As = A;
   for (long i = 0; i < long(k); ++i)
     for (long j = 0; j < long(k); ++j)
       As(i, j) = (d[i] > 0 && d[j] > 0) ? A(i, j) / (d[i] * d[j]) : (i == j ? 1.0 : 0.0);
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(As);
   const double emin = std::max(eig.eigenvalues().minCoeff(), 0.0);
-  res.condition_number = emin > 0 ? eig.eigenvalues().maxCoeff() / emin
-                                  : std::numeric_limits<double>::infinity();
+  res.condition_number =
+      emin > 0 ? eig.eigenvalues().maxCoeff() / emin : std::numeric_limits<double>::infinity();
   // Heteroscedasticity-consistent (sandwich) covariance, HC1 (White 1980; MacKinnon & White
   // 1985): (J^T J)^+ J^T diag(r^2) J (J^T J)^+ n / (n - k). The quantities of a path (void ratio,
   // strains, breakage) carry errors of different size in their scales, so one pooled residual
@@ -402,8 +423,8 @@ FitResult calibrate(const CalibrationSetup& setup, const Log* log) {
   for (std::size_t i = 0; i < k; ++i)
     for (std::size_t j = 0; j < k; ++j) {
       const double a = cov_y(long(i), long(i)), b = cov_y(long(j), long(j));
-      res.correlation[i][j] = (a > 0 && b > 0) ? cov_y(long(i), long(j)) / std::sqrt(a * b)
-                                               : (i == j ? 1.0 : 0.0);
+      res.correlation[i][j] =
+          (a > 0 && b > 0) ? cov_y(long(i), long(j)) / std::sqrt(a * b) : (i == j ? 1.0 : 0.0);
     }
 
   // What the data cannot pin, in words.
@@ -497,8 +518,10 @@ FitResult calibrate(const CalibrationSetup& setup, const Log* log) {
       }
       const std::size_t half = pr.delta.size() / 2;
       double below = 0, above = 0;
-      for (std::size_t j = 0; j < half; ++j) below = std::max(below, pr.delta[j]);
-      for (std::size_t j = half; j < pr.delta.size(); ++j) above = std::max(above, pr.delta[j]);
+      for (std::size_t j = 0; j < half; ++j)
+        below = std::max(below, pr.delta[j]);
+      for (std::size_t j = half; j < pr.delta.size(); ++j)
+        above = std::max(above, pr.delta[j]);
       pr.bounded_below = below >= 3.84;
       pr.bounded_above = above >= 3.84;
       if (!insensitive[i] && (!pr.bounded_below || !pr.bounded_above))

@@ -18,9 +18,13 @@ std::vector<double> control_variable(const Path& path, const Rows& rows) {
   std::vector<double> c(rows.size());
   for (std::size_t i = 0; i < rows.size(); ++i) {
     switch (path.control) {
-    case Control::Isotropic: c[i] = rows.p[i]; break;
+    case Control::Isotropic:
+      c[i] = rows.p[i];
+      break;
     case Control::Oedometric:
-    case Control::ProbeStrain: c[i] = rows.eps_a[i]; break;
+    case Control::ProbeStrain:
+      c[i] = rows.eps_a[i];
+      break;
     case Control::ProbeStress:
       c[i] = path.dp * (rows.p[i] - path.p0) + path.dq * (rows.q[i] - path.q0);
       break;
@@ -41,8 +45,10 @@ int index_of(const constitutive::Material& m, const std::string& name) {
 Stage stage_of(const Path& path, int n) {
   const double c_end = control_variable(path, path.rows).back();
   switch (path.control) {
-  case Control::Isotropic: return constitutive::isotropic_stage(Target::P, c_end, n);
-  case Control::Oedometric: return constitutive::oedometric_stage(Target::EpsA, c_end, n);
+  case Control::Isotropic:
+    return constitutive::isotropic_stage(Target::P, c_end, n);
+  case Control::Oedometric:
+    return constitutive::oedometric_stage(Target::EpsA, c_end, n);
   case Control::ProbeStrain:
     if (std::abs(path.dp) < 1e-12 * std::abs(path.dq))
       return constitutive::constant_p_stage(Target::EpsA, c_end, n);
@@ -111,9 +117,9 @@ Replay replay(const constitutive::Material& material, const Path& path, const Fo
   const double c0 = co.front(), c_end = co.back();
   const double sign = c_end >= c0 ? 1.0 : -1.0;
   const double reach = sign * (cm.back() - c0);
-  out.reached = out.message.empty() ? 1.0
-                                    : std::clamp(reach / std::max(sign * (c_end - c0), 1e-300),
-                                                 0.0, 1.0);
+  out.reached = out.message.empty()
+                    ? 1.0
+                    : std::clamp(reach / std::max(sign * (c_end - c0), 1e-300), 0.0, 1.0);
   const auto at = [&](const std::vector<double>& y, double x) {
     // cm runs monotonically from c0 in the direction `sign` (the driver advances the control).
     const double xs = sign * x;

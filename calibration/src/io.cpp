@@ -23,7 +23,8 @@ const ParamTable& free_param_table() {
       "free[]", "A free parameter of the material (docs/calibration.md).",
       {
           text("name", std::nullopt, "a real parameter of the material's model"),
-          real("lo", "-", std::nullopt, -inf, inf, "lower bound (the parameter's unit; of the fraction with fraction_of)", true, true),
+          real("lo", "-", std::nullopt, -inf, inf,
+               "lower bound (the parameter's unit; of the fraction with fraction_of)", true, true),
           real("hi", "-", std::nullopt, -inf, inf, "upper bound", true, true),
           choice("scale", {"log", "linear"}, "log",
                  "optimisation variable: log(value) (positive bounds) or the value"),
@@ -45,7 +46,8 @@ const ParamTable& data_param_table() {
                "by name, instead of record"),
           real("p_min", "Pa", 0.0, 0.0, inf, "rows below this mean stress are left out"),
           real("breakage_stop", "-", 0.0, 0.0, 1.0,
-               "probes: rows after this further breakage (fraction of all bonds) are left out; 0: all",
+               "probes: rows after this further breakage (fraction of all bonds) are left out; 0: "
+               "all",
                false, true),
       });
   return t;
@@ -80,10 +82,12 @@ const ParamTable& optimiser_param_table() {
   static const ParamTable t(
       "optimiser", "NLopt multi-start (docs/calibration.md).",
       {
-          integer("starts", 20, 1, 100000, "local starts: the given values, then scrambled Halton points"),
+          integer("starts", 20, 1, 100000,
+                  "local starts: the given values, then scrambled Halton points"),
           integer("seed", 1, 0, 4294967295L, "seed of the starts and of the global method"),
           integer("max_evaluations", 4000, 10, 100000000, "objective evaluations per start"),
-          real("tolerance", "-", 1e-12, 1e-16, 1e-2, "relative tolerance on variables and objective"),
+          real("tolerance", "-", 1e-12, 1e-16, 1e-2,
+               "relative tolerance on variables and objective"),
           boolean("global_check", true, "cross-check with CRS2 over the whole box"),
           boolean("profiles", true,
                   "profile the objective along each free parameter (the others re-optimised)"),
@@ -105,8 +109,8 @@ const ParamTable& contours_param_table() {
 }
 
 std::vector<const ParamTable*> calibration_param_tables() {
-  return {&free_param_table(), &data_param_table(), &scales_param_table(), &forward_param_table(),
-          &optimiser_param_table(), &contours_param_table()};
+  return {&free_param_table(),    &data_param_table(),      &scales_param_table(),
+          &forward_param_table(), &optimiser_param_table(), &contours_param_table()};
 }
 
 namespace {
@@ -161,7 +165,8 @@ CalibrationInput read_calibration(const InputFile& input, const RunRecords& runs
     f.fraction_of = v.text("fraction_of");
     const ParamSpec* spec = table.find(f.name);
     std::string allowed;
-    for (const auto& n : reals) allowed += (allowed.empty() ? "" : ", ") + n;
+    for (const auto& n : reals)
+      allowed += (allowed.empty() ? "" : ", ") + n;
     v.require(spec && spec->kind == ParamKind::Real, "name",
               "not a real parameter of model " + s.model, "one of: " + allowed);
     for (const auto& g : s.free)
@@ -201,9 +206,10 @@ CalibrationInput read_calibration(const InputFile& input, const RunRecords& runs
     if (mat.given(sp.name)) in.given.push_back(sp.name);
   }
   for (const auto& f : s.free)
-    if (!f.fraction_of.empty() && !std::any_of(s.free.begin(), s.free.end(), [&](const FreeParameter& g) {
-          return g.name == f.fraction_of;
-        }) && !s.fixed.count(f.fraction_of))
+    if (!f.fraction_of.empty() &&
+        !std::any_of(s.free.begin(), s.free.end(),
+                     [&](const FreeParameter& g) { return g.name == f.fraction_of; }) &&
+        !s.fixed.count(f.fraction_of))
       s.fixed[f.fraction_of] = mat.real(f.fraction_of);
   in.values.insert(in.values.begin(), mat);
 
@@ -227,7 +233,8 @@ CalibrationInput read_calibration(const InputFile& input, const RunRecords& runs
               "a record file, or (in a study) a laboratory run by name");
     if (!run.empty()) {
       std::string allowed;
-      for (const auto& [name, rec] : runs) allowed += (allowed.empty() ? "" : ", ") + name;
+      for (const auto& [name, rec] : runs)
+        allowed += (allowed.empty() ? "" : ", ") + name;
       const auto it = runs.find(run);
       v.require(it != runs.end(), "run",
                 runs.empty() ? "run: names a study's laboratory run (clastic study only)"
@@ -251,7 +258,8 @@ CalibrationInput read_calibration(const InputFile& input, const RunRecords& runs
               "a record of kind lab or element_test");
     auto paths = kind == "lab" ? read_lab_record(file.string(), sel, where)
                                : read_element_test_record(file.string(), sel, where);
-    for (auto& p : paths) s.paths.push_back(std::move(p));
+    for (auto& p : paths)
+      s.paths.push_back(std::move(p));
     in.values.push_back(v);
   }
 
@@ -267,7 +275,8 @@ CalibrationInput read_calibration(const InputFile& input, const RunRecords& runs
     if (f.fraction_of.empty()) start[f.name] = std::clamp(staged_or(f.name), f.lo, f.hi);
   for (const auto& f : s.free)
     if (!f.fraction_of.empty()) {
-      const double ref = start.count(f.fraction_of) ? start.at(f.fraction_of) : s.fixed.at(f.fraction_of);
+      const double ref =
+          start.count(f.fraction_of) ? start.at(f.fraction_of) : s.fixed.at(f.fraction_of);
       start[f.name] = std::clamp(staged_or(f.name) / ref, f.lo, f.hi) * ref;
     }
   s.fixed = start;
@@ -278,8 +287,8 @@ CalibrationInput read_calibration(const InputFile& input, const RunRecords& runs
     return v;
   };
   const ParamValues sc = optional("scales", scales_param_table());
-  s.scales = {sc.real("e"), sc.real("eps_v"), sc.real("eps_q"), sc.real("p"), sc.real("q"),
-              sc.real("breakage")};
+  s.scales = {sc.real("e"), sc.real("eps_v"), sc.real("eps_q"),
+              sc.real("p"), sc.real("q"),     sc.real("breakage")};
   const ParamValues fw = optional("forward", forward_param_table());
   s.forward.increments = static_cast<int>(fw.integer("increments"));
   s.forward.pc_ratio = fw.real("pc_ratio");
@@ -310,7 +319,8 @@ CalibrationInput read_calibration(const InputFile& input, const RunRecords& runs
 }
 
 void write_calibration_record(RecordWriter& w, const CalibrationInput& in, const FitResult& r) {
-  for (const auto& v : in.values) w.parameters(v);
+  for (const auto& v : in.values)
+    w.parameters(v);
   const std::size_t k = r.names.size();
   w.write("fit/parameter_name", r.names);
   w.write("fit/estimate", r.estimate);
@@ -359,7 +369,8 @@ void write_calibration_record(RecordWriter& w, const CalibrationInput& in, const
   }
   w.write("staged/parameter_name", sn);
   w.write("staged/estimate", sv);
-  for (const auto& [name, note] : in.staged.notes) w.attribute("/staged", "note_" + name, note);
+  for (const auto& [name, note] : in.staged.notes)
+    w.attribute("/staged", "note_" + name, note);
   // Profiles of the objective along each free parameter.
   for (std::size_t i = 0; i < r.profiles.size() && i < k; ++i) {
     const std::string g = "profiles/" + r.names[i];
@@ -392,13 +403,13 @@ void write_calibration_record(RecordWriter& w, const CalibrationInput& in, const
     w.attribute("/" + g, "objective", f.objective);
     w.attribute("/" + g, "reached", f.replay.reached);
     w.attribute("/" + g, "message", f.replay.message);
-    for (const auto& [q, v] : f.rms) w.attribute("/" + g, "rms_" + q, v);
+    for (const auto& [q, v] : f.rms)
+      w.attribute("/" + g, "rms_" + q, v);
   }
 }
 
-std::vector<std::pair<double, double>> model_yield_at_levels(const CalibrationInput& in,
-                                                             const FitResult& r,
-                                                             const ContourComparison& c) {
+std::vector<std::pair<double, double>>
+model_yield_at_levels(const CalibrationInput& in, const FitResult& r, const ContourComparison& c) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   std::vector<std::pair<double, double>> out(c.levels.size(), {nan, nan});
   if (in.setup.model != "breakage_cam_clay") return out;
@@ -415,7 +426,8 @@ std::vector<std::pair<double, double>> model_yield_at_levels(const CalibrationIn
   for (const auto& p : in.setup.paths)
     if (p.control == Control::ProbeStress || p.control == Control::ProbeStrain) Bb = p.b0;
   for (std::size_t i = 0; i < c.levels.size(); ++i) {
-    const double B = c.basis == BreakageBasis::Intact ? Bb + c.levels[i] * (1 - Bb) : Bb + c.levels[i];
+    const double B =
+        c.basis == BreakageBasis::Intact ? Bb + c.levels[i] * (1 - Bb) : Bb + c.levels[i];
     const double x = (B - B0) / (1 - B0); // B_ncl(pc) = B0 + (1 - B0)(1 - exp(-(pc/p_B)^n_B))
     if (x > 0 && x < 1) out[i] = {My, pB * std::pow(-std::log(1 - x), 1 / nB)};
   }
@@ -473,8 +485,10 @@ void write_contours(RecordWriter& w, const CalibrationInput& in, const FitResult
 }
 
 std::string fitted_material_yaml(const CalibrationInput& in, const FitResult& r) {
-  std::string out = fmt::format("# fitted by clastic calibrate (objective {:.6g}; docs/calibration.md)\n"
-                                "material:\n  model: {}\n", r.objective, in.setup.model);
+  std::string out =
+      fmt::format("# fitted by clastic calibrate (objective {:.6g}; docs/calibration.md)\n"
+                  "material:\n  model: {}\n",
+                  r.objective, in.setup.model);
   std::vector<std::string> keys = in.given;
   for (const auto& f : in.setup.free)
     if (std::find(keys.begin(), keys.end(), f.name) == keys.end()) keys.push_back(f.name);

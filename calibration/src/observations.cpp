@@ -12,10 +12,14 @@ namespace clastic::calibration {
 
 const char* control_name(Control c) {
   switch (c) {
-  case Control::Isotropic: return "isotropic";
-  case Control::Oedometric: return "oedometric";
-  case Control::ProbeStress: return "probe_stress";
-  case Control::ProbeStrain: return "probe_strain";
+  case Control::Isotropic:
+    return "isotropic";
+  case Control::Oedometric:
+    return "oedometric";
+  case Control::ProbeStress:
+    return "probe_stress";
+  case Control::ProbeStrain:
+    return "probe_strain";
   }
   return "?";
 }
@@ -24,7 +28,8 @@ namespace {
 
 std::string joined(const std::vector<std::string>& v) {
   std::string s;
-  for (const auto& x : v) s += (s.empty() ? "" : ", ") + x;
+  for (const auto& x : v)
+    s += (s.empty() ? "" : ", ") + x;
   return s.empty() ? "(none)" : s;
 }
 
@@ -70,7 +75,8 @@ Rows columns(const RecordReader& r, const std::string& group, const char* axial,
 
 /// Rows [first, last] of the columns, strains made relative to the first row, rows below p_min
 /// (after the first) dropped, and (b_stop > 0) rows after that much further breakage.
-Rows slice(const Rows& c, std::size_t first, std::size_t last, const Selection& sel, double b_stop) {
+Rows slice(const Rows& c, std::size_t first, std::size_t last, const Selection& sel,
+           double b_stop) {
   Rows r;
   for (std::size_t i = first; i <= last && i < c.p.size(); ++i) {
     if (i > first && c.p[i] < sel.p_min) continue;
@@ -132,8 +138,10 @@ std::vector<Path> read_lab_record(const std::string& file, const Selection& sel,
     path.name = want;
     path.source = file;
     const std::string& type = stage_types[k];
-    if (type == "isotropic") path.control = Control::Isotropic;
-    else if (type == "oedometer") path.control = Control::Oedometric;
+    if (type == "isotropic")
+      path.control = Control::Isotropic;
+    else if (type == "oedometer")
+      path.control = Control::Oedometric;
     else
       bad(where, "stages", want, "a stage of type '" + type + "' (probes: give them as probes)",
           "isotropic or oedometer stages");
@@ -142,18 +150,21 @@ std::vector<Path> read_lab_record(const std::string& file, const Selection& sel,
     path.rows = slice(main, from, l, sel, 0.0);
     check_rows(path, where);
     double pmax = 0;
-    for (std::size_t i = 0; i <= from; ++i) pmax = std::max(pmax, p[i]);
+    for (std::size_t i = 0; i <= from; ++i)
+      pmax = std::max(pmax, p[i]);
     start_state(path, pmax);
     out.push_back(std::move(path));
   }
   if (!sel.probes.empty()) {
     const auto have = r.has("probes") ? r.list("probes") : std::vector<std::string>{};
     double pmax = 0;
-    for (double x : p) pmax = std::max(pmax, x);
+    for (double x : p)
+      pmax = std::max(pmax, x);
     for (const auto& want : sel.probes) {
       if (std::find(have.begin(), have.end(), want) == have.end())
         bad(where, "probes", want, "no such probe in " + file, "one of: " + joined(have));
-      const Rows pr = columns(r, "probes/" + want + "/series/", "eps_1", "e_macro", true, file, where);
+      const Rows pr =
+          columns(r, "probes/" + want + "/series/", "eps_1", "e_macro", true, file, where);
       Path path;
       path.name = want;
       path.source = file;
@@ -183,7 +194,8 @@ std::vector<Path> read_element_test_record(const std::string& file, const Select
   const auto stage = need(r, "series/stage", file, where);
   const auto nst = r.shape("stages/stage_status").at(0);
   std::vector<std::string> names;
-  for (std::size_t k = 0; k < nst; ++k) names.push_back("stage_" + std::to_string(k));
+  for (std::size_t k = 0; k < nst; ++k)
+    names.push_back("stage_" + std::to_string(k));
   std::vector<Path> out;
   for (const auto& want : sel.stages) {
     const auto it = std::find(names.begin(), names.end(), want);
@@ -199,8 +211,7 @@ std::vector<Path> read_element_test_record(const std::string& file, const Select
         any = true;
       }
     if (!any) bad(where, "stages", want, "the stage has no rows", "a stage that ran");
-    const std::string goal =
-        r.attribute("/stages", "goal_" + std::to_string(static_cast<int>(k)));
+    const std::string goal = r.attribute("/stages", "goal_" + std::to_string(static_cast<int>(k)));
     Path path;
     path.name = want;
     path.source = file;
@@ -208,7 +219,8 @@ std::vector<Path> read_element_test_record(const std::string& file, const Select
     path.rows = slice(all, from, l, sel, sel.breakage_stop);
     check_rows(path, where);
     double pmax = 0;
-    for (std::size_t i = 0; i <= from; ++i) pmax = std::max(pmax, p[i]);
+    for (std::size_t i = 0; i <= from; ++i)
+      pmax = std::max(pmax, p[i]);
     start_state(path, pmax);
     const double dp = path.rows.p.back() - path.p0, dq = path.rows.q.back() - path.q0;
     if (std::abs(dq) <= 1e-9 * std::abs(dp)) {

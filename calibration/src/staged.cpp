@@ -11,14 +11,17 @@ namespace clastic::calibration {
 namespace {
 
 /// Least-squares slope of y against x (NaN with fewer than 3 points or no spread in x).
-double slope(const std::vector<double>& x, const std::vector<double>& y, double* intercept = nullptr) {
+double slope(const std::vector<double>& x, const std::vector<double>& y,
+             double* intercept = nullptr) {
   const std::size_t n = x.size();
   if (n < 3) return std::nan("");
   double mx = 0, my = 0;
-  for (std::size_t i = 0; i < n; ++i) mx += x[i], my += y[i];
+  for (std::size_t i = 0; i < n; ++i)
+    mx += x[i], my += y[i];
   mx /= double(n), my /= double(n);
   double sxx = 0, sxy = 0;
-  for (std::size_t i = 0; i < n; ++i) sxx += (x[i] - mx) * (x[i] - mx), sxy += (x[i] - mx) * (y[i] - my);
+  for (std::size_t i = 0; i < n; ++i)
+    sxx += (x[i] - mx) * (x[i] - mx), sxy += (x[i] - mx) * (y[i] - my);
   if (!(sxx > 0)) return std::nan("");
   const double b = sxy / sxx;
   if (intercept) *intercept = my - b * mx;
@@ -68,17 +71,22 @@ StagedEstimate staged_estimate(const std::vector<Path>& paths) {
       est.notes[name] = note;
     }
   };
-  put("lambda", -slope(lp_load, v_load), fmt::format("slope of v - ln p, isotropic loading ({} rows)", lp_load.size()));
-  put("lambda_e", -slope(lp_load, le_load), fmt::format("slope of ln e - ln p, isotropic loading ({} rows)", lp_load.size()));
-  put("kappa", -slope(lp_unload, v_unload), fmt::format("slope of v - ln p, isotropic unloading ({} rows)", lp_unload.size()));
-  put("kappa_e", -slope(lp_unload, le_unload), fmt::format("slope of ln e - ln p, isotropic unloading ({} rows)", lp_unload.size()));
+  put("lambda", -slope(lp_load, v_load),
+      fmt::format("slope of v - ln p, isotropic loading ({} rows)", lp_load.size()));
+  put("lambda_e", -slope(lp_load, le_load),
+      fmt::format("slope of ln e - ln p, isotropic loading ({} rows)", lp_load.size()));
+  put("kappa", -slope(lp_unload, v_unload),
+      fmt::format("slope of v - ln p, isotropic unloading ({} rows)", lp_unload.size()));
+  put("kappa_e", -slope(lp_unload, le_unload),
+      fmt::format("slope of ln e - ln p, isotropic unloading ({} rows)", lp_unload.size()));
   if (!plateaus.empty())
     put("M", *std::max_element(plateaus.begin(), plateaus.end()),
         fmt::format("largest plateau q/p of {} strain-driven shear probe(s)", plateaus.size()));
   double a = 0;
   const double n = slope(lp_b, y_b, &a);
   if (std::isfinite(n) && n > 0) {
-    put("n_B", n, fmt::format("Weibull slope of breakage on isotropic loading ({} rows)", lp_b.size()));
+    put("n_B", n,
+        fmt::format("Weibull slope of breakage on isotropic loading ({} rows)", lp_b.size()));
     put("p_B", std::exp(-a / n), "Weibull scale of breakage on isotropic loading");
     if (b0_min > 0) put("B0", b0_min, "breakage at the start of isotropic loading");
   }

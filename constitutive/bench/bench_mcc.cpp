@@ -31,7 +31,8 @@ MaterialState yielded(const MccParameters& par) {
   MaterialState s = mcc_isotropic_state(par, 1e6, 1.0, 0.8);
   Vec6 d;
   d << 1.0e-4, -0.3e-4, 0.2e-4, 0.5e-4, -0.4e-4, 0.3e-4;
-  for (int i = 0; i < 30; ++i) s = mcc_step(par, StepOptions{}, s, d).state;
+  for (int i = 0; i < 30; ++i)
+    s = mcc_step(par, StepOptions{}, s, d).state;
   return s;
 }
 
@@ -58,22 +59,36 @@ void run(benchmark::State& st, Elasticity el, Integrator integ, bool plastic) {
   st.counters["substeps"] = check.substeps;
 }
 
-#define CLASTIC_MCC_BENCH(name, el, integ, plastic)                                        \
-  void name(benchmark::State& st) { run(st, el, integ, plastic); }                         \
+#define CLASTIC_MCC_BENCH(name, el, integ, plastic)                                                \
+  void name(benchmark::State& st) {                                                                \
+    run(st, el, integ, plastic);                                                                   \
+  }                                                                                                \
   BENCHMARK(name)
 
-CLASTIC_MCC_BENCH(Implicit_ConstantPoisson_Elastic, Elasticity::ConstantPoisson, Integrator::Implicit, false);
-CLASTIC_MCC_BENCH(Implicit_ConstantPoisson_Plastic, Elasticity::ConstantPoisson, Integrator::Implicit, true);
-CLASTIC_MCC_BENCH(Implicit_ConstantShear_Elastic, Elasticity::ConstantShear, Integrator::Implicit, false);
-CLASTIC_MCC_BENCH(Implicit_ConstantShear_Plastic, Elasticity::ConstantShear, Integrator::Implicit, true);
-CLASTIC_MCC_BENCH(Implicit_Hyperelastic_Elastic, Elasticity::Hyperelastic, Integrator::Implicit, false);
-CLASTIC_MCC_BENCH(Implicit_Hyperelastic_Plastic, Elasticity::Hyperelastic, Integrator::Implicit, true);
-CLASTIC_MCC_BENCH(Explicit_ConstantPoisson_Elastic, Elasticity::ConstantPoisson, Integrator::Explicit, false);
-CLASTIC_MCC_BENCH(Explicit_ConstantPoisson_Plastic, Elasticity::ConstantPoisson, Integrator::Explicit, true);
-CLASTIC_MCC_BENCH(Explicit_ConstantShear_Elastic, Elasticity::ConstantShear, Integrator::Explicit, false);
-CLASTIC_MCC_BENCH(Explicit_ConstantShear_Plastic, Elasticity::ConstantShear, Integrator::Explicit, true);
-CLASTIC_MCC_BENCH(Explicit_Hyperelastic_Elastic, Elasticity::Hyperelastic, Integrator::Explicit, false);
-CLASTIC_MCC_BENCH(Explicit_Hyperelastic_Plastic, Elasticity::Hyperelastic, Integrator::Explicit, true);
+CLASTIC_MCC_BENCH(Implicit_ConstantPoisson_Elastic, Elasticity::ConstantPoisson,
+                  Integrator::Implicit, false);
+CLASTIC_MCC_BENCH(Implicit_ConstantPoisson_Plastic, Elasticity::ConstantPoisson,
+                  Integrator::Implicit, true);
+CLASTIC_MCC_BENCH(Implicit_ConstantShear_Elastic, Elasticity::ConstantShear, Integrator::Implicit,
+                  false);
+CLASTIC_MCC_BENCH(Implicit_ConstantShear_Plastic, Elasticity::ConstantShear, Integrator::Implicit,
+                  true);
+CLASTIC_MCC_BENCH(Implicit_Hyperelastic_Elastic, Elasticity::Hyperelastic, Integrator::Implicit,
+                  false);
+CLASTIC_MCC_BENCH(Implicit_Hyperelastic_Plastic, Elasticity::Hyperelastic, Integrator::Implicit,
+                  true);
+CLASTIC_MCC_BENCH(Explicit_ConstantPoisson_Elastic, Elasticity::ConstantPoisson,
+                  Integrator::Explicit, false);
+CLASTIC_MCC_BENCH(Explicit_ConstantPoisson_Plastic, Elasticity::ConstantPoisson,
+                  Integrator::Explicit, true);
+CLASTIC_MCC_BENCH(Explicit_ConstantShear_Elastic, Elasticity::ConstantShear, Integrator::Explicit,
+                  false);
+CLASTIC_MCC_BENCH(Explicit_ConstantShear_Plastic, Elasticity::ConstantShear, Integrator::Explicit,
+                  true);
+CLASTIC_MCC_BENCH(Explicit_Hyperelastic_Elastic, Elasticity::Hyperelastic, Integrator::Explicit,
+                  false);
+CLASTIC_MCC_BENCH(Explicit_Hyperelastic_Plastic, Elasticity::Hyperelastic, Integrator::Explicit,
+                  true);
 
 } // namespace
 

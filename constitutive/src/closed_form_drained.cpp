@@ -53,8 +53,12 @@ DrainedStressPath::DrainedStressPath(const MccParameters& par, double p0, double
   }
 }
 
-double DrainedStressPath::t_at_p(double p) const { return (p - p0_) / a_; }
-double DrainedStressPath::t_at_q(double q) const { return (q - q0_) / b_; }
+double DrainedStressPath::t_at_p(double p) const {
+  return (p - p0_) / a_;
+}
+double DrainedStressPath::t_at_q(double q) const {
+  return (q - q0_) / b_;
+}
 double DrainedStressPath::t_at_eta(double eta) const {
   return (eta * p0_ - q0_) / (b_ - eta * a_);
 }

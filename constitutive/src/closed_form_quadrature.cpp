@@ -63,8 +63,8 @@ double integrate(const std::function<double(double)>& f, double a, double b, dou
   double value = pieces.top().value, error = pieces.top().error, scale = pieces.top().scale;
   for (int n = 0; n < 5000; ++n) {
     if (!std::isfinite(value) || !std::isfinite(error))
-      throw NumericalError(fmt::format("closed-form quadrature on [{}, {}]: non-finite integrand",
-                                       a, b));
+      throw NumericalError(
+          fmt::format("closed-form quadrature on [{}, {}]: non-finite integrand", a, b));
     if (error <= std::max(abs_tol, rel_tol * scale)) return value;
     const Piece worst = pieces.top();
     pieces.pop();

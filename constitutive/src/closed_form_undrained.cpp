@@ -30,7 +30,9 @@ double UndrainedTriaxial::shear_modulus(double p) const {
   return 1.5 * K * (1.0 - 2.0 * par_.nu) / (1.0 + par_.nu);
 }
 
-double UndrainedTriaxial::eps_q_yield() const { return q_yield() / (3.0 * shear_modulus(p0_)); }
+double UndrainedTriaxial::eps_q_yield() const {
+  return q_yield() / (3.0 * shear_modulus(p0_));
+}
 
 double UndrainedTriaxial::eps_q_plastic(double eta) const {
   const double M = par_.M;

@@ -21,8 +21,12 @@ namespace {
 
 constexpr double third = 1.0 / 3.0;
 
-double p_of(const Vec6& s) { return third * (s[0] + s[1] + s[2]); }
-double q_of(const Vec6& s) { return s[0] - 0.5 * (s[1] + s[2]); }
+double p_of(const Vec6& s) {
+  return third * (s[0] + s[1] + s[2]);
+}
+double q_of(const Vec6& s) {
+  return s[0] - 0.5 * (s[1] + s[2]);
+}
 
 double eval(const Condition& c, const Vec6& sigma, const Vec6& eps) {
   if (c.eta) return q_of(sigma) / p_of(sigma);
@@ -97,10 +101,9 @@ bool newton_step(const Linearised& lin, Vec6& dx) {
   return dx.allFinite();
 }
 
-Attempt solve_increment(const StepFunction& material, const MaterialState& start,
-                        const Vec6& eps_n, const std::array<Condition, 6>& cond,
-                        const std::array<double, 6>& goal, const Mat6& D_predict,
-                        const DriverOptions& opt, long& evaluations) {
+Attempt solve_increment(const StepFunction& material, const MaterialState& start, const Vec6& eps_n,
+                        const std::array<Condition, 6>& cond, const std::array<double, 6>& goal,
+                        const Mat6& D_predict, const DriverOptions& opt, long& evaluations) {
   Attempt a;
   const auto fail = [&](std::string why, double cut) {
     a.ok = false;
@@ -109,9 +112,11 @@ Attempt solve_increment(const StepFunction& material, const MaterialState& start
     return a;
   };
   // Predictor: the conditions linearised at the start with the last known tangent.
-  Linearised lin = linearise(cond, goal, start.stress, eps_n, Vec6::Zero(), start.stress, D_predict);
+  Linearised lin =
+      linearise(cond, goal, start.stress, eps_n, Vec6::Zero(), start.stress, D_predict);
   Vec6 dx;
-  if (!newton_step(lin, dx)) return fail("the stage conditions are singular for this material", 0.5);
+  if (!newton_step(lin, dx))
+    return fail("the stage conditions are singular for this material", 0.5);
   Vec6 x = dx, x_base = Vec6::Zero();
   double merit_base = std::numeric_limits<double>::infinity(), alpha = 1.0;
   int backtracks = 0;
@@ -157,7 +162,9 @@ Attempt solve_increment(const StepFunction& material, const MaterialState& start
               0.5);
 }
 
-double lateral(const Vec6& s) { return 0.5 * (s[1] + s[2]); }
+double lateral(const Vec6& s) {
+  return 0.5 * (s[1] + s[2]);
+}
 
 } // namespace
 
@@ -171,10 +178,11 @@ ElementTestResult run_element_test(const Material& material, const MaterialState
                                    const std::vector<Stage>& stages, const DriverOptions& opt,
                                    const Log* log) {
   std::vector<std::string> names;
-  for (const auto& iv : material.internals()) names.push_back(iv.name);
+  for (const auto& iv : material.internals())
+    names.push_back(iv.name);
   return run_element_test(
-      [&material](const MaterialState& s, const Vec6& d) { return material.step(s, d); },
-      initial, stages, opt, log, names);
+      [&material](const MaterialState& s, const Vec6& d) { return material.step(s, d); }, initial,
+      stages, opt, log, names);
 }
 
 ElementTestResult run_element_test(const StepFunction& material, const MaterialState& initial,
@@ -233,7 +241,8 @@ ElementTestResult run_element_test(const StepFunction& material, const MaterialS
       double df_try = std::min(df, 1.0 - f);
       if (1.0 - (f + df_try) < 1e-12) df_try = 1.0 - f;
       std::array<double, 6> goal{};
-      for (int i = 0; i < 6; ++i) goal[i] = g0[i] + (f + df_try) * change[i];
+      for (int i = 0; i < 6; ++i)
+        goal[i] = g0[i] + (f + df_try) * change[i];
       Attempt a = solve_increment(material, state, eps, stage.conditions, goal, D_predict, opt,
                                   res.evaluations);
       if (!a.ok) {

@@ -34,8 +34,9 @@ ParamSpec until_spec(std::vector<std::string> allowed, const char* doc) {
 
 const std::map<std::string, Target>& target_names() {
   static const std::map<std::string, Target> m = {
-      {"p", Target::P},         {"q", Target::Q},         {"eta", Target::Eta},
-      {"sigma_a", Target::SigmaA}, {"eps_a", Target::EpsA}, {"eps_v", Target::EpsV},
+      {"p", Target::P},        {"q", Target::Q},
+      {"eta", Target::Eta},    {"sigma_a", Target::SigmaA},
+      {"eps_a", Target::EpsA}, {"eps_v", Target::EpsV},
       {"eps_q", Target::EpsQ}};
   return m;
 }
@@ -85,8 +86,9 @@ struct StageTables {
   ParamTable simple_shear{
       "stages.simple_shear",
       "`type: simple_shear`: gamma_xy driven with normal x; no strain along y and z.",
-      {real("gamma", "-", std::nullopt, -1.0, 1.0, "change of the engineering shear strain "
-                                                   "gamma_xy over the stage"),
+      {real("gamma", "-", std::nullopt, -1.0, 1.0,
+            "change of the engineering shear strain "
+            "gamma_xy over the stage"),
        choice("normal", {"constant_stress", "constant_height"}, "constant_stress",
               "the normal (x) direction: stress held or strain held"),
        steps_spec()}};
@@ -98,15 +100,16 @@ const StageTables& tables() {
 }
 
 const std::vector<std::string>& kinds() {
-  static const std::vector<std::string> k = {"isotropic",       "oedometric",  "drained_triaxial",
-                                             "undrained_triaxial", "constant_p", "stress_path",
-                                             "mixed",           "simple_shear"};
+  static const std::vector<std::string> k = {
+      "isotropic",   "oedometric", "drained_triaxial", "undrained_triaxial", "constant_p",
+      "stress_path", "mixed",      "simple_shear"};
   return k;
 }
 
 std::string join(const std::vector<std::string>& v) {
   std::string s;
-  for (const auto& x : v) s += (s.empty() ? "" : ", ") + x;
+  for (const auto& x : v)
+    s += (s.empty() ? "" : ", ") + x;
   return s;
 }
 
@@ -117,8 +120,8 @@ std::pair<Target, double> read_target(const ParamValues& v) {
   switch (t) {
   case Target::P:
   case Target::SigmaA:
-    v.require(value > 0, "value", fmt::format("{} must be a compressive (positive) stress",
-                                              target_name(t)),
+    v.require(value > 0, "value",
+              fmt::format("{} must be a compressive (positive) stress", target_name(t)),
               "value > 0 [Pa]");
     break;
   case Target::Eta:
@@ -130,7 +133,8 @@ std::pair<Target, double> read_target(const ParamValues& v) {
     v.require(std::abs(value) <= 1, "value", "strain change beyond small strain",
               "|value| <= 1 (a change over the stage)");
     break;
-  case Target::Q: break;
+  case Target::Q:
+    break;
   }
   return {t, value};
 }
@@ -200,8 +204,7 @@ Stage read_stage(const Section& item, std::vector<ParamValues>& values) {
 
 const ParamTable& element_initial_param_table() {
   static const ParamTable t(
-      "initial",
-      "Isotropic initial state of the element test (on or inside the yield surface).",
+      "initial", "Isotropic initial state of the element test (on or inside the yield surface).",
       {
           positive("p0", "Pa", std::nullopt, "initial mean effective stress"),
           real("ocr", "-", 1.0, 1.0, inf,
@@ -234,9 +237,9 @@ const ParamTable& driver_param_table() {
 const std::vector<const ParamTable*>& stage_param_tables() {
   static const std::vector<const ParamTable*> v = [] {
     const auto& T = tables();
-    return std::vector<const ParamTable*>{&T.isotropic,  &T.oedometric,  &T.drained_triaxial,
-                                          &T.undrained_triaxial, &T.constant_p,
-                                          &T.stress_path, &T.mixed,      &T.simple_shear};
+    return std::vector<const ParamTable*>{
+        &T.isotropic,   &T.oedometric, &T.drained_triaxial, &T.undrained_triaxial, &T.constant_p,
+        &T.stress_path, &T.mixed,      &T.simple_shear};
   }();
   return v;
 }
@@ -252,8 +255,9 @@ ElementTestSetup read_element_test(const InputFile& input) {
   if (!model.uses_integrator && root.has("integrator"))
     root.child("integrator")
         .fail("", "", "not used by material.model: " + model.name, "remove the integrator section");
-  ParamValues integ = root.has("integrator") ? root.child("integrator").read(integrator_param_table())
-                                             : integrator_param_table().defaults();
+  ParamValues integ = root.has("integrator")
+                          ? root.child("integrator").read(integrator_param_table())
+                          : integrator_param_table().defaults();
   s.integrator = step_options_from(integ);
   s.material = model.build(mat, s.integrator);
   s.values.push_back(std::move(mat));
@@ -282,7 +286,8 @@ ElementTestSetup read_element_test(const InputFile& input) {
   if (items.empty())
     throw InputError(stages.where(), stages.path(), "<empty list>", "no stages",
                      "a list of one or more stages");
-  for (const Section& item : items) s.stages.push_back(read_stage(item, s.values));
+  for (const Section& item : items)
+    s.stages.push_back(read_stage(item, s.values));
   return s;
 }
 
@@ -297,7 +302,8 @@ StepFunction mcc_step_function(const MccParameters& par, const StepOptions& opt)
 }
 
 const std::string& element_test_demo_input() {
-  static const std::string text = R"(# clastic element-test demo: a crushable sand at MPa pressures (docs/element-test.md).
+  static const std::string text =
+      R"(# clastic element-test demo: a crushable sand at MPa pressures (docs/element-test.md).
 # Normally consolidated at 5 MPa, compressed isotropically to 40 MPa and unloaded to 20 MPa
 # (OCR 2, as the DEM samples of the seed paper), then probed: drained triaxial compression
 # through yield towards the critical state, unloading of the deviator, and an undrained probe of

@@ -30,8 +30,12 @@ Eigen::Vector3d principal(const Vec6& t, double shear_factor) {
   return {ev[2], ev[1], ev[0]};
 }
 
-double signed_q(const Vec6& s) { return triaxial_sign(s, 1.0) * deviator_q(s); }
-double signed_eps_q(const Vec6& e) { return triaxial_sign(e, 0.5) * shear_strain(e); }
+double signed_q(const Vec6& s) {
+  return triaxial_sign(s, 1.0) * deviator_q(s);
+}
+double signed_eps_q(const Vec6& e) {
+  return triaxial_sign(e, 0.5) * shear_strain(e);
+}
 
 using Column = std::function<double(const ElementStep&)>;
 
@@ -82,7 +86,8 @@ std::vector<double> element_test_series(const ElementTestResult& r, const std::s
   for (std::size_t k = 0; k < r.internal_names.size(); ++k) {
     if (r.internal_names[k] != name) continue;
     std::vector<double> out(r.steps.size());
-    for (std::size_t i = 0; i < r.steps.size(); ++i) out[i] = r.steps[i].internal[k];
+    for (std::size_t i = 0; i < r.steps.size(); ++i)
+      out[i] = r.steps[i].internal[k];
     return out;
   }
   for (const auto& [n, f] : columns()) {

@@ -11,7 +11,8 @@ namespace clastic::constitutive {
 
 void write_element_test_record(RecordWriter& w, const ElementTestSetup& setup,
                                const ElementTestResult& r) {
-  for (const auto& v : setup.values) w.parameters(v);
+  for (const auto& v : setup.values)
+    w.parameters(v);
 
   // The glossary's integer quantities (step, stage, iterations, substeps, cuts) go in as int64.
   for (const auto& name : element_test_series_names(r))
@@ -39,8 +40,7 @@ void write_element_test_record(RecordWriter& w, const ElementTestSetup& setup,
   w.write("stages/stage_message", messages);
   for (std::size_t k = 0; k < r.stages.size(); ++k) {
     w.attribute("/stages", "goal_" + std::to_string(k), r.stages[k].goal);
-    w.attribute("/stages", "first_step_" + std::to_string(k),
-                std::int64_t(r.stages[k].first_step));
+    w.attribute("/stages", "first_step_" + std::to_string(k), std::int64_t(r.stages[k].first_step));
   }
   w.attribute("/", "completed", std::string(r.completed() ? "true" : "false"));
   w.attribute("/", "material_evaluations", std::int64_t(r.evaluations));
@@ -49,7 +49,8 @@ void write_element_test_record(RecordWriter& w, const ElementTestSetup& setup,
 void write_element_test_csv(const std::string& path, const ElementTestResult& r) {
   std::vector<std::vector<double>> cols;
   const std::vector<std::string> names = element_test_series_names(r);
-  for (const auto& name : names) cols.push_back(element_test_series(r, name));
+  for (const auto& name : names)
+    cols.push_back(element_test_series(r, name));
   write_csv_atomic(path, names, cols);
 }
 

@@ -21,7 +21,8 @@ Vec6 unit(int i) {
 Vec6 vec(std::initializer_list<double> x) {
   Vec6 v = Vec6::Zero();
   int i = 0;
-  for (double d : x) v[i++] = d;
+  for (double d : x)
+    v[i++] = d;
   return v;
 }
 
@@ -45,13 +46,27 @@ Condition on_strain(const Vec6& b) {
 Condition driving(Target t, double value) {
   Condition c;
   switch (t) {
-  case Target::P: c.a = w_p; break;
-  case Target::Q: c.a = w_q; break;
-  case Target::SigmaA: c.a = unit(0); break;
-  case Target::Eta: c.eta = true; break;
-  case Target::EpsA: c.b = unit(0); break;
-  case Target::EpsV: c.b = w_vol; break;
-  case Target::EpsQ: c.b = w_epsq; break;
+  case Target::P:
+    c.a = w_p;
+    break;
+  case Target::Q:
+    c.a = w_q;
+    break;
+  case Target::SigmaA:
+    c.a = unit(0);
+    break;
+  case Target::Eta:
+    c.eta = true;
+    break;
+  case Target::EpsA:
+    c.b = unit(0);
+    break;
+  case Target::EpsV:
+    c.b = w_vol;
+    break;
+  case Target::EpsQ:
+    c.b = w_epsq;
+    break;
   }
   c.value = value;
   c.absolute = t == Target::P || t == Target::Q || t == Target::Eta || t == Target::SigmaA;
@@ -62,9 +77,10 @@ Stage principal(StageKind kind, const char* name, Condition c0, Condition c1, Ta
                 double value, int steps, std::initializer_list<Target> allowed) {
   if (std::find(allowed.begin(), allowed.end(), until) == allowed.end()) {
     std::string list;
-    for (Target t : allowed) list += (list.empty() ? "" : ", ") + std::string(target_name(t));
-    throw std::invalid_argument(fmt::format("{} stage: cannot drive to {}; allowed: {}", name,
-                                            target_name(until), list));
+    for (Target t : allowed)
+      list += (list.empty() ? "" : ", ") + std::string(target_name(t));
+    throw std::invalid_argument(
+        fmt::format("{} stage: cannot drive to {}; allowed: {}", name, target_name(until), list));
   }
   if (steps < 1) throw std::invalid_argument("stage: steps must be >= 1");
   Stage s;
@@ -72,8 +88,8 @@ Stage principal(StageKind kind, const char* name, Condition c0, Condition c1, Ta
   s.name = name;
   const bool abs = driving(until, 0).absolute;
   s.goal = fmt::format("{} {} {}", target_name(until), abs ? "=" : "change", value);
-  s.conditions = {c0, c1, driving(until, value), on_strain(unit(3)), on_strain(unit(4)),
-                  on_strain(unit(5))};
+  s.conditions = {
+      c0, c1, driving(until, value), on_strain(unit(3)), on_strain(unit(4)), on_strain(unit(5))};
   s.steps = steps;
   return s;
 }
@@ -82,13 +98,20 @@ Stage principal(StageKind kind, const char* name, Condition c0, Condition c1, Ta
 
 const char* target_name(Target t) {
   switch (t) {
-  case Target::P: return "p";
-  case Target::Q: return "q";
-  case Target::Eta: return "eta";
-  case Target::SigmaA: return "sigma_a";
-  case Target::EpsA: return "eps_a";
-  case Target::EpsV: return "eps_v";
-  case Target::EpsQ: return "eps_q";
+  case Target::P:
+    return "p";
+  case Target::Q:
+    return "q";
+  case Target::Eta:
+    return "eta";
+  case Target::SigmaA:
+    return "sigma_a";
+  case Target::EpsA:
+    return "eps_a";
+  case Target::EpsV:
+    return "eps_v";
+  case Target::EpsQ:
+    return "eps_q";
   }
   return "?";
 }
@@ -116,26 +139,25 @@ Stage drained_triaxial_stage(Target until, double value, int steps) {
 Stage undrained_triaxial_stage(Target until, double value, int steps) {
   // No volume change; the total lateral stress is the constant cell pressure, so both lateral
   // effective stresses change by -du alike: s_y - s_z held.
-  Stage s = principal(StageKind::UndrainedTriaxial, "undrained_triaxial", on_strain(w_vol),
-                      on_stress(unit(1) - unit(2)), until, value, steps,
-                      {Target::EpsA, Target::EpsQ, Target::P, Target::Q, Target::Eta,
-                       Target::SigmaA});
+  Stage s =
+      principal(StageKind::UndrainedTriaxial, "undrained_triaxial", on_strain(w_vol),
+                on_stress(unit(1) - unit(2)), until, value, steps,
+                {Target::EpsA, Target::EpsQ, Target::P, Target::Q, Target::Eta, Target::SigmaA});
   s.undrained = true;
   return s;
 }
 
 Stage constant_p_stage(Target until, double value, int steps) {
-  return principal(StageKind::ConstantP, "constant_p", on_stress(w_p),
-                   on_stress(unit(1) - unit(2)), until, value, steps,
-                   {Target::EpsQ, Target::EpsA, Target::Q, Target::Eta});
+  return principal(StageKind::ConstantP, "constant_p", on_stress(w_p), on_stress(unit(1) - unit(2)),
+                   until, value, steps, {Target::EpsQ, Target::EpsA, Target::Q, Target::Eta});
 }
 
 Stage stress_path_stage(double slope, Target until, double value, int steps) {
   // dq - k dp = 0: a straight line in p-q from the current state.
-  Stage s = principal(StageKind::StressPath, "stress_path", on_stress(w_q - slope * w_p),
-                      on_stress(unit(1) - unit(2)), until, value, steps,
-                      {Target::P, Target::Q, Target::Eta, Target::EpsQ, Target::EpsV,
-                       Target::EpsA});
+  Stage s =
+      principal(StageKind::StressPath, "stress_path", on_stress(w_q - slope * w_p),
+                on_stress(unit(1) - unit(2)), until, value, steps,
+                {Target::P, Target::Q, Target::Eta, Target::EpsQ, Target::EpsV, Target::EpsA});
   s.goal += fmt::format(" along dq/dp = {}", slope);
   return s;
 }

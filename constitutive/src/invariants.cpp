@@ -4,7 +4,9 @@
 
 namespace clastic::constitutive {
 
-double mean_stress(const Vec6& s) { return (s[0] + s[1] + s[2]) / 3.0; }
+double mean_stress(const Vec6& s) {
+  return (s[0] + s[1] + s[2]) / 3.0;
+}
 
 double deviator_q(const Vec6& s) {
   // q = sqrt(3 J2), J2 = 1/2 s:s with the shear components counted twice.
@@ -14,7 +16,9 @@ double deviator_q(const Vec6& s) {
   return std::sqrt(3.0 * j2);
 }
 
-double volumetric_strain(const Vec6& e) { return e[0] + e[1] + e[2]; }
+double volumetric_strain(const Vec6& e) {
+  return e[0] + e[1] + e[2];
+}
 
 double shear_strain(const Vec6& e) {
   // eps_q = sqrt(2/3 e:e), e the deviatoric strain; Voigt shear is engineering (2 eps_ij).

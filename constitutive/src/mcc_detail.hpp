@@ -16,7 +16,9 @@
 namespace clastic::constitutive::detail {
 
 // ---------------------------------------------------------------------------------- Voigt --
-inline Vec6 unit_m() { return (Vec6() << 1, 1, 1, 0, 0, 0).finished(); }
+inline Vec6 unit_m() {
+  return (Vec6() << 1, 1, 1, 0, 0, 0).finished();
+}
 
 /// Deviator of a stress-like vector (tensor components).
 inline Vec6 stress_deviator(const Vec6& s) {
@@ -54,7 +56,8 @@ inline Vec6 to_engineering(const Vec6& t) {
 inline Mat6 deviatoric_projector() {
   Mat6 P = Mat6::Zero();
   for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j) P(i, j) = (i == j ? 1.0 : 0.0) - 1.0 / 3.0;
+    for (int j = 0; j < 3; ++j)
+      P(i, j) = (i == j ? 1.0 : 0.0) - 1.0 / 3.0;
   P(3, 3) = P(4, 4) = P(5, 5) = 0.5;
   return P;
 }
@@ -81,7 +84,8 @@ template <int N> struct Dual {
   [[nodiscard]] Dual chain(double g, double dg) const {
     Dual r;
     r.v = g;
-    for (int i = 0; i < N; ++i) r.d[i] = dg * d[i];
+    for (int i = 0; i < N; ++i)
+      r.d[i] = dg * d[i];
     return r;
   }
 };
@@ -89,25 +93,29 @@ template <int N> struct Dual {
 template <int N> Dual<N> operator+(const Dual<N>& a, const Dual<N>& b) {
   Dual<N> r;
   r.v = a.v + b.v;
-  for (int i = 0; i < N; ++i) r.d[i] = a.d[i] + b.d[i];
+  for (int i = 0; i < N; ++i)
+    r.d[i] = a.d[i] + b.d[i];
   return r;
 }
 template <int N> Dual<N> operator-(const Dual<N>& a, const Dual<N>& b) {
   Dual<N> r;
   r.v = a.v - b.v;
-  for (int i = 0; i < N; ++i) r.d[i] = a.d[i] - b.d[i];
+  for (int i = 0; i < N; ++i)
+    r.d[i] = a.d[i] - b.d[i];
   return r;
 }
 template <int N> Dual<N> operator*(const Dual<N>& a, const Dual<N>& b) {
   Dual<N> r;
   r.v = a.v * b.v;
-  for (int i = 0; i < N; ++i) r.d[i] = a.d[i] * b.v + a.v * b.d[i];
+  for (int i = 0; i < N; ++i)
+    r.d[i] = a.d[i] * b.v + a.v * b.d[i];
   return r;
 }
 template <int N> Dual<N> operator*(double c, const Dual<N>& a) {
   Dual<N> r;
   r.v = c * a.v;
-  for (int i = 0; i < N; ++i) r.d[i] = c * a.d[i];
+  for (int i = 0; i < N; ++i)
+    r.d[i] = c * a.d[i];
   return r;
 }
 template <int N> Dual<N> operator+(double c, const Dual<N>& a) {
@@ -119,7 +127,8 @@ template <int N> Dual<N> operator/(const Dual<N>& a, const Dual<N>& b) {
   Dual<N> r;
   r.v = a.v / b.v;
   const double ib = 1.0 / b.v;
-  for (int i = 0; i < N; ++i) r.d[i] = (a.d[i] - r.v * b.d[i]) * ib;
+  for (int i = 0; i < N; ++i)
+    r.d[i] = (a.d[i] - r.v * b.d[i]) * ib;
   return r;
 }
 template <int N> Dual<N> exp(const Dual<N>& a) {
@@ -204,10 +213,10 @@ enum Var { kU1 = 0, kDG = 1, kT = 2, kB = 3, kC = 4 };
 struct Frame {
   const MccParameters* par = nullptr;
   bool hyper = false;
-  bool log_e = false;  ///< Compression::LnELnP: w(t) of secant_log_void_factor in place of v_bar
-  bool assoc = true;   ///< M_yield == M: associated flow (MCC)
-  double M2y = 0;      ///< M_yield^2: the yield ellipse
-  double M2g = 0;      ///< M^2: the plastic potential (critical state)
+  bool log_e = false; ///< Compression::LnELnP: w(t) of secant_log_void_factor in place of v_bar
+  bool assoc = true;  ///< M_yield == M: associated flow (MCC)
+  double M2y = 0;     ///< M_yield^2: the yield ellipse
+  double M2g = 0;     ///< M^2: the plastic potential (critical state)
   double kap = 0, lam = 0; ///< slopes of the chosen compression law (kappa, lambda or _e)
   double v_n = 2, p_n = 1, pc_n = 1;
   double E_v0 = 0; ///< hyperelastic: tr(eps_e,n); hypoelastic 0

@@ -34,10 +34,10 @@ namespace clastic::constitutive::detail {
 
 namespace {
 
-constexpr double kLtol = 1e-6;    // unloading test on cos theta (Sloan et al. 2001)
-constexpr int kNsub = 10;         // samples in the elastoplastic unloading search
-constexpr double kDtMin = 1e-9;   // smallest substep (fraction of the plastic part)
-constexpr int kMaxDrift = 10;     // drift-correction iterations
+constexpr double kLtol = 1e-6;  // unloading test on cos theta (Sloan et al. 2001)
+constexpr int kNsub = 10;       // samples in the elastoplastic unloading search
+constexpr double kDtMin = 1e-9; // smallest substep (fraction of the plastic part)
+constexpr int kMaxDrift = 10;   // drift-correction iterations
 constexpr int kMaxPegasus = 60;
 
 struct Ctx {
@@ -48,7 +48,9 @@ struct Ctx {
   bool assoc;             ///< M_yield == M: the flow direction is the yield normal
 };
 
-double p_of(const MaterialState& s) { return mean_stress(s.stress); }
+double p_of(const MaterialState& s) {
+  return mean_stress(s.stress);
+}
 
 /// Relative yield value f / (M pc)^2.
 double f_rel(const Ctx& c, const MaterialState& s) {

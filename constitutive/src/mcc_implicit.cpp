@@ -49,7 +49,6 @@ StepResult cut(const MaterialState& start, const char* why, double factor) {
 
 } // namespace
 
-
 namespace {
 
 /// Bracketed Newton for a scalar root: f(xn) < 0 < f(xp) (either order). Newton steps that stay
@@ -164,8 +163,10 @@ StepResult implicit_step(const MccParameters& par, const StepOptions& opt,
         other = u_warm + sgn * step;
         const Eval2 e1 = evaluate2(fr, other, dgv);
         ++n_eval;
-        if (!e1.finite || (e1.r1.v > 0) != (e0.r1.v > 0)) found = true;
-        else step *= 4.0;
+        if (!e1.finite || (e1.r1.v > 0) != (e0.r1.v > 0))
+          found = true;
+        else
+          step *= 4.0;
       }
       if (!found) {
         good = false;
@@ -198,11 +199,12 @@ StepResult implicit_step(const MccParameters& par, const StepOptions& opt,
     const double G0 = G(0.0, dG0);
     double hi = dG0 < 0 ? -G0 / dG0 : 1.0 / (M2 * fr.pc_n);
     double dGh = 0;
-    for (int k = 0; k < 60 && G(hi, dGh) > 0.0; ++k) hi *= 4.0;
+    for (int k = 0; k < 60 && G(hi, dGh) > 0.0; ++k)
+      hi *= 4.0;
     u_warm = fr.E_v;
     bool outer_ok = false;
-    dg = bracketed_newton(G, hi, 0.0, 0.5 * hi, opt.max_iterations * 4,
-                          1e-3 * opt.tolerance * hi, outer_ok);
+    dg = bracketed_newton(G, hi, 0.0, 0.5 * hi, opt.max_iterations * 4, 1e-3 * opt.tolerance * hi,
+                          outer_ok);
     bool good = false;
     u1 = solve_u1(dg, good);
     ev = evaluate2(fr, u1, dg);

@@ -54,8 +54,10 @@ template <int N> EvalT<N> evaluate_t(const Frame& fr, double u1v, double dgv) {
   const D dg = D::variable(dgv, kDG);
   // The drivers are variables only when the tangent is wanted (N = 5).
   const auto driver = [](double x, [[maybe_unused]] int i) {
-    if constexpr (N == 5) return D::variable(x, i);
-    else return D::constant(x);
+    if constexpr (N == 5)
+      return D::variable(x, i);
+    else
+      return D::constant(x);
   };
   const D t = driver(fr.t, kT);
   const D B = driver(fr.B, kB);
@@ -115,8 +117,8 @@ template <int N> EvalT<N> evaluate_t(const Frame& fr, double u1v, double dgv) {
   const D dp = ev.p - 0.5 * ev.pc;
   ev.g = sqrt(dp * dp + (1.0 / M2) * ev.q2) - 0.5 * ev.pc;
   ev.finite = std::isfinite(ev.p.v) && std::isfinite(ev.pc.v) && std::isfinite(ev.G.v) &&
-              std::isfinite(ev.q2.v) && std::isfinite(ev.r1.v) && std::isfinite(ev.f.v) && std::isfinite(ev.g.v) &&
-              1.0 + 6.0 * ev.G.v * dgv > 0.0;
+              std::isfinite(ev.q2.v) && std::isfinite(ev.r1.v) && std::isfinite(ev.f.v) &&
+              std::isfinite(ev.g.v) && 1.0 + 6.0 * ev.G.v * dgv > 0.0;
   for (int i = 0; i < N && ev.finite; ++i)
     ev.finite = std::isfinite(ev.r1.d[i]) && std::isfinite(ev.g.d[i]);
   return ev;

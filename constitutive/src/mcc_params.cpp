@@ -32,8 +32,8 @@ std::vector<ParamSpec> cam_clay_param_specs(const std::string& model, bool exten
                            "normal compression and swelling lines straight in v - ln p (lambda, "
                            "kappa) or in ln e - ln p (lambda_e, kappa_e; McDowell & Bolton 1998)"));
   }
-  specs.push_back(real("lambda", "-", 0.2, 0.0, 2.0,
-                       "slope of the normal compression line in v - ln p", true));
+  specs.push_back(
+      real("lambda", "-", 0.2, 0.0, 2.0, "slope of the normal compression line in v - ln p", true));
   specs.push_back(
       real("kappa", "-", 0.02, 0.0, 2.0, "slope of unload-reload lines in v - ln p", true));
   if (extended) {
@@ -157,8 +157,8 @@ const ParamTable& integrator_param_table() {
                  "implicit closest-point return (Borja & Lee 1990) or explicit modified Euler "
                  "with error control (Sloan et al. 2001)"),
           real("tolerance", "-", 1e-8, 1e-14, 0.1,
-               "explicit: relative local error STOL; implicit: relative residual tolerance",
-               true, false),
+               "explicit: relative local error STOL; implicit: relative residual tolerance", true,
+               false),
           integer("max_iterations", 25, 1, 1000, "implicit: local Newton iterations"),
           integer("max_substeps", 100000, 1, 100000000, "explicit: substeps before failing"),
           real("drift_tolerance", "-", 1e-9, 1e-15, 1e-2,

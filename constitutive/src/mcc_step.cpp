@@ -96,8 +96,7 @@ StepResult mcc_step(const MccParameters& par, const StepOptions& opt, const Mate
 }
 
 Mat6 mcc_elastic_tangent(const MccParameters& par, const MaterialState& s) {
-  const detail::Frame fr =
-      detail::make_frame(par, s, start_pressure(par, s), Vec6::Zero());
+  const detail::Frame fr = detail::make_frame(par, s, start_pressure(par, s), Vec6::Zero());
   MaterialState out;
   Mat6 D;
   detail::elastic_step(fr, s, out, &D);
@@ -106,9 +105,9 @@ Mat6 mcc_elastic_tangent(const MccParameters& par, const MaterialState& s) {
 
 MaterialState mcc_isotropic_state(const MccParameters& par, double p0, double ocr, double e0) {
   if (!(p0 >= 0.0) || !(ocr >= 1.0) || !(e0 > 0.0))
-    throw Error("mcc_isotropic_state: need p0 >= 0, ocr >= 1 and e0 > 0 (got p0 = " +
-                std::to_string(p0) + ", ocr = " + std::to_string(ocr) +
-                ", e0 = " + std::to_string(e0) + ")");
+    throw Error(
+        "mcc_isotropic_state: need p0 >= 0, ocr >= 1 and e0 > 0 (got p0 = " + std::to_string(p0) +
+        ", ocr = " + std::to_string(ocr) + ", e0 = " + std::to_string(e0) + ")");
   const double p = std::max(p0, par.p_floor);
   return mcc_state_from_stress(par, p * unit_m(), std::max(ocr * p, par.pc_floor), 1.0 + e0);
 }

@@ -14,7 +14,8 @@ Mat6 hooke(double E, double nu) {
   const double mu = E / (2 * (1 + nu));
   Mat6 C = Mat6::Zero();
   for (int i = 0; i < 3; ++i) {
-    for (int j = 0; j < 3; ++j) C(i, j) = lam;
+    for (int j = 0; j < 3; ++j)
+      C(i, j) = lam;
     C(i, i) += 2 * mu;
     C(i + 3, i + 3) = mu;
   }
@@ -43,8 +44,7 @@ public:
     return r;
   }
   [[nodiscard]] Mat6 elastic_tangent(const MaterialState&) const override { return C_; }
-  [[nodiscard]] MaterialState state_from_stress(const Vec6& stress, double,
-                                                double) const override {
+  [[nodiscard]] MaterialState state_from_stress(const Vec6& stress, double, double) const override {
     MaterialState s;
     s.stress = stress;
     return s;
@@ -66,15 +66,15 @@ private:
 };
 
 const ParamTable& linear_elastic_param_table() {
-  static const ParamTable t("material (linear_elastic)",
-                            "`material: {model: linear_elastic}`: isotropic linear elasticity "
-                            "(verification problems: patch test, Lame).",
-                            {
-                                choice("model", material_model_names(), "linear_elastic",
-                                       "material model"),
-                                positive("E", "Pa", 1e8, "Young's modulus"),
-                                real("nu", "-", 0.25, -1.0, 0.5, "Poisson ratio", true, true),
-                            });
+  static const ParamTable t(
+      "material (linear_elastic)",
+      "`material: {model: linear_elastic}`: isotropic linear elasticity "
+      "(verification problems: patch test, Lame).",
+      {
+          choice("model", material_model_names(), "linear_elastic", "material model"),
+          positive("E", "Pa", 1e8, "Young's modulus"),
+          real("nu", "-", 0.25, -1.0, 0.5, "Poisson ratio", true, true),
+      });
   return t;
 }
 

@@ -13,9 +13,9 @@
 #include <stdexcept>
 
 // The registered models, one line each, in the order `clastic params` lists them.
-#define CLASTIC_MATERIAL_MODELS(X)                                                              \
-  X(mcc)                                                                                        \
-  X(breakage_cam_clay)                                                                          \
+#define CLASTIC_MATERIAL_MODELS(X)                                                                 \
+  X(mcc)                                                                                           \
+  X(breakage_cam_clay)                                                                             \
   X(linear_elastic)
 
 namespace clastic::constitutive {
@@ -28,7 +28,8 @@ namespace {
 
 std::string joined(const std::vector<std::string>& names) {
   std::string s;
-  for (const auto& n : names) s += (s.empty() ? "" : ", ") + n;
+  for (const auto& n : names)
+    s += (s.empty() ? "" : ", ") + n;
   return s;
 }
 
@@ -82,7 +83,9 @@ ParamValues material_values(const std::string& model, const std::map<std::string
   return material_model(model).table().values(reals, texts, "material", origin);
 }
 
-const std::string& model_name(const ParamValues& material) { return material.text("model"); }
+const std::string& model_name(const ParamValues& material) {
+  return material.text("model");
+}
 
 MaterialPtr build_material(const ParamValues& material, const StepOptions& integrator) {
   return material_model(model_name(material)).build(material, integrator);

@@ -62,8 +62,8 @@ void write_text_atomic(const std::string& path, const std::string& content) {
   std::error_code ec;
   if (p.has_parent_path()) fs::create_directories(p.parent_path(), ec);
   remove_stale_parts_once(p.parent_path().string());
-  const fs::path tmp = p.parent_path() / ("." + p.filename().string() +
-                                          fmt::format(".part-{}", getpid()));
+  const fs::path tmp =
+      p.parent_path() / ("." + p.filename().string() + fmt::format(".part-{}", getpid()));
   {
     errno = 0;
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);

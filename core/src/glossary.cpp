@@ -43,12 +43,15 @@ const std::vector<GlossaryEntry>& glossary() {
       {"e", "-", "void ratio"},
       {"v", "-", "specific volume 1 + e"},
       {"pc", "Pa", "preconsolidation pressure (size of the MCC ellipse on the p axis)"},
-      {"yielding", "-", "1 where the step ended on the yield surface, else 0 (FE final/: per cell, the fraction of its quadrature points)"},
+      {"yielding", "-",
+       "1 where the step ended on the yield surface, else 0 (FE final/: per cell, the fraction of "
+       "its quadrature points)"},
       {"iterations", "-", "local (return mapping) or global Newton iterations in the step", I},
       {"substeps", "-", "substeps taken by the explicit integrator in the step", I},
       {"cuts", "-", "step cut-backs (halvings) before the increment was accepted", I},
       {"stage", "-", "element-test stage index per step (-1: initial state)", I},
-      {"stage_type", "-", "element-test stage kind per stage (isotropic, drained_triaxial, ...)", T},
+      {"stage_type", "-", "element-test stage kind per stage (isotropic, drained_triaxial, ...)",
+       T},
       {"stage_status", "-", "element-test stage outcome: 0 completed, 1 stalled, 2 failed", I},
       {"stage_message", "-", "why an element-test stage stopped (empty when completed)", T},
       {"status", "-", "a study stage's outcome in words: ran, resumed or cached", T},
@@ -60,12 +63,18 @@ const std::vector<GlossaryEntry>& glossary() {
       {"n_contacts", "-", "number of contacts", I},
       {"n_grain_contacts", "-", "number of touching ball pairs of two different grains", I},
       {"n_wall_contacts", "-", "number of ball-wall contacts, all walls", I},
-      {"residual_force", "-", "preparation equilibrium measure: mean ball force / max(mean contact force, kn kinetic_tolerance d)"},
-      {"kinetic_energy_limit", "J", "equilibrium bound on the kinetic energy: ball mass x (kinetic_tolerance d / dt)^2 / 2"},
+      {"residual_force", "-",
+       "preparation equilibrium measure: mean ball force / max(mean contact force, kn "
+       "kinetic_tolerance d)"},
+      {"kinetic_energy_limit", "J",
+       "equilibrium bound on the kinetic energy: ball mass x (kinetic_tolerance d / dt)^2 / 2"},
       {"porosity", "-", "porosity of the sample"},
       {"e_macro", "-", "macro void ratio with grains as solid spheres of diameter D"},
-      {"e_compaction", "-", "macro void ratio at the end of a preparation's servo compaction, before the grains' friction is restored"},
-      {"compaction_friction", "-", "ball friction coefficient during a preparation's servo compaction (e0 control)"},
+      {"e_compaction", "-",
+       "macro void ratio at the end of a preparation's servo compaction, before the grains' "
+       "friction is restored"},
+      {"compaction_friction", "-",
+       "ball friction coefficient during a preparation's servo compaction (e0 control)"},
       {"e_ball", "-", "ball-level void ratio"},
       {"box_size", "m", "edge lengths of the walled sample box x y z"},
       {"stage_name", "-", "name of a preparation or protocol stage", T},
@@ -74,10 +83,12 @@ const std::vector<GlossaryEntry>& glossary() {
       {"normal_strength", "N", "tensile (normal) strength of a contact bond"},
       {"shear_strength", "N", "shear strength of a contact bond"},
       {"unbalanced", "-", "unbalanced force ratio (mean residual force / mean contact force)"},
-      {"inertial_number", "-", "inertial number I = strain rate x D sqrt(rho / p) (quasi-static below 1e-3)"},
+      {"inertial_number", "-",
+       "inertial number I = strain rate x D sqrt(rho / p) (quasi-static below 1e-3)"},
       {"p_lw", "Pa", "mean stress of the Love-Weber tensor (contacts, bonds, wall contacts)"},
       {"q_lw", "Pa", "deviator s_zz - (s_xx + s_yy) / 2 of the Love-Weber tensor"},
-      {"stop_reason", "-", "which stop criterion ended a stage (axial_strain, breakage, target, ...)", T},
+      {"stop_reason", "-",
+       "which stop criterion ended a stage (axial_strain, breakage, target, ...)", T},
       {"first_row", "-", "first row of a stage in its series", I},
       {"last_row", "-", "last row of a stage in its series", I},
       {"kinetic_energy", "J", "translational plus rotational kinetic energy"},
@@ -90,13 +101,17 @@ const std::vector<GlossaryEntry>& glossary() {
       {"dt", "s", "time step"},
       {"n_rebuilds", "-", "neighbour-list rebuilds so far", I},
       {"sigma_wall", "Pa", "normal stress on each wall, per step (rows) x wall (columns)"},
-      {"sigma_wall_lw", "Pa", "Love-Weber normal stress along each wall's normal, wall contacts included, per step x wall"},
-      {"sigma_wall_difference", "-", "(wall stress - Love-Weber stress) / |Love-Weber|, per step x wall"},
+      {"sigma_wall_lw", "Pa",
+       "Love-Weber normal stress along each wall's normal, wall contacts included, per step x "
+       "wall"},
+      {"sigma_wall_difference", "-",
+       "(wall stress - Love-Weber stress) / |Love-Weber|, per step x wall"},
       {"bond_alive", "-", "per bond: 1 intact, 0 broken", I},
       {"force", "N", "force"},
       {"displacement", "m", "displacement"},
       {"position", "m", "position x y z"},
-      {"ball_id", "-", "ball identifier; n x 2 for ball pairs (bonds, breaks: ball i, ball j per row)", I},
+      {"ball_id", "-",
+       "ball identifier; n x 2 for ball pairs (bonds, breaks: ball i, ball j per row)", I},
       {"grain_id", "-", "grain (agglomerate) identifier", I},
       {"mode", "-", "break mode: 0 tensile, 1 shear", I},
       {"peak_force", "N", "peak platen force"},
@@ -112,7 +127,10 @@ const std::vector<GlossaryEntry>& glossary() {
       {"n_fragments", "-", "connected pieces over the intact bonds", I},
       {"largest_fragment", "-", "balls in the largest connected piece", I},
       {"failed", "-", "1 where the test met its failure criterion, else 0", I},
-      {"seed", "-", "random seed of a grain or sample (a 64-bit seed above 2^63 - 1 is stored as the int64 of the same bits: view as uint64)", I},
+      {"seed", "-",
+       "random seed of a grain or sample (a 64-bit seed above 2^63 - 1 is stored as the int64 of "
+       "the same bits: view as uint64)",
+       I},
       {"force_upper", "N", "force on the upper platen, compression positive"},
       {"force_lower", "N", "force on the lower platen, compression positive"},
       {"radius", "m", "ball radius"},
@@ -122,12 +140,20 @@ const std::vector<GlossaryEntry>& glossary() {
       {"box_lo", "m", "lower corner of the box x y z"},
       {"box_hi", "m", "upper corner of the box x y z"},
       {"periodic", "-", "per axis x y z: 1 periodic, 0 open", I},
-      {"significand", "-", "integer s of numbers stored as exact decimals s x 10^e, each read as the nearest double (ball record)", I},
-      {"exponent", "-", "decimal exponent e of numbers stored as s x 10^e (ball record; a zero's: 0 for +0, 1 for -0)", I},
+      {"significand", "-",
+       "integer s of numbers stored as exact decimals s x 10^e, each read as the nearest double "
+       "(ball record)",
+       I},
+      {"exponent", "-",
+       "decimal exponent e of numbers stored as s x 10^e (ball record; a zero's: 0 for +0, 1 for "
+       "-0)",
+       I},
       {"normal_force", "N", "normal force of a contact or bond, compression positive"},
       {"shear_force", "N", "magnitude of the shear force of a contact or bond"},
-      {"bond_state", "-", "snapshot line: 0 contact, 1 intact bond, 2 contact where a bond broke", I},
-      {"image", "-", "snapshot point: 1 where it is a periodic image drawn as a line end, else 0", I},
+      {"bond_state", "-", "snapshot line: 0 contact, 1 intact bond, 2 contact where a bond broke",
+       I},
+      {"image", "-", "snapshot point: 1 where it is a periodic image drawn as a line end, else 0",
+       I},
       // --- finite elements
       {"load", "N", "resultant load on a boundary"},
       {"settlement", "m", "displacement of a loaded boundary"},
@@ -135,7 +161,9 @@ const std::vector<GlossaryEntry>& glossary() {
       {"dofs", "-", "number of degrees of freedom", I},
       {"yielded_fraction", "-", "volume fraction of quadrature points on the yield surface"},
       {"cutbacks", "-", "load-step cut-backs before the step converged", I},
-      {"control_pressure", "Pa", "pressure of each FE stress-path control on its faces (compression positive), per step (rows) x control (columns)"},
+      {"control_pressure", "Pa",
+       "pressure of each FE stress-path control on its faces (compression positive), per step "
+       "(rows) x control (columns)"},
       // --- calibration
       {"objective", "-", "objective function value"},
       {"theta", "-", "fitted parameter vector"},
@@ -146,19 +174,23 @@ const std::vector<GlossaryEntry>& glossary() {
       {"upper", "-", "upper end of a 95 % interval (the parameter's unit)"},
       {"standard_error", "-", "standard error of a fitted parameter (its unit)"},
       {"correlation", "-", "correlation matrix of the fitted parameters"},
-      {"start_value", "-", "free parameter values where a local optimisation started (fractions for fraction_of parameters)"},
+      {"start_value", "-",
+       "free parameter values where a local optimisation started (fractions for fraction_of "
+       "parameters)"},
       {"evaluations", "-", "objective evaluations (forward runs over all paths)", I},
       {"method", "-", "optimisation method of a start (bobyqa, sbplx, crs2+bobyqa)", T},
       {"warning", "-", "what the data cannot pin, in words", T},
       // --- studies (docs/study.md)
-      {"stage_kind", "-", "a study stage's command: prepare, crush, lab, calibrate, specimen, fem", T},
+      {"stage_kind", "-", "a study stage's command: prepare, crush, lab, calibrate, specimen, fem",
+       T},
       {"key", "-", "a study stage's key: hash of its input, its upstream keys and the version", T},
       {"record", "-", "path of a record, relative to the study folder", T},
       {"folder", "-", "path of a stage's folder, relative to the study folder", T},
       {"cpu_time", "s", "CPU time of a process (user + system)"},
       {"run", "-", "a study's laboratory run by name", T},
       {"path", "-", "a laboratory path (stage or probe) by name", T},
-      {"model", "-", "the model of a comparison: a fit's element test, or fem_<fit> for the FE specimen", T},
+      {"model", "-",
+       "the model of a comparison: a fit's element test, or fem_<fit> for the FE specimen", T},
       {"quantity", "-", "the name of a compared quantity (p, q, eps_v, ...)", T},
       {"rms", "(quantity)", "root mean square of model - DEM over a path's rows"},
       {"max_abs", "(quantity)", "largest |model - DEM| over a path's rows"},
@@ -174,9 +206,12 @@ const GlossaryEntry* glossary_find(const std::string& name) {
 
 const char* storage_name(Storage s) {
   switch (s) {
-  case Storage::Integer: return "int64";
-  case Storage::Text: return "string";
-  case Storage::Real: break;
+  case Storage::Integer:
+    return "int64";
+  case Storage::Text:
+    return "string";
+  case Storage::Real:
+    break;
   }
   return "float64";
 }

@@ -22,15 +22,18 @@ constexpr int kMaxDepth = 256;
 void check_keys(const YAML::Node& n, const std::string& name, const std::string& path,
                 std::size_t& budget, int depth = 0) {
   if (budget == 0)
-    throw InputError({name, 0, 0}, "", "", "more than 10^7 YAML nodes (counting aliases once per "
-                                           "use)", "a smaller input");
+    throw InputError({name, 0, 0}, "", "",
+                     "more than 10^7 YAML nodes (counting aliases once per "
+                     "use)",
+                     "a smaller input");
   --budget;
   if (depth > kMaxDepth) {
     const auto m = n.Mark();
     throw InputError({name, m.line < 0 ? 0 : m.line + 1, m.column < 0 ? 0 : m.column + 1},
                      path.substr(0, 80), "",
                      fmt::format("nested more than {} levels deep (an alias inside its own "
-                                 "anchor?)", kMaxDepth),
+                                 "anchor?)",
+                                 kMaxDepth),
                      "a finite, shallow document");
   }
   if (n.IsSequence()) {
@@ -52,9 +55,9 @@ void check_keys(const YAML::Node& n, const std::string& name, const std::string&
     const auto [it, fresh] = seen.emplace(key, line);
     if (!fresh)
       throw InputError({name, line, col}, key_path, "",
-                       it->second > 0 ? fmt::format("duplicate key (first given at line {})",
-                                                    it->second)
-                                      : std::string("duplicate key"),
+                       it->second > 0
+                           ? fmt::format("duplicate key (first given at line {})", it->second)
+                           : std::string("duplicate key"),
                        "each key once per mapping");
     check_keys(kv.second, name, key_path, budget, depth + 1);
   }
@@ -101,7 +104,9 @@ std::shared_ptr<InputFile> InputFile::parse(const std::string& text, const std::
   return f;
 }
 
-Section InputFile::root() const { return Section(shared_from_this(), root_, prefix_); }
+Section InputFile::root() const {
+  return Section(shared_from_this(), root_, prefix_);
+}
 
 Section::Section(std::shared_ptr<const InputFile> file, YAML::Node node, std::string path)
     : file_(std::move(file)), node_(std::move(node)), path_(std::move(path)) {}
@@ -112,15 +117,23 @@ SourceLocation Section::where(const YAML::Node& n) const {
   return {file_->name(), m.line + 1, m.column + 1};
 }
 
-SourceLocation Section::where() const { return where(node_); }
+SourceLocation Section::where() const {
+  return where(node_);
+}
 
 std::string Section::key_path(const std::string& key) const {
   return path_.empty() ? key : path_ + "." + key;
 }
 
-bool Section::is_map() const { return node_.IsMap(); }
-bool Section::is_sequence() const { return node_.IsSequence(); }
-bool Section::has(const std::string& key) const { return node_.IsMap() && node_[key]; }
+bool Section::is_map() const {
+  return node_.IsMap();
+}
+bool Section::is_sequence() const {
+  return node_.IsSequence();
+}
+bool Section::has(const std::string& key) const {
+  return node_.IsMap() && node_[key];
+}
 
 void Section::fail(const std::string& key, const std::string& value, const std::string& problem,
                    const std::string& allowed) const {
@@ -149,14 +162,16 @@ std::vector<Section> Section::items() const {
     throw InputError(where(), path_, scalar(), "expected a list", "a YAML sequence ('- item')");
   std::vector<Section> out;
   std::size_t i = 0;
-  for (const auto& it : node_) out.emplace_back(file_, it, fmt::format("{}[{}]", path_, i++));
+  for (const auto& it : node_)
+    out.emplace_back(file_, it, fmt::format("{}[{}]", path_, i++));
   return out;
 }
 
 std::vector<std::string> Section::keys() const {
   std::vector<std::string> out;
   if (!node_.IsMap()) return out;
-  for (const auto& kv : node_) out.push_back(kv.first.as<std::string>());
+  for (const auto& kv : node_)
+    out.push_back(kv.first.as<std::string>());
   return out;
 }
 
@@ -171,7 +186,8 @@ void Section::only_keys(const std::vector<std::string>& allowed) const {
     const auto k = kv.first.as<std::string>();
     if (std::find(allowed.begin(), allowed.end(), k) == allowed.end()) {
       std::string list;
-      for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+      for (const auto& a : allowed)
+        list += (list.empty() ? "" : ", ") + a;
       throw InputError(where(kv.first), key_path(k), "", "unknown key", "one of: " + list);
     }
   }

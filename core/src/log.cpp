@@ -12,7 +12,9 @@ void Log::info(const std::string& msg) const {
 void Log::detail(const std::string& msg) const {
   if (v_ >= Verbosity::Verbose) fmt::print(out_, "  {}\n", msg);
 }
-void Log::warn(const std::string& msg) const { fmt::print(out_, "warning: {}\n", msg); }
+void Log::warn(const std::string& msg) const {
+  fmt::print(out_, "warning: {}\n", msg);
+}
 
 Progress::Progress(const Log& log, std::string label, double total)
     : log_(log), label_(std::move(label)), total_(total > 0 ? total : 1),
@@ -37,8 +39,8 @@ void Progress::update(double done) {
     const int decile = static_cast<int>(frac * 10);
     if (decile <= last_decile_) return;
     last_decile_ = decile;
-    fmt::print(log_.stream(), "{}: {:3.0f} %  elapsed {:.1f} s  ETA {:.1f} s\n", label_,
-               100 * frac, elapsed, eta);
+    fmt::print(log_.stream(), "{}: {:3.0f} %  elapsed {:.1f} s  ETA {:.1f} s\n", label_, 100 * frac,
+               elapsed, eta);
   }
 }
 

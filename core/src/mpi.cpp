@@ -58,8 +58,7 @@ std::string allgather_round_robin(const std::string& local, std::size_t n_items,
   std::vector<int> counts(n), displs(n);
   std::size_t off = 0;
   for (int r = 0; r < n; ++r) {
-    const std::size_t owned =
-        n_items > static_cast<std::size_t>(r) ? (n_items - r + n - 1) / n : 0;
+    const std::size_t owned = n_items > static_cast<std::size_t>(r) ? (n_items - r + n - 1) / n : 0;
     counts[r] = static_cast<int>(owned * item_bytes);
     displs[r] = static_cast<int>(off);
     off += owned * item_bytes;
@@ -93,8 +92,10 @@ std::vector<std::string> combine_bytes(const std::vector<std::string>& items) {
     if (mine(k)) local += items[k];
   const int n = size();
   std::vector<int> counts(n, 0), displs(n, 0);
-  for (std::size_t k = 0; k < items.size(); ++k) counts[k % n] += static_cast<int>(len[k]);
-  for (int r = 1; r < n; ++r) displs[r] = displs[r - 1] + counts[r - 1];
+  for (std::size_t k = 0; k < items.size(); ++k)
+    counts[k % n] += static_cast<int>(len[k]);
+  for (int r = 1; r < n; ++r)
+    displs[r] = displs[r - 1] + counts[r - 1];
   std::string gathered(static_cast<std::size_t>(displs[n - 1] + counts[n - 1]), '\0');
   check(MPI_Allgatherv(local.data(), counts[rank()], MPI_BYTE, gathered.data(), counts.data(),
                        displs.data(), MPI_BYTE, MPI_COMM_WORLD),

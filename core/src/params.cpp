@@ -16,7 +16,8 @@ std::string num(double v) {
 }
 std::string join(const std::vector<std::string>& v) {
   std::string s;
-  for (const auto& x : v) s += (s.empty() ? "" : ", ") + x;
+  for (const auto& x : v)
+    s += (s.empty() ? "" : ", ") + x;
   return s;
 }
 } // namespace
@@ -44,8 +45,8 @@ std::string ParamSpec::default_str() const {
   return "(required)";
 }
 
-ParamSpec real(std::string name, std::string unit, std::optional<double> def, double lo,
-               double hi, std::string doc, bool lo_open, bool hi_open) {
+ParamSpec real(std::string name, std::string unit, std::optional<double> def, double lo, double hi,
+               std::string doc, bool lo_open, bool hi_open) {
   ParamSpec s;
   s.name = std::move(name);
   s.kind = ParamKind::Real;
@@ -59,8 +60,7 @@ ParamSpec real(std::string name, std::string unit, std::optional<double> def, do
   return s;
 }
 
-ParamSpec positive(std::string name, std::string unit, std::optional<double> def,
-                   std::string doc) {
+ParamSpec positive(std::string name, std::string unit, std::optional<double> def, std::string doc) {
   return real(std::move(name), std::move(unit), def, 0.0, std::numeric_limits<double>::infinity(),
               std::move(doc), true, true);
 }
@@ -87,8 +87,8 @@ ParamSpec boolean(std::string name, bool def, std::string doc) {
   return s;
 }
 
-ParamSpec choice(std::string name, std::vector<std::string> choices,
-                 std::optional<std::string> def, std::string doc) {
+ParamSpec choice(std::string name, std::vector<std::string> choices, std::optional<std::string> def,
+                 std::string doc) {
   ParamSpec s;
   s.name = std::move(name);
   s.kind = ParamKind::Choice;
@@ -119,14 +119,24 @@ const ParamValues::Entry& ParamValues::at(const std::string& name) const {
   return it->second;
 }
 
-double ParamValues::real(const std::string& name) const { return at(name).num; }
+double ParamValues::real(const std::string& name) const {
+  return at(name).num;
+}
 long ParamValues::integer(const std::string& name) const {
   return static_cast<long>(std::llround(at(name).num));
 }
-bool ParamValues::boolean(const std::string& name) const { return at(name).txt == "true"; }
-const std::string& ParamValues::text(const std::string& name) const { return at(name).txt; }
-bool ParamValues::given(const std::string& name) const { return at(name).given; }
-bool ParamValues::has(const std::string& name) const { return entries_.count(name) > 0; }
+bool ParamValues::boolean(const std::string& name) const {
+  return at(name).txt == "true";
+}
+const std::string& ParamValues::text(const std::string& name) const {
+  return at(name).txt;
+}
+bool ParamValues::given(const std::string& name) const {
+  return at(name).given;
+}
+bool ParamValues::has(const std::string& name) const {
+  return entries_.count(name) > 0;
+}
 SourceLocation ParamValues::where(const std::string& name) const {
   const auto& e = at(name);
   return e.given ? e.where : section_where_;
@@ -169,8 +179,8 @@ ParamTable::ParamTable(std::string section, std::string doc, std::vector<ParamSp
   for (std::size_t i = 0; i < specs_.size(); ++i)
     for (std::size_t j = i + 1; j < specs_.size(); ++j)
       if (specs_[i].name == specs_[j].name)
-        throw std::logic_error("parameter '" + specs_[i].name + "' declared twice in '" +
-                               section_ + "'");
+        throw std::logic_error("parameter '" + specs_[i].name + "' declared twice in '" + section_ +
+                               "'");
 }
 
 ParamTable&& ParamTable::renamed(std::string old_name, std::string new_name) && {
@@ -178,7 +188,8 @@ ParamTable&& ParamTable::renamed(std::string old_name, std::string new_name) && 
     throw std::logic_error("renamed key '" + old_name + "' -> '" + new_name + "': '" + new_name +
                            "' is not declared in '" + section_ + "'");
   if (find(old_name))
-    throw std::logic_error("renamed key '" + old_name + "' is still declared in '" + section_ + "'");
+    throw std::logic_error("renamed key '" + old_name + "' is still declared in '" + section_ +
+                           "'");
   renamed_.emplace_back(std::move(old_name), std::move(new_name));
   return std::move(*this);
 }
@@ -248,7 +259,8 @@ ParamValues ParamTable::read(const Section& sec, const std::vector<std::string>&
         continue;
       check_renamed(key, sec.where(kv.first), sec.key_path(key));
       std::vector<std::string> names;
-      for (const auto& s : specs_) names.push_back(s.name);
+      for (const auto& s : specs_)
+        names.push_back(s.name);
       names.insert(names.end(), extra_keys.begin(), extra_keys.end());
       throw InputError(sec.where(kv.first), sec.key_path(key), "", "unknown key",
                        "one of: " + join(names));

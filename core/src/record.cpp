@@ -173,14 +173,16 @@ void RecordWriter::provenance(const InputFile* input, const std::string& command
 void RecordWriter::parameters(const ParamValues& values) {
   std::string leaf;
   hid_t g = group_for("parameters/x", leaf);
-  for (const auto& [k, v] : values.listing()) set_string_attr(g, k, v, tmp_);
+  for (const auto& [k, v] : values.listing())
+    set_string_attr(g, k, v, tmp_);
   H5Gclose(g);
 }
 
 long long RecordWriter::group_for(const std::string& path, std::string& leaf) {
   // Walk "a/b/c": open or create a, a/b; return the group and set leaf = "c".
   std::string rest = path;
-  while (!rest.empty() && rest.front() == '/') rest.erase(0, 1);
+  while (!rest.empty() && rest.front() == '/')
+    rest.erase(0, 1);
   hid_t g = H5Gopen2(file_, "/", H5P_DEFAULT);
   std::size_t pos;
   while ((pos = rest.find('/')) != std::string::npos) {
@@ -296,7 +298,8 @@ void RecordWriter::write(const std::string& path, const std::vector<std::string>
   hid_t d = checked(H5Dcreate2(g, leaf.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
                     "create dataset " + path, tmp_);
   std::vector<const char*> ptrs;
-  for (const auto& s : data) ptrs.push_back(s.c_str());
+  for (const auto& s : data)
+    ptrs.push_back(s.c_str());
   if (!data.empty())
     check(H5Dwrite(d, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, ptrs.data()), "write " + path, tmp_);
   describe(d, leaf);
@@ -408,11 +411,13 @@ std::vector<double> RecordReader::reals(const std::string& path) const {
   require_layout(fmt::format("dataset '{}'", path));
   if (!has(path)) throw IoError(fmt::format("{}: no dataset '{}'", path_, path));
   std::size_t n = 1;
-  for (auto x : shape(path)) n *= x;
+  for (auto x : shape(path))
+    n *= x;
   std::vector<double> out(n);
   hid_t d = checked(H5Dopen2(file_, path.c_str(), H5P_DEFAULT), "open " + path, path_);
-  if (n) check(H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()),
-               "read " + path, path_);
+  if (n)
+    check(H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()), "read " + path,
+          path_);
   H5Dclose(d);
   return out;
 }
@@ -421,7 +426,8 @@ std::vector<std::int64_t> RecordReader::integers(const std::string& path) const 
   require_layout(fmt::format("dataset '{}'", path));
   if (!has(path)) throw IoError(fmt::format("{}: no dataset '{}'", path_, path));
   std::size_t n = 1;
-  for (auto x : shape(path)) n *= x;
+  for (auto x : shape(path))
+    n *= x;
   std::vector<std::int64_t> out(n);
   hid_t d = checked(H5Dopen2(file_, path.c_str(), H5P_DEFAULT), "open " + path, path_);
   {
@@ -435,8 +441,9 @@ std::vector<std::int64_t> RecordReader::integers(const std::string& path) const 
                                 path_, path, kRecordLayout));
     }
   }
-  if (n) check(H5Dread(d, H5T_NATIVE_INT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()),
-               "read " + path, path_);
+  if (n)
+    check(H5Dread(d, H5T_NATIVE_INT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()), "read " + path,
+          path_);
   H5Dclose(d);
   return out;
 }
@@ -445,7 +452,8 @@ std::vector<std::string> RecordReader::strings(const std::string& path) const {
   require_layout(fmt::format("dataset '{}'", path));
   if (!has(path)) throw IoError(fmt::format("{}: no dataset '{}'", path_, path));
   std::size_t n = 1;
-  for (auto x : shape(path)) n *= x;
+  for (auto x : shape(path))
+    n *= x;
   std::vector<char*> raw(n, nullptr);
   hid_t d = checked(H5Dopen2(file_, path.c_str(), H5P_DEFAULT), "open " + path, path_);
   hid_t type = H5Tcopy(H5T_C_S1);
@@ -453,7 +461,8 @@ std::vector<std::string> RecordReader::strings(const std::string& path) const {
   H5Tset_cset(type, H5T_CSET_UTF8);
   if (n) check(H5Dread(d, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, raw.data()), "read " + path, path_);
   std::vector<std::string> out;
-  for (char* s : raw) out.emplace_back(s ? s : "");
+  for (char* s : raw)
+    out.emplace_back(s ? s : "");
   if (n) {
     hid_t space = H5Dget_space(d);
     H5Dvlen_reclaim(type, space, H5P_DEFAULT, raw.data());
@@ -477,7 +486,8 @@ std::string RecordReader::attribute(const std::string& object, const std::string
   } else {
     out.resize(H5Tget_size(t));
     H5Aread(a, t, out.data());
-    while (!out.empty() && out.back() == '\0') out.pop_back();
+    while (!out.empty() && out.back() == '\0')
+      out.pop_back();
   }
   H5Tclose(t);
   H5Aclose(a);
@@ -576,10 +586,14 @@ std::vector<DatasetInfo> all_datasets(hid_t file, const std::string& path) {
 
 const char* class_storage(H5T_class_t c) {
   switch (c) {
-  case H5T_INTEGER: return "int64";
-  case H5T_FLOAT: return "float64";
-  case H5T_STRING: return "string";
-  default: return "another type";
+  case H5T_INTEGER:
+    return "int64";
+  case H5T_FLOAT:
+    return "float64";
+  case H5T_STRING:
+    return "string";
+  default:
+    return "another type";
   }
 }
 
@@ -587,7 +601,8 @@ const char* class_storage(H5T_class_t c) {
 
 std::vector<std::string> RecordReader::datasets() const {
   std::vector<std::string> out;
-  for (const auto& d : all_datasets(file_, path_)) out.push_back(d.path);
+  for (const auto& d : all_datasets(file_, path_))
+    out.push_back(d.path);
   return out;
 }
 
@@ -608,9 +623,8 @@ std::vector<std::string> RecordReader::layout_problems() const {
     }
     const std::string want = storage_name(e->storage), got = class_storage(d.type_class);
     if (want != got) bad.push_back(fmt::format("{}: {}, the glossary says {}", d.path, got, want));
-    const bool pairs = leaf == "ball_id" &&
-                       (group == "breaks" || group.ends_with("/breaks") || group == "bonds" ||
-                        group.ends_with("/bonds"));
+    const bool pairs = leaf == "ball_id" && (group == "breaks" || group.ends_with("/breaks") ||
+                                             group == "bonds" || group.ends_with("/bonds"));
     if (pairs && (d.dims.size() != 2 || d.dims[1] != 2))
       bad.push_back(fmt::format("{}: ball pairs not n x 2", d.path));
     if (group == "breaks" || group.ends_with("/breaks")) breaks[group][leaf] = &d;
@@ -629,8 +643,9 @@ std::vector<std::string> RecordReader::layout_problems() const {
       const std::size_t width = leaf == "position" ? 3 : leaf == "ball_id" ? 2 : 0;
       const bool ok = width ? d->dims.size() == 2 && d->dims[0] == n && d->dims[1] == width
                             : d->dims.size() == 1 && d->dims[0] == n;
-      if (!ok) bad.push_back(fmt::format("{}/{}: not {} rows{}", group, leaf, n,
-                                         width ? fmt::format(" x {}", width) : ""));
+      if (!ok)
+        bad.push_back(fmt::format("{}/{}: not {} rows{}", group, leaf, n,
+                                  width ? fmt::format(" x {}", width) : ""));
     }
   }
   return bad;

@@ -30,16 +30,19 @@ using calibration::Rows;
 bool rebase(Path& path, double p_min) {
   Rows& r = path.rows;
   std::size_t k = 0;
-  while (k < r.size() && !(r.p[k] >= p_min)) ++k;
+  while (k < r.size() && !(r.p[k] >= p_min))
+    ++k;
   if (k + 1 >= r.size()) return false;
   if (k == 0) return true;
   double pmax = path.p_max_before;
-  for (std::size_t j = 0; j < k; ++j) pmax = std::max(pmax, r.p[j]);
+  for (std::size_t j = 0; j < k; ++j)
+    pmax = std::max(pmax, r.p[j]);
   const double a = r.eps_a[k], v = r.eps_v[k], q = r.eps_q[k];
   const auto cut = [k](std::vector<double>& x) {
     x.erase(x.begin(), x.begin() + static_cast<std::ptrdiff_t>(k));
   };
-  for (auto* x : {&r.p, &r.q, &r.eps_a, &r.eps_v, &r.eps_q, &r.e, &r.breakage}) cut(*x);
+  for (auto* x : {&r.p, &r.q, &r.eps_a, &r.eps_v, &r.eps_q, &r.e, &r.breakage})
+    cut(*x);
   for (std::size_t j = 0; j < r.size(); ++j) {
     r.eps_a[j] -= a;
     r.eps_v[j] -= v;
@@ -90,7 +93,8 @@ struct Fitted {
 
 Fitted fitted(const fs::path& dir, const std::string& study_file, int increments) {
   Fitted f;
-  const auto mat = InputFile::parse(read_text(dir / "material.yaml"), (dir / "material.yaml").string());
+  const auto mat =
+      InputFile::parse(read_text(dir / "material.yaml"), (dir / "material.yaml").string());
   const ParamValues v = constitutive::read_material(mat->root().child("material"));
   f.material = constitutive::build_material(v);
   for (const auto& iv : f.material->internals())
@@ -118,7 +122,8 @@ const std::vector<double>& column(const Rows& r, const std::string& q) {
 }
 
 void write_rows(RecordWriter& w, const std::string& g, const Rows& x) {
-  for (const char* q : kQuantities) w.write(g + "/" + q, column(x, q));
+  for (const char* q : kQuantities)
+    w.write(g + "/" + q, column(x, q));
 }
 
 /// Linear interpolation of y(x) at xs (x increasing or decreasing; outside: NaN).
@@ -224,8 +229,10 @@ std::string specimen_input(const Stage& st, const std::string& lab_record,
   {
     const RecordReader r(lab_record);
     const auto have = r.has("probes") ? r.list("probes") : std::vector<std::string>{};
-    if (std::find(have.begin(), have.end(), st.path) != have.end()) sel.probes = {st.path};
-    else sel.stages = {st.path};
+    if (std::find(have.begin(), have.end(), st.path) != have.end())
+      sel.probes = {st.path};
+    else
+      sel.stages = {st.path};
   }
   const SourceLocation where{study_file, 0, 0};
   auto paths = calibration::read_lab_record(lab_record, sel, where);
@@ -236,9 +243,10 @@ std::string specimen_input(const Stage& st, const std::string& lab_record,
                      "a path above comparison.element_test.p_min");
   const auto in = InputFile::parse(fit_input, study_file);
   const Section root = in->root();
-  const double pc_ratio = root.has("forward")
-                              ? root.child("forward").read(calibration::forward_param_table()).real("pc_ratio")
-                              : calibration::forward_param_table().defaults().real("pc_ratio");
+  const double pc_ratio =
+      root.has("forward")
+          ? root.child("forward").read(calibration::forward_param_table()).real("pc_ratio")
+          : calibration::forward_param_table().defaults().real("pc_ratio");
   const double ocr = std::max(1.0, pc_ratio * path.p_max_before / path.p0);
   const double ea = path.rows.eps_a.back();
   if (path.control == Control::Isotropic || !(std::abs(ea) > 0))
@@ -247,10 +255,10 @@ std::string specimen_input(const Stage& st, const std::string& lab_record,
                          ? "an isotropic stage (the element test compares it)"
                          : "a path without axial strain",
                      "probes of a fan or oedometer stages");
-  std::string out = fmt::format(
-      "# the deal.II specimen of clastic study on {}/{} with fit {} (docs/study.md)\n"
-      "mesh: {{dim: 2, axisymmetric: true, degree: 2, nx: 1, ny: 1}}\n",
-      st.run, st.path, st.fit);
+  std::string out =
+      fmt::format("# the deal.II specimen of clastic study on {}/{} with fit {} (docs/study.md)\n"
+                  "mesh: {{dim: 2, axisymmetric: true, degree: 2, nx: 1, ny: 1}}\n",
+                  st.run, st.path, st.fit);
   std::istringstream mat(material_yaml);
   for (std::string l; std::getline(mat, l);)
     if (!l.empty() && l[0] != '#') out += l + "\n";
@@ -330,8 +338,10 @@ void write_comparison(const StudySpec& spec, const std::vector<std::string>& dir
   for (const auto& run : spec.lab_runs) {
     std::size_t li = 0;
     run_names.push_back(run);
-    if (spec.run_records.count(run)) run_files.push_back(spec.run_records.at(run));
-    else if (find(spec, StageKind::Lab, run, &li)) run_files.push_back(outcomes[li].record);
+    if (spec.run_records.count(run))
+      run_files.push_back(spec.run_records.at(run));
+    else if (find(spec, StageKind::Lab, run, &li))
+      run_files.push_back(outcomes[li].record);
   }
   w.write("runs/run", run_names);
   w.write("runs/record", run_files);
@@ -390,7 +400,8 @@ void write_comparison(const StudySpec& spec, const std::vector<std::string>& dir
   for (std::size_t i = 0; i < spec.stages.size(); ++i)
     if (spec.stages[i].kind == StageKind::Fem) {
       const std::string g = "/fem/" + spec.stages[i].name;
-      w.write("fem/" + spec.stages[i].name + "/record", std::vector<std::string>{outcomes[i].record});
+      w.write("fem/" + spec.stages[i].name + "/record",
+              std::vector<std::string>{outcomes[i].record});
       w.attribute(g, "record", outcomes[i].record);
       w.attribute(g, "vtu", fs::path(outcomes[i].record).parent_path().string());
       w.attribute(g, "fit", spec.stages[i].fit);

@@ -25,12 +25,18 @@ namespace clastic::study {
 
 const char* kind_name(StageKind k) {
   switch (k) {
-  case StageKind::Prepare: return "prepare";
-  case StageKind::Crush: return "crush";
-  case StageKind::Lab: return "lab";
-  case StageKind::Calibrate: return "calibrate";
-  case StageKind::Specimen: return "specimen";
-  case StageKind::Fem: return "fem";
+  case StageKind::Prepare:
+    return "prepare";
+  case StageKind::Crush:
+    return "crush";
+  case StageKind::Lab:
+    return "lab";
+  case StageKind::Calibrate:
+    return "calibrate";
+  case StageKind::Specimen:
+    return "specimen";
+  case StageKind::Fem:
+    return "fem";
   }
   return "?";
 }
@@ -60,8 +66,9 @@ const ParamTable& study_table() {
 
 const ParamTable& study_sample_table() {
   static const ParamTable t(
-      "sample", "The study's sample: `file:` a sample file, or `prepare:` a `clastic prepare` "
-                "input (grain, bond_strength, sample) written in block style.",
+      "sample",
+      "The study's sample: `file:` a sample file, or `prepare:` a `clastic prepare` "
+      "input (grain, bond_strength, sample) written in block style.",
       {text("file", "", "a sample written by `clastic prepare` (relative to the study file)")});
   return t;
 }
@@ -88,8 +95,9 @@ const ParamTable& specimen_compare_table() {
 
 const ParamTable& fem_problem_table() {
   static const ParamTable t(
-      "fem.<name>", "A boundary-value problem (`input:` a `clastic fem` input without its "
-                    "material, in block style) run with a fitted material.",
+      "fem.<name>",
+      "A boundary-value problem (`input:` a `clastic fem` input without its "
+      "material, in block style) run with a fitted material.",
       {text("fit", std::nullopt, "the calibration whose fitted material it uses")});
   return t;
 }
@@ -105,7 +113,8 @@ std::vector<std::string> split_lines(const std::string& text) {
   std::vector<std::string> out;
   std::string line;
   std::istringstream in(text);
-  while (std::getline(in, line)) out.push_back(line);
+  while (std::getline(in, line))
+    out.push_back(line);
   return out;
 }
 
@@ -147,7 +156,8 @@ std::string cut_out(const Section& parent, const std::string& key, int& body_ind
   }
   body_indent = m.column;
   std::string text;
-  for (const auto& l : out) text += l + "\n";
+  for (const auto& l : out)
+    text += l + "\n";
   return text;
 }
 
@@ -175,9 +185,9 @@ std::vector<std::string> name_list(const Section& s, const std::string& key) {
   std::vector<std::string> out;
   if (!s.has(key)) return out;
   const Section list = s.child(key);
-  if (!list.is_sequence())
-    s.fail(key, list.scalar(), "not a list", "[name, ...]");
-  for (const auto& item : list.items()) out.push_back(item.scalar());
+  if (!list.is_sequence()) s.fail(key, list.scalar(), "not a list", "[name, ...]");
+  for (const auto& item : list.items())
+    out.push_back(item.scalar());
   return out;
 }
 
@@ -185,8 +195,7 @@ void check_name(const Section& parent, const std::string& name) {
   const bool ok = !name.empty() && std::all_of(name.begin(), name.end(), [](char c) {
     return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-';
   });
-  if (!ok)
-    parent.fail(name, name, "a stage name must be a word", "letters, digits, _ and -");
+  if (!ok) parent.fail(name, name, "a stage name must be a word", "letters, digits, _ and -");
 }
 
 } // namespace
@@ -197,12 +206,13 @@ StudySpec read_study(const InputFile& input) {
   StudySpec spec;
   spec.file = std::filesystem::absolute(input.name()).lexically_normal().string();
   const std::filesystem::path base = std::filesystem::path(spec.file).parent_path();
-  const ParamValues sv = root.has("study") ? root.child("study").read(study_table())
-                                           : study_table().defaults();
+  const ParamValues sv =
+      root.has("study") ? root.child("study").read(study_table()) : study_table().defaults();
   spec.name = sv.text("name").empty() ? std::filesystem::path(input.name()).stem().string()
                                       : sv.text("name");
   spec.jobs = static_cast<int>(sv.integer("jobs"));
-  if (spec.jobs == 0) spec.jobs = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  if (spec.jobs == 0)
+    spec.jobs = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
   spec.checkpoint_minutes = sv.real("checkpoint_minutes");
   spec.checkpoint_every = sv.integer("checkpoint_every");
 
@@ -237,7 +247,8 @@ StudySpec read_study(const InputFile& input) {
 
   // The laboratory runs.
   const Section ls = root.child("lab");
-  if (ls.keys().empty()) ls.fail("", "<empty>", "no laboratory run", "name: {lab: ..., stages: [...]}");
+  if (ls.keys().empty())
+    ls.fail("", "<empty>", "no laboratory run", "name: {lab: ..., stages: [...]}");
   std::map<std::string, std::size_t> lab_index;
   for (const auto& name : ls.keys()) {
     check_name(ls, name);
@@ -305,15 +316,16 @@ StudySpec read_study(const InputFile& input) {
         if (spec.run_records.count(run)) continue;
         if (it == lab_index.end()) {
           std::string allowed;
-          for (const auto& r : spec.lab_runs) allowed += (allowed.empty() ? "" : ", ") + r;
+          for (const auto& r : spec.lab_runs)
+            allowed += (allowed.empty() ? "" : ", ") + r;
           item.fail("run", run, "no such laboratory run in the study", "one of: " + allowed);
         }
         deps.insert(it->second);
       }
       st.deps.assign(deps.begin(), deps.end());
       if (body.has("optimiser") && body.child("optimiser").has("threads"))
-        st.threads = std::clamp(std::stoi(body.child("optimiser").child("threads").scalar()), 1,
-                                spec.jobs);
+        st.threads =
+            std::clamp(std::stoi(body.child("optimiser").child("threads").scalar()), 1, spec.jobs);
       fit_index[name] = spec.stages.size();
       spec.fits.push_back(name);
       spec.stages.push_back(std::move(st));
@@ -338,13 +350,11 @@ StudySpec read_study(const InputFile& input) {
       if (spec.specimen.fits.empty()) spec.specimen.fits = spec.fits;
       for (const auto& f : spec.specimen.fits)
         if (!fit_index.count(f))
-          sp.fail("fits", f, "no such calibration in the study",
-                  "names under calibration:");
+          sp.fail("fits", f, "no such calibration in the study", "names under calibration:");
       for (const auto& p : spec.specimen.paths) {
         const auto slash = p.find('/');
-        if (slash == std::string::npos ||
-            std::find(spec.lab_runs.begin(), spec.lab_runs.end(), p.substr(0, slash)) ==
-                spec.lab_runs.end())
+        if (slash == std::string::npos || std::find(spec.lab_runs.begin(), spec.lab_runs.end(),
+                                                    p.substr(0, slash)) == spec.lab_runs.end())
           sp.fail("paths", p, "not RUN/PATH with RUN a laboratory run of the study",
                   "e.g. isotropic/g (a probe) or oedometer/load (a stage)");
         for (const auto& f : spec.specimen.fits) {
@@ -354,8 +364,8 @@ StudySpec read_study(const InputFile& input) {
           st.path = p.substr(slash + 1);
           st.fit = f;
           st.name = st.run + "-" + st.path + "-" + f;
-          st.canonical = fmt::format("{{specimen: {}, fit: {}, steps: {}}}", p, f,
-                                     spec.specimen.steps);
+          st.canonical =
+              fmt::format("{{specimen: {}, fit: {}, steps: {}}}", p, f, spec.specimen.steps);
           st.deps = {fit_index.at(f)};
           if (lab_index.count(st.run)) st.deps.insert(st.deps.begin(), lab_index.at(st.run));
           spec.stages.push_back(std::move(st));
@@ -382,8 +392,8 @@ StudySpec read_study(const InputFile& input) {
       st.text = cut_out(problem, "input", st.body_indent);
       st.canonical = canonical(problem.node());
       if (problem.child("input").has("material"))
-        problem.child("input").fail("material", "<mapping>",
-                                    "the study gives the fitted material", "no material section");
+        problem.child("input").fail("material", "<mapping>", "the study gives the fitted material",
+                                    "no material section");
       st.deps = {fit_index.at(fit)};
       spec.stages.push_back(std::move(st));
     }

@@ -29,9 +29,9 @@
 #include <unistd.h>
 
 #include <chrono>
-#include <exception>
 #include <csignal>
 #include <ctime>
+#include <exception>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -46,7 +46,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string hex(std::uint64_t h) { return fmt::format("{:016x}", h); }
+std::string hex(std::uint64_t h) {
+  return fmt::format("{:016x}", h);
+}
 
 std::string read_bytes(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
@@ -67,10 +69,12 @@ class StudyLog {
 public:
   StudyLog(const fs::path& file, const Log& log) : file_(file), log_(log) {}
   void line(const std::string& msg, bool warn = false) const {
-    std::ofstream(file_, std::ios::app) << now_utc() << " " << (warn ? "warning: " : "") << msg
-                                        << "\n";
-    if (warn) log_.warn(msg);
-    else log_.info("study: " + msg);
+    std::ofstream(file_, std::ios::app)
+        << now_utc() << " " << (warn ? "warning: " : "") << msg << "\n";
+    if (warn)
+      log_.warn(msg);
+    else
+      log_.info("study: " + msg);
   }
 
 private:
@@ -119,11 +123,16 @@ std::string check_manifest(const fs::path& dir, const std::string& key, Manifest
     std::istringstream ls(line);
     std::string tag;
     ls >> tag;
-    if (tag == "key") ls >> m.key;
-    else if (tag == "version") std::getline(ls >> std::ws, m.version);
-    else if (tag == "status") ls >> m.status;
-    else if (tag == "wall_seconds") ls >> m.wall;
-    else if (tag == "cpu_seconds") ls >> m.cpu;
+    if (tag == "key")
+      ls >> m.key;
+    else if (tag == "version")
+      std::getline(ls >> std::ws, m.version);
+    else if (tag == "status")
+      ls >> m.status;
+    else if (tag == "wall_seconds")
+      ls >> m.wall;
+    else if (tag == "cpu_seconds")
+      ls >> m.cpu;
     else if (tag == "file") {
       std::uintmax_t size = 0;
       std::string sum, rel;
@@ -147,18 +156,24 @@ std::string check_manifest(const fs::path& dir, const std::string& key, Manifest
 
 std::string safe(const std::string& s) {
   std::string out;
-  for (char c : s) out += std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' ? c : '_';
+  for (char c : s)
+    out += std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' ? c : '_';
   return out;
 }
 
 /// The record a stage writes (relative to its folder).
 std::string main_record(const Stage& st, const fs::path& dir) {
   switch (st.kind) {
-  case StageKind::Prepare: return "prepare.h5";
-  case StageKind::Crush: return "crush.h5";
-  case StageKind::Lab: return "lab.h5";
-  case StageKind::Calibrate: return "calibration.h5";
-  case StageKind::Specimen: return "specimen.h5";
+  case StageKind::Prepare:
+    return "prepare.h5";
+  case StageKind::Crush:
+    return "crush.h5";
+  case StageKind::Lab:
+    return "lab.h5";
+  case StageKind::Calibrate:
+    return "calibration.h5";
+  case StageKind::Specimen:
+    return "specimen.h5";
   case StageKind::Fem:
     for (const auto& rel : stage_files(dir))
       if (fs::path(rel).extension() == ".h5") return rel;
@@ -191,10 +206,12 @@ pid_t spawn(const std::string& exe, const std::vector<std::string>& args, const 
   env.push_back("OMP_NUM_THREADS=" + std::to_string(threads));
   env.push_back("DEAL_II_NUM_THREADS=1");
   std::vector<char*> argv{const_cast<char*>(exe.c_str())};
-  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  for (const auto& a : args)
+    argv.push_back(const_cast<char*>(a.c_str()));
   argv.push_back(nullptr);
   std::vector<char*> envp;
-  for (auto& v : env) envp.push_back(v.data());
+  for (auto& v : env)
+    envp.push_back(v.data());
   envp.push_back(nullptr);
   const std::string log = (dir / kLog).string();
   const pid_t parent = getpid();
@@ -220,7 +237,8 @@ std::string log_tail(const fs::path& dir, std::size_t n) {
   std::ifstream in(dir / kLog);
   std::vector<std::string> lines;
   std::string l;
-  while (std::getline(in, l)) lines.push_back(l);
+  while (std::getline(in, l))
+    lines.push_back(l);
   std::string out;
   for (std::size_t i = lines.size() > n ? lines.size() - n : 0; i < lines.size(); ++i)
     out += "  | " + lines[i] + "\n";
@@ -239,7 +257,8 @@ std::string indented(const std::string& block, int indent) {
   std::istringstream in(block);
   std::string l, out;
   while (std::getline(in, l))
-    if (!l.empty() && l[0] != '#') out += std::string(static_cast<std::size_t>(indent), ' ') + l + "\n";
+    if (!l.empty() && l[0] != '#')
+      out += std::string(static_cast<std::size_t>(indent), ' ') + l + "\n";
   return out;
 }
 
@@ -268,11 +287,12 @@ StudyResult run_study(StudySpec& spec, const StudyOptions& opt, const Log& log) 
   std::vector<fs::path> dirs(n);
   for (std::size_t i = 0; i < n; ++i) {
     Stage& st = spec.stages[i];
-    std::string material = fmt::format("{}\n{}\n{}\n", version_string(), kind_name(st.kind),
-                                       st.canonical);
+    std::string material =
+        fmt::format("{}\n{}\n{}\n", version_string(), kind_name(st.kind), st.canonical);
     if (st.kind == StageKind::Lab && !st.own_sample) material += "sample " + sample_hash + "\n";
     if (st.kind == StageKind::Specimen) material += fmt::format("p_min {}\n", spec.p_min);
-    for (auto d : st.deps) material += "after " + spec.stages[d].key + "\n";
+    for (auto d : st.deps)
+      material += "after " + spec.stages[d].key + "\n";
     if (st.kind == StageKind::Calibrate || st.kind == StageKind::Specimen)
       for (const auto& [run, file] : spec.run_records)
         material += "record " + run + " " + hex(fnv1a(read_bytes(file))) + "\n";
@@ -327,7 +347,8 @@ StudyResult run_study(StudySpec& spec, const StudyOptions& opt, const Log& log) 
   };
   const auto runs = [&]() {
     calibration::RunRecords r;
-    for (const auto& run : spec.lab_runs) r[run] = record_of(run, StageKind::Lab).string();
+    for (const auto& run : spec.lab_runs)
+      r[run] = record_of(run, StageKind::Lab).string();
     return r;
   };
 
@@ -357,9 +378,18 @@ StudyResult run_study(StudySpec& spec, const StudyOptions& opt, const Log& log) 
     case StageKind::Lab: {
       text = with_sample(text, sample_path());
       (void)dem::read_lab_setup(*InputFile::parse(text, spec.file, st.section));
-      args = {"lab", "input.yaml", "-o", "lab.h5", "-t", t, "--checkpoint", "lab.ckpt",
-              "--checkpoint-minutes", fmt::format("{}", spec.checkpoint_minutes),
-              "--checkpoint-every", std::to_string(spec.checkpoint_every)};
+      args = {"lab",
+              "input.yaml",
+              "-o",
+              "lab.h5",
+              "-t",
+              t,
+              "--checkpoint",
+              "lab.ckpt",
+              "--checkpoint-minutes",
+              fmt::format("{}", spec.checkpoint_minutes),
+              "--checkpoint-every",
+              std::to_string(spec.checkpoint_every)};
       if (fs::exists(dir / "lab.ckpt")) {
         args.insert(args.end(), {"--resume", "lab.ckpt"});
         resumed = true;
@@ -369,9 +399,10 @@ StudyResult run_study(StudySpec& spec, const StudyOptions& opt, const Log& log) 
     case StageKind::Calibrate: {
       const auto r = runs();
       (void)calibration::read_calibration(*InputFile::parse(text, spec.file, st.section), r);
-      args = {"calibrate", "input.yaml", "-o", "calibration.h5", "--emit-material",
-              "material.yaml", "-t", t};
-      for (const auto& [name, rec] : r) args.push_back("--run=" + name + "=" + rec);
+      args = {"calibrate",       "input.yaml",    "-o", "calibration.h5",
+              "--emit-material", "material.yaml", "-t", t};
+      for (const auto& [name, rec] : r)
+        args.push_back("--run=" + name + "=" + rec);
       break;
     }
     case StageKind::Specimen: {
@@ -403,7 +434,8 @@ StudyResult run_study(StudySpec& spec, const StudyOptions& opt, const Log& log) 
   std::vector<int> wave(n, 0);
   int waves = 0;
   for (std::size_t i = 0; i < n; ++i) {
-    for (auto d : spec.stages[i].deps) wave[i] = std::max(wave[i], wave[d] + 1);
+    for (auto d : spec.stages[i].deps)
+      wave[i] = std::max(wave[i], wave[d] + 1);
     waves = std::max(waves, wave[i] + 1);
   }
   const int ranks = mpi::size();
@@ -427,7 +459,8 @@ StudyResult run_study(StudySpec& spec, const StudyOptions& opt, const Log& log) 
       for (auto it = todo.begin(); failure.empty() && it != todo.end();) {
         const std::size_t i = *it;
         const Stage& st = spec.stages[i];
-        const bool ready = std::all_of(st.deps.begin(), st.deps.end(), [&](std::size_t d) { return done[d]; });
+        const bool ready =
+            std::all_of(st.deps.begin(), st.deps.end(), [&](std::size_t d) { return done[d]; });
         const int need = std::min(st.threads, jobs);
         if (ready && (busy == 0 || busy + need <= jobs)) {
           try {

@@ -43,7 +43,8 @@ int main(int argc, char** argv) try {
   std::vector<std::string> groups = {"grains", "weibull/rank", "weibull/mle", "breaks"};
   const auto curves_a = a.list("curves"), curves_b = b.list("curves");
   if (curves_a != curves_b) return fail("the records keep different curves");
-  for (const auto& c : curves_a) groups.push_back("curves/" + c);
+  for (const auto& c : curves_a)
+    groups.push_back("curves/" + c);
 
   std::size_t n_sets = 0, n_values = 0;
   for (const auto& g : groups) {
@@ -71,7 +72,8 @@ int main(int argc, char** argv) try {
   // The comparison must have compared something: grains that failed and broke bonds.
   const auto failed = a.reals("grains/failed");
   std::size_t n_failed = 0;
-  for (double f : failed) n_failed += f == 1.0;
+  for (double f : failed)
+    n_failed += f == 1.0;
   if (n_failed == 0) return fail("no grain failed: nothing to compare");
   if (a.reals("breaks/step").empty()) return fail("no bond broke: nothing to compare");
   std::printf("crush_compare_records: %zu datasets, %zu values bitwise equal; %zu of %zu grains "

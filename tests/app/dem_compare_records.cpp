@@ -1,8 +1,8 @@
 // dem_compare_records A.h5 B.h5 [STEP]: whether two `clastic dem run` records of one scene hold
 // bitwise the same results: every dataset of /series, /breaks and /final. With STEP, bonds must
 // also have broken both up to and after that step (the histories crossed it). Exit 0 when all
-// holds, 1 with the first difference otherwise. Used by app.dem_resume_bitwise (a run resumed from a
-// checkpoint must end where the uninterrupted run ends, to the bit).
+// holds, 1 with the first difference otherwise. Used by app.dem_resume_bitwise (a run resumed from
+// a checkpoint must end where the uninterrupted run ends, to the bit).
 #include "clastic/core/record.hpp"
 
 #include <cstdio>

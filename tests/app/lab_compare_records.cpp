@@ -1,10 +1,11 @@
-// lab_compare_records A.h5 B.h5 [--split STEP GROUP]: whether two `clastic lab` records of one input
-// hold bitwise the same results: the same datasets with the same shapes, types and bytes, and
+// lab_compare_records A.h5 B.h5 [--split STEP GROUP]: whether two `clastic lab` records of one
+// input hold bitwise the same results: the same datasets with the same shapes, types and bytes, and
 // the same attributes, everywhere in the file. Left out, because they are wall-clock or
 // invocation facts rather than results: datasets named wall_time, and the attributes
 // created_utc, command_line, run_seconds, wall_time, fan_wall_time, resumed_from,
-// resumed_at_step, mpi_ranks. With --split, bonds must have broken both up to and after STEP in A's break
-// events GROUP (e.g. /breaks, /probes/g/breaks), so that the histories crossed the resume point.
+// resumed_at_step, mpi_ranks. With --split, bonds must have broken both up to and after STEP in A's
+// break events GROUP (e.g. /breaks, /probes/g/breaks), so that the histories crossed the resume
+// point.
 //
 // lab_compare_records --steps A.h5: prints the step at which each stage and probe ends
 // ("stage_end <i> <step>", "probe_end <name> <step>"), for the test to place its kills.
@@ -22,17 +23,19 @@
 
 namespace {
 
-const std::set<std::string> kSkipAttributes{"created_utc",   "command_line", "run_seconds",
-                                            "wall_time",     "fan_wall_time", "resumed_from",
+const std::set<std::string> kSkipAttributes{"created_utc",     "command_line",  "run_seconds",
+                                            "wall_time",       "fan_wall_time", "resumed_from",
                                             "resumed_at_step", "mpi_ranks"};
 
 struct Item {
-  std::string type;  // class and size, or "string"
+  std::string type; // class and size, or "string"
   std::vector<hsize_t> shape;
   std::string bytes; // the values (strings joined with their lengths)
 };
 
-std::string leaf(const std::string& path) { return path.substr(path.rfind('/') + 1); }
+std::string leaf(const std::string& path) {
+  return path.substr(path.rfind('/') + 1);
+}
 
 /// Values of a dataset or attribute as bytes; strings as length + text.
 template <bool IsAttr> Item read_item(hid_t obj) {
@@ -50,7 +53,8 @@ template <bool IsAttr> Item read_item(hid_t obj) {
       H5Tset_size(mt, H5T_VARIABLE);
       H5Tset_cset(mt, H5Tget_cset(ftype)); // HDF5 does not convert ASCII to UTF-8
       std::vector<char*> v(n, nullptr);
-      if ((IsAttr ? H5Aread(obj, mt, v.data()) : H5Dread(obj, mt, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data())) < 0)
+      if ((IsAttr ? H5Aread(obj, mt, v.data())
+                  : H5Dread(obj, mt, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data())) < 0)
         throw std::runtime_error("cannot read strings");
       for (char* c : v) {
         const std::string s = c ? c : "";
@@ -61,7 +65,8 @@ template <bool IsAttr> Item read_item(hid_t obj) {
     } else {
       const std::size_t sz = H5Tget_size(ftype);
       std::string b(n * sz, '\0');
-      if ((IsAttr ? H5Aread(obj, ftype, b.data()) : H5Dread(obj, ftype, H5S_ALL, H5S_ALL, H5P_DEFAULT, b.data())) < 0)
+      if ((IsAttr ? H5Aread(obj, ftype, b.data())
+                  : H5Dread(obj, ftype, H5S_ALL, H5S_ALL, H5P_DEFAULT, b.data())) < 0)
         throw std::runtime_error("cannot read strings");
       it.bytes = b;
     }
@@ -70,7 +75,8 @@ template <bool IsAttr> Item read_item(hid_t obj) {
     const std::size_t sz = H5Tget_size(mt);
     it.type = std::to_string(int(H5Tget_class(ftype))) + "/" + std::to_string(sz);
     std::string b(n * sz, '\0');
-    if ((IsAttr ? H5Aread(obj, mt, b.data()) : H5Dread(obj, mt, H5S_ALL, H5S_ALL, H5P_DEFAULT, b.data())) < 0)
+    if ((IsAttr ? H5Aread(obj, mt, b.data())
+                : H5Dread(obj, mt, H5S_ALL, H5S_ALL, H5P_DEFAULT, b.data())) < 0)
       throw std::runtime_error("cannot read values");
     it.bytes = b;
     H5Tclose(mt);
@@ -130,7 +136,8 @@ std::vector<double> reals(const Content& c, const std::string& path) {
   if (it.type == std::to_string(int(H5T_INTEGER)) + "/8") {
     std::vector<std::int64_t> n(v.size());
     std::memcpy(n.data(), it.bytes.data(), n.size() * sizeof(std::int64_t));
-    for (std::size_t i = 0; i < n.size(); ++i) v[i] = double(n[i]);
+    for (std::size_t i = 0; i < n.size(); ++i)
+      v[i] = double(n[i]);
   } else if (it.type == std::to_string(int(H5T_FLOAT)) + "/8") {
     std::memcpy(v.data(), it.bytes.data(), v.size() * sizeof(double));
   } else {
@@ -153,7 +160,8 @@ template <class Map> int compare(const Map& a, const Map& b, const char* what, s
       return fail(std::string(what) + " " + k + ": different types or shapes");
     if (x.bytes != y.bytes) {
       std::size_t i = 0;
-      while (i < x.bytes.size() && i < y.bytes.size() && x.bytes[i] == y.bytes[i]) ++i;
+      while (i < x.bytes.size() && i < y.bytes.size() && x.bytes[i] == y.bytes[i])
+        ++i;
       return fail(std::string(what) + " " + k + ": values differ (first at byte " +
                   std::to_string(i) + ")");
     }
@@ -196,7 +204,8 @@ int main(int argc, char** argv) try {
     const std::string group = argv[5];
     if (!a.datasets.count(group + "/step")) return fail("no break events " + group);
     std::size_t before = 0, after = 0;
-    for (double st : reals(a, group + "/step")) (st <= split ? before : after) += 1;
+    for (double st : reals(a, group + "/step"))
+      (st <= split ? before : after) += 1;
     if (before == 0 || after == 0)
       return fail("bonds broke " + std::to_string(before) + " times up to step " + argv[4] +
                   " and " + std::to_string(after) + " times after in " + group +

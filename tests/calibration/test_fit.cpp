@@ -35,22 +35,26 @@ ForwardOptions forward_options() {
 std::string make_record(const std::map<std::string, double>& truth, bool probes) {
   const auto mat = constitutive::build_material(constitutive::material_values("mcc", truth));
   const ForwardOptions fo = forward_options();
-  const Path load = observed(*mat, template_path("load", Control::Isotropic, 1, 0, 5e6, 0.9, 5e6, 0, 40, 40e6), fo);
-  const Path unload = observed(*mat, template_path("unload", Control::Isotropic, -1, 0, 40e6,
-                                                   load.rows.e.back(), 40e6, 0, 20, 20e6), fo);
+  const Path load = observed(
+      *mat, template_path("load", Control::Isotropic, 1, 0, 5e6, 0.9, 5e6, 0, 40, 40e6), fo);
+  const Path unload = observed(*mat,
+                               template_path("unload", Control::Isotropic, -1, 0, 40e6,
+                                             load.rows.e.back(), 40e6, 0, 20, 20e6),
+                               fo);
   std::vector<Path> fan;
   std::vector<Probe> spec;
   if (probes)
     for (const Probe& pr : paper_probes()) {
-      fan.push_back(observed(*mat, template_path(pr.name, pr.control, pr.dp, pr.dq, 20e6,
-                                                 unload.rows.e.back(), 40e6, 0, 30, pr.extent),
+      fan.push_back(observed(*mat,
+                             template_path(pr.name, pr.control, pr.dp, pr.dq, 20e6,
+                                           unload.rows.e.back(), 40e6, 0, 30, pr.extent),
                              fo));
       spec.push_back(pr);
     }
-  const std::string file = (std::filesystem::temp_directory_path() /
-                            ("clastic_calibration_" + std::to_string(::getpid()) +
-                             (probes ? "_fan" : "_iso") + ".h5"))
-                               .string();
+  const std::string file =
+      (std::filesystem::temp_directory_path() /
+       ("clastic_calibration_" + std::to_string(::getpid()) + (probes ? "_fan" : "_iso") + ".h5"))
+          .string();
   write_lab_record(file, load, unload, fan, spec);
   return file;
 }
@@ -59,7 +63,8 @@ CalibrationSetup setup_for(const std::string& record, bool probes) {
   CalibrationSetup s;
   s.model = "mcc";
   s.fixed = {{"M", 1.1}, {"lambda", 0.25}, {"kappa", 0.03}, {"nu", 0.25}}; // starts, off the truth
-  s.free = {{"lambda", 0.05, 0.6, true, ""}, {"kappa", 0.01, 0.5, true, "lambda"},
+  s.free = {{"lambda", 0.05, 0.6, true, ""},
+            {"kappa", 0.01, 0.5, true, "lambda"},
             {"M", 0.6, 2.0, true, ""}};
   Selection sel;
   sel.stages = {"load", "unload"};
@@ -77,7 +82,8 @@ CalibrationSetup setup_for(const std::string& record, bool probes) {
 CalibrationSetup noisy_fan(const std::string& record, unsigned seed) {
   CalibrationSetup s = setup_for(record, true);
   std::mt19937 rng(seed);
-  for (auto& p : s.paths) add_noise(p, 0.01, rng);
+  for (auto& p : s.paths)
+    add_noise(p, 0.01, rng);
   return s;
 }
 
@@ -100,7 +106,8 @@ TEST(Calibration, RecoversTheTruthFromANoiseFreeFan) {
   EXPECT_NEAR(r.estimate[1], 0.02, 1e-6 * 0.02);
   EXPECT_NEAR(r.estimate[2], 1.25, 1e-6 * 1.25);
   EXPECT_EQ(r.starts_at_optimum, r.starts.size());
-  for (const auto& w : r.warnings) ADD_FAILURE() << "unexpected warning: " << w;
+  for (const auto& w : r.warnings)
+    ADD_FAILURE() << "unexpected warning: " << w;
   std::filesystem::remove(rec);
 }
 
@@ -117,13 +124,15 @@ TEST(Calibration, IsotropicDataAloneDoNotIdentifyM) {
   ASSERT_EQ(r.profiles.size(), 3u);
   for (const auto& pr : r.profiles) {
     ASSERT_EQ(pr.value.size(), 12u);
-    for (double d : pr.delta) EXPECT_GE(d, -1e-6);
+    for (double d : pr.delta)
+      EXPECT_GE(d, -1e-6);
   }
   EXPECT_TRUE(r.profiles[0].bounded_below && r.profiles[0].bounded_above);
   EXPECT_NEAR(r.estimate[0], 0.2, 1e-6 * 0.2);
   EXPECT_NEAR(r.estimate[1], 0.02, 1e-6 * 0.02);
   bool said = false;
-  for (const auto& w : r.warnings) said = said || w.rfind("M is not identified", 0) == 0;
+  for (const auto& w : r.warnings)
+    said = said || w.rfind("M is not identified", 0) == 0;
   EXPECT_TRUE(said) << "warnings: " << ::testing::PrintToString(r.warnings);
   EXPECT_TRUE(std::isinf(r.upper[2]));
   std::filesystem::remove(rec);
@@ -160,9 +169,11 @@ TEST(Calibration, MainJobLabRecordEndToEnd) {
       "  - {name: kappa, fraction_of: lambda, lo: 0.01, hi: 0.9}\n"
       "  - {name: M, lo: 0.3, hi: 2.5}\n"
       "data:\n"
-      "  - {record: " + dir + "/lab_demo.h5, stages: [load, unload], probes: [a, f, g]}\n"
-      "forward: {increments: 100}\n"
-      "optimiser: {starts: 2, global_check: false, profiles: false, threads: 2}\n",
+      "  - {record: " +
+          dir +
+          "/lab_demo.h5, stages: [load, unload], probes: [a, f, g]}\n"
+          "forward: {increments: 100}\n"
+          "optimiser: {starts: 2, global_check: false, profiles: false, threads: 2}\n",
       "demo.yaml");
   const CalibrationInput ci = read_calibration(*in);
   ASSERT_EQ(ci.setup.paths.size(), 5u);
@@ -175,7 +186,8 @@ TEST(Calibration, MainJobLabRecordEndToEnd) {
   }
   EXPECT_GT(r.estimate[2], 0.8); // M of a granular soil, far from the bounds
   EXPECT_LT(r.estimate[2], 2.0);
-  for (const auto& w : r.warnings) ADD_FAILURE() << "unexpected warning: " << w;
+  for (const auto& w : r.warnings)
+    ADD_FAILURE() << "unexpected warning: " << w;
   const std::string mat = fitted_material_yaml(ci, r);
   const auto et = InputFile::parse(mat + "initial: {p0: 1.0e6, e0: 0.5}\n"
                                          "stages:\n  - {type: isotropic, until: p, value: 2.0e6}\n",
@@ -201,7 +213,8 @@ TEST(Calibration, BadInputs) {
   const auto expect = [&](const std::string& text, const std::vector<std::string>& parts) {
     const std::string msg = error_of(text);
     ASSERT_FALSE(msg.empty()) << text;
-    for (const auto& p : parts) EXPECT_NE(msg.find(p), std::string::npos) << p << " in: " << msg;
+    for (const auto& p : parts)
+      EXPECT_NE(msg.find(p), std::string::npos) << p << " in: " << msg;
   };
   expect(head + "free:\n  - {name: Mx, lo: 1, hi: 2}\n" + data,
          {"cal.yaml:3", "free[0].name", "Mx", "lambda"});
@@ -214,8 +227,10 @@ TEST(Calibration, BadInputs) {
   expect(head + "free:\n  - {name: M, lo: 0.5, hi: 2}\ndata:\n  - {record: " + dir +
              "/lab_demo.h5, probes: [z]}\n",
          {"cal.yaml:5", "z", "a, f, g, h"});
-  expect(head + "free:\n  - {name: M, lo: 0.5, hi: 2}\ndata:\n  - {record: nowhere.h5, stages: [load]}\n",
-         {"cal.yaml:5", "no such file"});
+  expect(
+      head +
+          "free:\n  - {name: M, lo: 0.5, hi: 2}\ndata:\n  - {record: nowhere.h5, stages: [load]}\n",
+      {"cal.yaml:5", "no such file"});
   expect(head + "free:\n  - {name: kappa, fraction_of: lambdaa, lo: 0.1, hi: 0.5}\n" + data,
          {"cal.yaml:3", "fraction_of", "lambdaa"});
 }
@@ -261,8 +276,10 @@ TEST(Calibration, OptimumInvariantToUnitsAndDecimation) {
   const double c = 1e-6;
   for (auto& p : mpa.paths) {
     p.p0 *= c, p.q0 *= c, p.p_max_before *= c;
-    for (auto& x : p.rows.p) x *= c;
-    for (auto& x : p.rows.q) x *= c;
+    for (auto& x : p.rows.p)
+      x *= c;
+    for (auto& x : p.rows.q)
+      x *= c;
   }
   mpa.scales.p *= c;
   mpa.scales.q *= c;
@@ -282,8 +299,10 @@ TEST(Calibration, OptimumInvariantToUnitsAndDecimation) {
   g.rows = kept;
   const FitResult r2 = calibrate(dec);
   for (std::size_t i = 0; i < 3; ++i) {
-    EXPECT_LT(std::abs(r1.estimate[i] - r0.estimate[i]) / r0.estimate[i], 0.005) << r0.names[i] << " MPa";
-    EXPECT_LT(std::abs(r2.estimate[i] - r0.estimate[i]) / r0.estimate[i], 0.005) << r0.names[i] << " decimated";
+    EXPECT_LT(std::abs(r1.estimate[i] - r0.estimate[i]) / r0.estimate[i], 0.005)
+        << r0.names[i] << " MPa";
+    EXPECT_LT(std::abs(r2.estimate[i] - r0.estimate[i]) / r0.estimate[i], 0.005)
+        << r0.names[i] << " decimated";
   }
   std::filesystem::remove(rec);
 }
@@ -311,23 +330,27 @@ TEST(Calibration, StartsAgreeAndThreadsDoNotChangeTheResult) {
 // per level the shared-M fit's pc inside its interval, with the basis and the verdict.
 TEST(Calibration, ContoursSectionFitsAndRecordsTheBreakageContours) {
   const std::string dir = CLASTIC_TEST_DATA_DIR;
-  const auto in = InputFile::parse(
-      "material: {model: mcc, M: 1.2, lambda: 0.01, kappa: 0.005, nu: 0.25}\n"
-      "free:\n  - {name: M, lo: 0.3, hi: 2.5}\n"
-      "data:\n  - {record: " + dir + "/lab_demo.h5, probes: [a, f, g]}\n"
-      "contours: {basis: points, levels: [0.005, 0.01]}\n"
-      "forward: {increments: 50}\n"
-      "optimiser: {starts: 1, global_check: false, profiles: false}\n",
-      "contours.yaml");
+  const auto in =
+      InputFile::parse("material: {model: mcc, M: 1.2, lambda: 0.01, kappa: 0.005, nu: 0.25}\n"
+                       "free:\n  - {name: M, lo: 0.3, hi: 2.5}\n"
+                       "data:\n  - {record: " +
+                           dir +
+                           "/lab_demo.h5, probes: [a, f, g]}\n"
+                           "contours: {basis: points, levels: [0.005, 0.01]}\n"
+                           "forward: {increments: 50}\n"
+                           "optimiser: {starts: 1, global_check: false, profiles: false}\n",
+                       "contours.yaml");
   const CalibrationInput ci = read_calibration(*in);
   ASSERT_EQ(ci.contour_levels, (std::vector<double>{0.005, 0.01}));
   EXPECT_EQ(ci.contour_basis, BreakageBasis::Points);
   const ContourComparison c = fit_contours(ci.setup.paths, ci.contour_levels, ci.contour_basis);
   ASSERT_EQ(c.points.size(), 2u);
-  for (const auto& pts : c.points) EXPECT_EQ(pts.size(), 3u);
+  for (const auto& pts : c.points)
+    EXPECT_EQ(pts.size(), 3u);
   const FitResult r = calibrate(ci.setup);
   const std::string file = (std::filesystem::temp_directory_path() /
-                            ("clastic_contours_" + std::to_string(::getpid()) + ".h5")).string();
+                            ("clastic_contours_" + std::to_string(::getpid()) + ".h5"))
+                               .string();
   {
     RecordWriter w(file, "calibration");
     write_calibration_record(w, ci, r);
@@ -337,7 +360,8 @@ TEST(Calibration, ContoursSectionFitsAndRecordsTheBreakageContours) {
   const RecordReader rr(file);
   EXPECT_EQ(rr.layout_problems(), std::vector<std::string>{}); // docs/records.md, layout 2
   EXPECT_EQ(rr.integers("contours/evaluations").size(), 2u);
-  const auto pc = rr.reals("contours/pc"), lo = rr.reals("contours/lower"), hi = rr.reals("contours/upper");
+  const auto pc = rr.reals("contours/pc"), lo = rr.reals("contours/lower"),
+             hi = rr.reals("contours/upper");
   ASSERT_EQ(pc.size(), 2u);
   for (std::size_t i = 0; i < 2; ++i) {
     EXPECT_LT(lo[i], pc[i]);
@@ -350,11 +374,13 @@ TEST(Calibration, ContoursSectionFitsAndRecordsTheBreakageContours) {
   EXPECT_TRUE(std::isnan(rr.reals("contours/model/pc")[0]));
   // Contours without probes are an input error naming the section.
   try {
-    (void)read_calibration(*InputFile::parse(
-        "material: {model: mcc}\nfree:\n  - {name: M, lo: 0.5, hi: 2}\n"
-        "data:\n  - {record: " + dir + "/lab_demo.h5, stages: [load]}\n"
-        "contours: {levels: [0.01]}\n",
-        "c.yaml"));
+    (void)read_calibration(
+        *InputFile::parse("material: {model: mcc}\nfree:\n  - {name: M, lo: 0.5, hi: 2}\n"
+                          "data:\n  - {record: " +
+                              dir +
+                              "/lab_demo.h5, stages: [load]}\n"
+                              "contours: {levels: [0.01]}\n",
+                          "c.yaml"));
     ADD_FAILURE() << "no error";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("no probes"), std::string::npos) << e.what();

@@ -14,21 +14,23 @@ using namespace clastic::calibration::synthetic;
 
 TEST(StagedEstimate, ClassicalConstructionsOnSyntheticPaths) {
   const auto mat = constitutive::build_material(constitutive::material_values(
-      "breakage_cam_clay", {{"M", 1.25}, {"lambda", 0.2}, {"kappa", 0.02}, {"p_B", 1.8e8},
-                            {"n_B", 0.7}}));
+      "breakage_cam_clay",
+      {{"M", 1.25}, {"lambda", 0.2}, {"kappa", 0.02}, {"p_B", 1.8e8}, {"n_B", 0.7}}));
   ForwardOptions fo;
   fo.increments = 100;
   std::vector<Path> paths;
   // Rows at the driver's increments (equal steps of p): no interpolation between them.
-  paths.push_back(observed(*mat, template_path("load", Control::Isotropic, 1, 0, 5e6, 0.9, 5e6,
-                                               0, 100, 40e6), fo));
+  paths.push_back(observed(
+      *mat, template_path("load", Control::Isotropic, 1, 0, 5e6, 0.9, 5e6, 0, 100, 40e6), fo));
   const Path& load = paths.back();
-  paths.push_back(observed(*mat, template_path("unload", Control::Isotropic, -1, 0, 40e6,
-                                               load.rows.e.back(), 40e6, load.rows.breakage.back(),
-                                               100, 20e6), fo));
+  paths.push_back(
+      observed(*mat,
+               template_path("unload", Control::Isotropic, -1, 0, 40e6, load.rows.e.back(), 40e6,
+                             load.rows.breakage.back(), 100, 20e6),
+               fo));
   const double e_un = paths.back().rows.e.back(), b_un = paths.back().rows.breakage.back();
-  paths.push_back(observed(*mat, template_path("g", Control::ProbeStrain, 0, 1, 20e6, e_un, 40e6,
-                                               b_un, 40, 0.3), fo));
+  paths.push_back(observed(
+      *mat, template_path("g", Control::ProbeStrain, 0, 1, 20e6, e_un, 40e6, b_un, 40, 0.3), fo));
   const StagedEstimate est = staged_estimate(paths);
   EXPECT_NEAR(est.values.at("lambda"), 0.2, 1e-9);
   EXPECT_NEAR(est.values.at("kappa"), 0.02, 1e-9);

@@ -33,9 +33,8 @@ double weibull(const BreakageLaw& b, double pc) {
 }
 
 StepFunction function_of(const BreakageCamClayParameters& p, const StepOptions& o) {
-  return [p, o](const MaterialState& s, const Vec6& d) {
-    return breakage_cam_clay_step(p, o, s, d);
-  };
+  return
+      [p, o](const MaterialState& s, const Vec6& d) { return breakage_cam_clay_step(p, o, s, d); };
 }
 
 // Isotropic normal compression from 1 to 40 MPa in 200 strain-controlled steps: B(p) is the
@@ -59,10 +58,10 @@ TEST(BreakageCamClay, NormalCompressionLineCarriesTheDeclaredLaws) {
         EXPECT_NEAR(pc_of(r.state), p1, 1e-9 * p1); // on the NCL
         EXPECT_NEAR(breakage_of(r.state), weibull(par.breakage, p1), 1e-9);
         const double dlnp = std::log(p1 / p0);
-        const double slope = c == Compression::VLnP
-                                 ? -(r.state.v - s.v) / dlnp
-                                 : -std::log((r.state.v - 1) / (s.v - 1)) / dlnp;
-        const double expected = c == Compression::VLnP ? par.cam_clay.lambda : par.cam_clay.lambda_e;
+        const double slope = c == Compression::VLnP ? -(r.state.v - s.v) / dlnp
+                                                    : -std::log((r.state.v - 1) / (s.v - 1)) / dlnp;
+        const double expected =
+            c == Compression::VLnP ? par.cam_clay.lambda : par.cam_clay.lambda_e;
         EXPECT_NEAR(slope, expected, tol * expected) << "step " << i;
         s = r.state;
       }
@@ -89,8 +88,8 @@ TEST(BreakageCamClay, UnloadingFollowsTheSwellingLineAndKeepsB) {
       s = r.state;
     }
     const double dlnp = std::log(mean_stress(s.stress) / mean_stress(s0.stress));
-    const double slope = c == Compression::VLnP ? -(s.v - s0.v) / dlnp
-                                                : -std::log((s.v - 1) / (s0.v - 1)) / dlnp;
+    const double slope =
+        c == Compression::VLnP ? -(s.v - s0.v) / dlnp : -std::log((s.v - 1) / (s0.v - 1)) / dlnp;
     const double expected = c == Compression::VLnP ? par.cam_clay.kappa : par.cam_clay.kappa_e;
     EXPECT_NEAR(slope, expected, 1e-10 * expected);
   }

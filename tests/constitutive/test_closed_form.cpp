@@ -22,7 +22,9 @@ MccParameters sand() {
   return m;
 }
 
-double rel(double a, double b) { return std::abs(a - b) / std::abs(b); }
+double rel(double a, double b) {
+  return std::abs(a - b) / std::abs(b);
+}
 
 } // namespace
 
@@ -186,8 +188,9 @@ TEST(ClosedFormK0, RootGivesNoLateralStrainFromTheModelsDefinitions) {
   // doubled (0.647) as well as right (0.639); this check does not. At eta_K0 on the yield
   // surface f = q^2 + M^2 p (p - pc) (Roscoe and Burland 1968; Wood 1990, ch. 4) a stress step
   // at constant eta (dq = eta dp, so pc grows as p: dpc / pc = dp / p) strains the sample by
-  //   elastic   d eps_v = dp / K, d eps_q = dq / (3 G), K = v p / kappa, G = 3 K (1 - 2 nu) / (2 (1 + nu));
-  //   plastic   d eps_v = (lambda - kappa) / v * dpc / pc, d eps_q = d eps_v * (df/dq) / (df/dp)
+  //   elastic   d eps_v = dp / K, d eps_q = dq / (3 G), K = v p / kappa, G = 3 K (1 - 2 nu) / (2 (1
+  //   + nu)); plastic   d eps_v = (lambda - kappa) / v * dpc / pc, d eps_q = d eps_v * (df/dq) /
+  //   (df/dp)
   // (associated flow, the gradient by central differences: exact for the quadratic f), and
   // oedometric means no lateral strain: eps_v = eps_1, eps_q = 2/3 eps_1, the ratio 2/3.
   const MccParameters m = sand();

@@ -52,7 +52,7 @@ struct Trace {
 };
 
 Trace run(const MccParameters& m, Integrator integ, double ocr, std::vector<Stage> stages,
-        const MaterialState* start = nullptr) {
+          const MaterialState* start = nullptr) {
   StepOptions opt;
   opt.integrator = integ;
   const MaterialState s0 = start ? *start : mcc_isotropic_state(m, p0, ocr, e0);
@@ -70,16 +70,20 @@ Trace run(const MccParameters& m, Integrator integ, double ocr, std::vector<Stag
   return out;
 }
 
-double rel(double a, double b) { return std::abs(a - b) / std::abs(b); }
+double rel(double a, double b) {
+  return std::abs(a - b) / std::abs(b);
+}
 double max_abs(const std::vector<double>& x) {
   double m = 0;
-  for (double v : x) m = std::max(m, std::abs(v));
+  for (double v : x)
+    m = std::max(m, std::abs(v));
   return m;
 }
 
 std::string describe(const ElementTestResult& r) {
   std::string s;
-  for (const auto& st : r.stages) s += st.name + ": " + st.goal + " " + st.message + "\n";
+  for (const auto& st : r.stages)
+    s += st.name + ": " + st.goal + " " + st.message + "\n";
   return s;
 }
 
@@ -129,7 +133,10 @@ INSTANTIATE_TEST_SUITE_P(
     [](const auto& i) {
       const double ocr = std::get<1>(i.param);
       return std::string(std::get<0>(i.param) == Integrator::Implicit ? "implicit" : "explicit") +
-             "_ocr" + (ocr == 1 ? "1" : ocr == 1.5 ? "1_5" : "4");
+             "_ocr" +
+             (ocr == 1     ? "1"
+              : ocr == 1.5 ? "1_5"
+                           : "4");
     });
 
 // --- straight drained paths: constant cell pressure, constant p, dq/dp = 1.5 -------------------
@@ -137,8 +144,7 @@ INSTANTIATE_TEST_SUITE_P(
 namespace {
 
 // Strains along a drained stress-controlled run against DrainedStressPath at the run's own p,q.
-void expect_drained_path(const Trace& r, const DrainedStressPath& ref,
-                         bool by_q) {
+void expect_drained_path(const Trace& r, const DrainedStressPath& ref, bool by_q) {
   double err_v = 0, err_q = 0;
   const double scale_v = max_abs(r.eps_v), scale_q = max_abs(r.eps_q);
   for (std::size_t i = 1; i < r.p.size(); ++i) {
@@ -162,7 +168,8 @@ TEST_P(Driver, DrainedTriaxialCompressionAtConstantCellPressure) {
   const double q_end = 3 * ref.t_at_eta(1.2);
   const Trace r = run(m, GetParam(), ocr, {drained_triaxial_stage(Target::Q, q_end, fine)});
   ASSERT_TRUE(r.r.completed()) << describe(r.r);
-  for (std::size_t i = 0; i < r.p.size(); ++i) EXPECT_NEAR(r.p[i] - r.q[i] / 3, p0, 1e-6 * p0);
+  for (std::size_t i = 0; i < r.p.size(); ++i)
+    EXPECT_NEAR(r.p[i] - r.q[i] / 3, p0, 1e-6 * p0);
   expect_drained_path(r, ref, true);
 }
 
@@ -182,7 +189,8 @@ TEST_P(Driver, ConstantMeanStress) {
   const DrainedStressPath ref(m, p0, 0, p0, 1 + e0, 0, 1);
   const Trace r = run(m, GetParam(), 1.0, {constant_p_stage(Target::Eta, 1.15, fine)});
   ASSERT_TRUE(r.r.completed()) << describe(r.r);
-  for (double p : r.p) EXPECT_NEAR(p, p0, 1e-7 * p0);
+  for (double p : r.p)
+    EXPECT_NEAR(p, p0, 1e-7 * p0);
   expect_drained_path(r, ref, true);
 }
 
@@ -200,14 +208,15 @@ TEST_P(Driver, StressPathSlopeOnePointFive) {
 
 TEST_P(Driver, NormalCompressionAndSwellingLines) {
   const MccParameters m = sand();
-  const Trace r = run(m, GetParam(), 1.0,
-                    {isotropic_stage(Target::P, 4 * p0, 400), isotropic_stage(Target::P, p0, 400),
-                     isotropic_stage(Target::P, 4 * p0, 400), isotropic_stage(Target::P, 8 * p0, 400)});
+  const Trace r =
+      run(m, GetParam(), 1.0,
+          {isotropic_stage(Target::P, 4 * p0, 400), isotropic_stage(Target::P, p0, 400),
+           isotropic_stage(Target::P, 4 * p0, 400), isotropic_stage(Target::P, 8 * p0, 400)});
   ASSERT_TRUE(r.r.completed()) << describe(r.r);
   const double v0 = 1 + e0;
-  const double v_4 = v0 - m.lambda * std::log(4.0);   // NCL
-  const double v_1 = v_4 + m.kappa * std::log(4.0);   // swelling line
-  const double v_8 = v_4 - m.lambda * std::log(2.0);  // back on the NCL after reloading
+  const double v_4 = v0 - m.lambda * std::log(4.0);  // NCL
+  const double v_1 = v_4 + m.kappa * std::log(4.0);  // swelling line
+  const double v_8 = v_4 - m.lambda * std::log(2.0); // back on the NCL after reloading
   const auto at_stage_end = [&](int k) {
     const auto& st = r.r.stages[std::size_t(k)];
     return std::size_t(st.first_step + st.n_steps - 1);
@@ -218,7 +227,8 @@ TEST_P(Driver, NormalCompressionAndSwellingLines) {
   EXPECT_LT(std::abs(r.v[at_stage_end(2)] - v_4) / (v_1 - v_4), tol) << "reloading slope kappa";
   EXPECT_LT(std::abs(r.v[at_stage_end(3)] - v_8) / (v0 - v_8), tol) << "NCL again";
   EXPECT_LT(rel(r.pc[at_stage_end(1)], 4 * p0), tol) << "pc kept on unloading";
-  for (double q : r.q) EXPECT_NEAR(q, 0.0, 1e-9 * p0);
+  for (double q : r.q)
+    EXPECT_NEAR(q, 0.0, 1e-9 * p0);
 }
 
 // --- K0 of normal compression ------------------------------------------------------------------
@@ -269,8 +279,8 @@ TEST_P(Driver, RotatedUndrainedTriaxialInFullTensorModeMatchesClosedForm) {
     rest[i] = 0.7 * change[i];
   }
   const std::vector<bool> strain(6, false);
-  const Trace r = run(m, GetParam(), ocr,
-                      {mixed_stage(strain, first, 15000), mixed_stage(strain, rest, 1000)});
+  const Trace r =
+      run(m, GetParam(), ocr, {mixed_stage(strain, first, 15000), mixed_stage(strain, rest, 1000)});
   ASSERT_TRUE(r.r.completed()) << describe(r.r);
   const UndrainedTriaxial ref(m, p0, ocr * p0, 1 + e0);
   double err = 0;
@@ -320,9 +330,9 @@ TEST_P(Driver, StressControlledApproachToCriticalStateStopsWithAClearStatus) {
   const MccParameters m = sand();
   const DrainedStressPath ref(m, p0, 0, p0, 1 + e0, 1, 3);
   const double q_cs = 3 * ref.t_critical();
-  const Trace r = run(m, GetParam(), 1.0,
-                    {drained_triaxial_stage(Target::Q, 1.2 * q_cs, 100),
-                     isotropic_stage(Target::P, 2 * p0, 10)});
+  const Trace r = run(
+      m, GetParam(), 1.0,
+      {drained_triaxial_stage(Target::Q, 1.2 * q_cs, 100), isotropic_stage(Target::P, 2 * p0, 10)});
   ASSERT_EQ(r.r.stages.size(), 1u) << "later stages are not run";
   const StageReport& st = r.r.stages[0];
   EXPECT_EQ(st.status, StageStatus::Stalled);
@@ -340,8 +350,8 @@ TEST_P(Driver, StressControlledApproachToCriticalStateStopsWithAClearStatus) {
 TEST_P(Driver, UndrainedStressControlBeyondStrengthStalls) {
   const MccParameters m = sand();
   const UndrainedTriaxial ref(m, p0, p0, 1 + e0);
-  const Trace r = run(m, GetParam(), 1.0,
-                    {undrained_triaxial_stage(Target::Q, 1.1 * ref.q_failure(), 100)});
+  const Trace r =
+      run(m, GetParam(), 1.0, {undrained_triaxial_stage(Target::Q, 1.1 * ref.q_failure(), 100)});
   ASSERT_EQ(r.r.stages.size(), 1u);
   EXPECT_EQ(r.r.stages[0].status, StageStatus::Stalled) << r.r.stages[0].message;
   EXPECT_GT(r.q.back(), 0.99 * ref.q_failure());

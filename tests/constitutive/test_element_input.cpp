@@ -14,14 +14,14 @@ using namespace clastic::constitutive;
 namespace {
 
 // Line numbers below refer to this text (line 1: "material:").
-const std::string good = "material:\n"         // 1
-                         "  M: 1.25\n"         // 2
-                         "  lambda: 0.2\n"     // 3
-                         "  kappa: 0.02\n"     // 4
-                         "initial:\n"          // 5
-                         "  p0: 1.0e6\n"       // 6
-                         "  e0: 0.8\n"         // 7
-                         "stages:\n"           // 8
+const std::string good = "material:\n"           // 1
+                         "  M: 1.25\n"           // 2
+                         "  lambda: 0.2\n"       // 3
+                         "  kappa: 0.02\n"       // 4
+                         "initial:\n"            // 5
+                         "  p0: 1.0e6\n"         // 6
+                         "  e0: 0.8\n"           // 7
+                         "stages:\n"             // 8
                          "  - type: isotropic\n" // 9
                          "    value: 2.0e6\n";   // 10
 
@@ -44,7 +44,8 @@ std::string error_of(const std::string& text) {
 
 void expect_error(const std::string& text, const std::string& expected) {
   const std::string msg = error_of(text);
-  EXPECT_NE(msg.find(expected), std::string::npos) << "expected: " << expected << "\n     got: " << msg;
+  EXPECT_NE(msg.find(expected), std::string::npos)
+      << "expected: " << expected << "\n     got: " << msg;
 }
 
 } // namespace
@@ -67,9 +68,10 @@ TEST(ElementInput, UnknownKey) {
 }
 
 TEST(ElementInput, UnknownSection) {
-  expect_error(good + "materials:\n  M: 1\n",
-               "bad.yaml:11: materials: unknown key; allowed: one of: material, integrator, driver, "
-               "initial, stages");
+  expect_error(
+      good + "materials:\n  M: 1\n",
+      "bad.yaml:11: materials: unknown key; allowed: one of: material, integrator, driver, "
+      "initial, stages");
 }
 
 TEST(ElementInput, WrongType) {
@@ -82,7 +84,8 @@ TEST(ElementInput, WrongType) {
 TEST(ElementInput, OutOfRange) {
   expect_error(replace(good, "M: 1.25", "M: 4"),
                "bad.yaml:2: material.M = '4': out of range; allowed: (0, 3]");
-  expect_error(replace(good, "e0: 0.8", "e0: -0.1"), "bad.yaml:7: initial.e0 = '-0.1': out of range");
+  expect_error(replace(good, "e0: 0.8", "e0: -0.1"),
+               "bad.yaml:7: initial.e0 = '-0.1': out of range");
 }
 
 TEST(ElementInput, LambdaNotAboveKappa) {
@@ -110,8 +113,9 @@ TEST(ElementInput, TargetNotAllowedForTheStage) {
   expect_error(replace(good, "    value: 2.0e6", "    until: eps_q\n    value: 0.1"),
                "bad.yaml:10: stages[0].until = 'eps_q': not a known choice; allowed: one of: p, "
                "eps_v");
-  expect_error(replace(good, "    value: 2.0e6", "    value: -2.0e6"),
-               "bad.yaml:10: stages[0].value = '-2000000': p must be a compressive (positive) stress");
+  expect_error(
+      replace(good, "    value: 2.0e6", "    value: -2.0e6"),
+      "bad.yaml:10: stages[0].value = '-2000000': p must be a compressive (positive) stress");
   expect_error(replace(good, "    value: 2.0e6", "    steps: 10"),
                "stages[0].value: required parameter is missing");
 }
@@ -119,15 +123,16 @@ TEST(ElementInput, TargetNotAllowedForTheStage) {
 TEST(ElementInput, InitialStateRelations) {
   expect_error(replace(good, "  e0: 0.8", "  e0: 0.8\n  ocr: 2\n  pc0: 2.0e6"),
                "initial.pc0 = '2000000': ocr and pc0 are both given");
-  expect_error(replace(good, "  e0: 0.8", "  e0: 0.8\n  pc0: 0.5e6"),
-               "bad.yaml:8: initial.pc0 = '500000': the initial state lies outside the yield surface");
+  expect_error(
+      replace(good, "  e0: 0.8", "  e0: 0.8\n  pc0: 0.5e6"),
+      "bad.yaml:8: initial.pc0 = '500000': the initial state lies outside the yield surface");
 }
 
 TEST(ElementInput, MixedStageLists) {
   const std::string mixed = replace(good, "  - type: isotropic\n    value: 2.0e6\n",
-                                    "  - type: mixed\n"              // 9
+                                    "  - type: mixed\n"                       // 9
                                     "    control: [strain, strian, stress]\n" // 10
-                                    "    change: [0.01, 0, 0]\n");   // 11
+                                    "    change: [0.01, 0, 0]\n");            // 11
   expect_error(mixed, "bad.yaml:10: stages[0].control[1] = 'strian': unknown control; allowed: "
                       "strain or stress");
   expect_error(replace(replace(mixed, "strian", "stress"), "[0.01, 0, 0]", "[0.01, 0]"),

@@ -17,7 +17,8 @@ Mat6 hooke() {
   const double lam = E * nu / ((1 + nu) * (1 - 2 * nu)), mu = E / (2 * (1 + nu));
   Mat6 D = Mat6::Zero();
   for (int i = 0; i < 3; ++i) {
-    for (int j = 0; j < 3; ++j) D(i, j) = lam;
+    for (int j = 0; j < 3; ++j)
+      D(i, j) = lam;
     D(i, i) += 2 * mu;
     D(i + 3, i + 3) = mu; // engineering shear strain
   }
@@ -54,7 +55,8 @@ MaterialState start(double p = 1e6) {
 
 TEST(ElementMechanics, OedometricLinearElasticityHasK0OfHooke) {
   // e_y = e_z = 0: d s_r / d s_a = nu / (1 - nu), d s_a / d e_a = constrained modulus.
-  const auto r = run_element_test(elastic(), start(), {oedometric_stage(Target::EpsA, 1e-3, 7)}, {});
+  const auto r =
+      run_element_test(elastic(), start(), {oedometric_stage(Target::EpsA, 1e-3, 7)}, {});
   ASSERT_TRUE(r.completed());
   const ElementStep& a = r.steps.front();
   const ElementStep& b = r.steps.back();
@@ -69,7 +71,8 @@ TEST(ElementMechanics, DrainedTriaxialStressControlGivesYoungsModulusAndPoisson)
   // Lateral stresses held, q driven: e_a = dq / E, e_r = -nu dq / E, in one increment (the
   // conditions are linear in the strain for a linear material: Newton converges at once).
   const double dq = 3e5;
-  const auto r = run_element_test(elastic(), start(), {drained_triaxial_stage(Target::Q, dq, 1)}, {});
+  const auto r =
+      run_element_test(elastic(), start(), {drained_triaxial_stage(Target::Q, dq, 1)}, {});
   ASSERT_TRUE(r.completed());
   const ElementStep& b = r.steps.back();
   EXPECT_NEAR(b.eps[0], dq / E, 1e-15);
@@ -97,7 +100,8 @@ TEST(ElementMechanics, CutIncrementsAreSubdividedAndStillReachTheTarget) {
     ASSERT_TRUE(r.completed()) << r.stages[0].message;
     EXPECT_GT(r.steps.size(), 30u);
     int cuts = 0;
-    for (const auto& s : r.steps) cuts += s.cuts;
+    for (const auto& s : r.steps)
+      cuts += s.cuts;
     EXPECT_GT(cuts, 0);
     EXPECT_NEAR(r.steps.back().eps[0], 3e-3, 1e-15);
     for (std::size_t i = 1; i < r.steps.size(); ++i)
@@ -107,10 +111,9 @@ TEST(ElementMechanics, CutIncrementsAreSubdividedAndStillReachTheTarget) {
 
 TEST(ElementMechanics, MaterialThatAlwaysFailsStopsTheStageWithItsReason) {
   // Strain-driven, so the status is Failed (not Stalled), and the material's reason is passed on.
-  const auto r = run_element_test(elastic(0.0, StepStatus::Failed), start(),
-                                  {undrained_triaxial_stage(Target::EpsA, 1e-3, 2),
-                                   isotropic_stage(Target::P, 2e6, 2)},
-                                  {});
+  const auto r = run_element_test(
+      elastic(0.0, StepStatus::Failed), start(),
+      {undrained_triaxial_stage(Target::EpsA, 1e-3, 2), isotropic_stage(Target::P, 2e6, 2)}, {});
   ASSERT_EQ(r.stages.size(), 1u);
   EXPECT_EQ(r.stages[0].status, StageStatus::Failed);
   EXPECT_NE(r.stages[0].message.find("increment too large for this test material"),

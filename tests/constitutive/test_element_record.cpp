@@ -34,8 +34,8 @@ Recorded record_once() {
     Recorded x;
     const auto in = InputFile::parse(input_text, "record.yaml");
     x.setup = read_element_test(*in);
-    x.result = run_element_test(*x.setup.material, initial_state(x.setup), x.setup.stages,
-                                x.setup.driver);
+    x.result =
+        run_element_test(*x.setup.material, initial_state(x.setup), x.setup.stages, x.setup.driver);
     fs::create_directories("element_record_test");
     x.path = "element_record_test/run.h5";
     RecordWriter w(x.path, "element_test");
@@ -128,6 +128,7 @@ TEST(ElementRecord, CsvHasUnitsInTheHeaderAndOneRowPerStep) {
   // Third column of the last row is p of the last step, printed to full precision.
   std::stringstream ss(last);
   std::string cell;
-  for (int i = 0; i < 3; ++i) std::getline(ss, cell, ',');
+  for (int i = 0; i < 3; ++i)
+    std::getline(ss, cell, ',');
   EXPECT_DOUBLE_EQ(std::stod(cell), element_test_series(x.result, "p").back());
 }

@@ -31,7 +31,8 @@ std::string error_of(const std::string& yaml) {
 void expect_error(const std::string& yaml, const std::vector<std::string>& parts) {
   const std::string msg = error_of(yaml);
   ASSERT_FALSE(msg.empty()) << "no error for:\n" << yaml;
-  for (const auto& p : parts) EXPECT_NE(msg.find(p), std::string::npos) << p << "\n in: " << msg;
+  for (const auto& p : parts)
+    EXPECT_NE(msg.find(p), std::string::npos) << p << "\n in: " << msg;
 }
 
 std::string map_error(const std::string& model, const std::map<std::string, double>& reals,
@@ -47,8 +48,8 @@ std::string map_error(const std::string& model, const std::map<std::string, doub
 } // namespace
 
 TEST(MaterialRegistry, EveryModelBuildsFromItsDefaultsAndNamesItsInternals) {
-  ASSERT_EQ(material_model_names(), (std::vector<std::string>{"mcc", "breakage_cam_clay",
-                                                               "linear_elastic"}));
+  ASSERT_EQ(material_model_names(),
+            (std::vector<std::string>{"mcc", "breakage_cam_clay", "linear_elastic"}));
   for (const auto& m : material_models()) {
     const ParamValues v = m.table().defaults();
     EXPECT_EQ(model_name(v), m.name);
@@ -57,7 +58,8 @@ TEST(MaterialRegistry, EveryModelBuildsFromItsDefaultsAndNamesItsInternals) {
     EXPECT_LE(mat->internals().size(), std::size_t(kMaxInternal));
   }
   EXPECT_EQ(build_material(material_model("mcc").table().defaults())->internals().size(), 1u);
-  const auto ivs = build_material(material_model("breakage_cam_clay").table().defaults())->internals();
+  const auto ivs =
+      build_material(material_model("breakage_cam_clay").table().defaults())->internals();
   ASSERT_EQ(ivs.size(), 2u);
   EXPECT_EQ(ivs[0].name, "pc");
   EXPECT_EQ(ivs[1].name, "breakage");
@@ -86,8 +88,8 @@ TEST(MaterialRegistry, MccDefaultsAreDeclaredOnce) {
 }
 
 TEST(MaterialRegistry, UnknownModelListsTheRegisteredOnes) {
-  expect_error("material:\n  model: cam_clay\n",
-               {"mat.yaml:2", "material.model", "cam_clay", "mcc, breakage_cam_clay, linear_elastic"});
+  expect_error("material:\n  model: cam_clay\n", {"mat.yaml:2", "material.model", "cam_clay",
+                                                  "mcc, breakage_cam_clay, linear_elastic"});
   const std::string msg = map_error("cam_clay", {});
   EXPECT_NE(msg.find("mcc, breakage_cam_clay"), std::string::npos) << msg;
 }
@@ -124,8 +126,7 @@ TEST(MaterialRegistry, ValuesFromAMapPassTheDeclaredBoundsAndRelations) {
   m = map_error("mcc", {{"lambda", -0.1}});
   EXPECT_TRUE(has(m, "material.lambda") && has(m, "out of range") && has(m, "(0, 2]")) << m;
   m = map_error("mcc", {{"lambda", 0.01}, {"kappa", 0.02}}); // the relation check of build
-  EXPECT_TRUE(has(m, "optimiser") && has(m, "material.lambda") && has(m, "must exceed kappa"))
-      << m;
+  EXPECT_TRUE(has(m, "optimiser") && has(m, "material.lambda") && has(m, "must exceed kappa")) << m;
   m = map_error("mcc", {}, {{"elasticity", "plastic"}});
   EXPECT_TRUE(has(m, "material.elasticity") && has(m, "constant_poisson")) << m;
   m = map_error("mcc", {{"elasticity", 1.0}});

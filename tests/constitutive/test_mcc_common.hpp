@@ -18,9 +18,12 @@ namespace clastic::constitutive::testing {
 
 inline const char* name_of(Elasticity e) {
   switch (e) {
-  case Elasticity::ConstantPoisson: return "constant_poisson";
-  case Elasticity::ConstantShear: return "constant_shear";
-  case Elasticity::Hyperelastic: return "hyperelastic";
+  case Elasticity::ConstantPoisson:
+    return "constant_poisson";
+  case Elasticity::ConstantShear:
+    return "constant_shear";
+  case Elasticity::Hyperelastic:
+    return "hyperelastic";
   }
   return "?";
 }

@@ -27,9 +27,9 @@ Loop run_loop(const MccParameters& par) {
   const MaterialState s0 = s;
   Vec6 dv, dq;
   dv << 1, 1, 1, 0, 0, 0;
-  dv *= 1e-3;  // eps_v = 3e-3 per leg
+  dv *= 1e-3; // eps_v = 3e-3 per leg
   dq << 0, 0, 0, 0, 0, 1;
-  dq *= 6e-3;  // gamma_xy = 6e-3 per leg
+  dq *= 6e-3; // gamma_xy = 6e-3 per leg
   const int n = 2000;
   double work = 0;
   for (const Vec6& leg : {Vec6(dv), Vec6(dq), Vec6(-dv), Vec6(-dq)}) {

@@ -28,8 +28,9 @@ MaterialState march(const Variant& var, const MccParameters& par, const StepOpti
   return s;
 }
 
-double rel_diff(const Vec6& a, const Vec6& b) { return (a - b).norm() / b.norm(); }
-
+double rel_diff(const Vec6& a, const Vec6& b) {
+  return (a - b).norm() / b.norm();
+}
 
 const Elasticity kAll[] = {Elasticity::ConstantPoisson, Elasticity::ConstantShear,
                            Elasticity::Hyperelastic};
@@ -122,8 +123,7 @@ TEST_P(HardCases, StartFromZeroPressure) {
         const double tol = integ == Integrator::Implicit    ? 1e-9
                            : el == Elasticity::Hyperelastic ? 1e-4
                                                             : 1e-5;
-        EXPECT_NEAR(slope, expected, tol * expected)
-            << name_of(el) << " step " << i;
+        EXPECT_NEAR(slope, expected, tol * expected) << name_of(el) << " step " << i;
         r = n;
       }
       if (stiff_cut) continue;
@@ -210,8 +210,8 @@ TEST_P(HardCases, OverconsolidatedSofteningToTheFloor) {
         // and the state settles at the apex p_floor (every later step ends there) while pc is
         // still about twice its floor (measured 4.2 Pa against 2): a defined end state of the
         // tension policy. MCC passes through the apex too and softens on to the floor.
-        const bool apex_first = var.compression == Compression::LnELnP && apex &&
-                                pc_of(s) < 3 * par.pc_floor;
+        const bool apex_first =
+            var.compression == Compression::LnELnP && apex && pc_of(s) < 3 * par.pc_floor;
         EXPECT_TRUE(floored || apex_first) << name_of(el) << " OCR " << ocr << " pc " << pc_of(s);
         EXPECT_EQ(n_up_after_peak, 0) << name_of(el) << " OCR " << ocr;
       }

@@ -31,12 +31,13 @@ TEST_P(RandomStates, NoNanAndAValidStatus) {
       o.max_substeps = 20000; // bounded work per call in this test
       int n_ok = 0, n_cut = 0, n_failed = 0, n_plastic = 0;
       for (int k = 0; k < n; ++k) {
-        const double pc = std::pow(10.0, 3 + 4 * u(rng));       // 1 kPa .. 10 MPa
-        const double p = pc * (k % 10 == 0 ? 0.0 : u(rng));      // some at p = 0
+        const double pc = std::pow(10.0, 3 + 4 * u(rng));   // 1 kPa .. 10 MPa
+        const double p = pc * (k % 10 == 0 ? 0.0 : u(rng)); // some at p = 0
         const double qmax = yield_ratio(par) * std::sqrt(std::max(p * (pc - p), 0.0));
-        const double q = qmax * 1.2 * u(rng);                    // some outside the surface
+        const double q = qmax * 1.2 * u(rng); // some outside the surface
         Vec6 dir;
-        for (int i = 0; i < 6; ++i) dir[i] = sym(rng);
+        for (int i = 0; i < 6; ++i)
+          dir[i] = sym(rng);
         Vec6 dev = dir;
         dev.head<3>().array() -= dir.head<3>().mean();
         const double qd = deviator_q(dev);
@@ -54,7 +55,8 @@ TEST_P(RandomStates, NoNanAndAValidStatus) {
           if (el == Elasticity::Hyperelastic) s.eps_e.setZero(); // inconsistent on purpose
         }
         Vec6 d;
-        for (int i = 0; i < 6; ++i) d[i] = sym(rng);
+        for (int i = 0; i < 6; ++i)
+          d[i] = sym(rng);
         d *= std::pow(10.0, -8 + 7 * u(rng));
         const StepResult r = step_of(var, par, o, s, d);
         switch (r.status) {
@@ -84,13 +86,13 @@ TEST_P(RandomStates, NoNanAndAValidStatus) {
           EXPECT_FALSE(admissible) << "k = " << k << ": " << r.reason;
           EXPECT_GT(std::strlen(r.reason), 0u);
           break;
-        default: FAIL() << "invalid status";
+        default:
+          FAIL() << "invalid status";
         }
       }
       std::printf("  %-22s %-16s %-8s ok %d (plastic %d), cut %d, failed %d of %d\n", var.name,
-                  name_of(el),
-                  integ == Integrator::Implicit ? "implicit" : "explicit", n_ok, n_plastic, n_cut,
-                  n_failed, n);
+                  name_of(el), integ == Integrator::Implicit ? "implicit" : "explicit", n_ok,
+                  n_plastic, n_cut, n_failed, n);
       // A Cut is the exception, not a way to pass: measured 0 or 1 of 2000 for every model,
       // elasticity and integrator; plastic steps are 102 to 700 of them.
       EXPECT_LE(n_cut, n / 200);

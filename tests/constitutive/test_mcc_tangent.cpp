@@ -17,8 +17,8 @@ Vec6 stress_after(const Variant& var, const MccParameters& par, const MaterialSt
 }
 
 /// Central differences d sigma / d eps_j with step h (engineering strain components).
-Mat6 fd_tangent(const Variant& var, const MccParameters& par, const MaterialState& s,
-                const Vec6& d, double h) {
+Mat6 fd_tangent(const Variant& var, const MccParameters& par, const MaterialState& s, const Vec6& d,
+                double h) {
   Mat6 T;
   for (int j = 0; j < 6; ++j) {
     Vec6 dp = d, dm = d;
@@ -55,8 +55,9 @@ TEST_P(Tangent, MatchesCentralDifferences) {
   ASSERT_EQ(r.plastic, plastic);
   const Mat6 fd = fd_tangent(var, par, s, d, 1e-6);
   const double scale = r.tangent.cwiseAbs().maxCoeff();
-  EXPECT_LT((r.tangent - fd).cwiseAbs().maxCoeff(), 1e-5 * scale)
-      << "analytic\n" << r.tangent << "\nfd\n" << fd;
+  EXPECT_LT((r.tangent - fd).cwiseAbs().maxCoeff(), 1e-5 * scale) << "analytic\n"
+                                                                  << r.tangent << "\nfd\n"
+                                                                  << fd;
 }
 
 // Taylor remainder R(h) = |sigma(d + h w) - sigma(d) - h T w| = O(h^2): halving h divides it by
@@ -92,17 +93,19 @@ std::vector<Case> breakage_cases(const Variant& v) {
   for (Elasticity el :
        {Elasticity::ConstantPoisson, Elasticity::ConstantShear, Elasticity::Hyperelastic})
     if (supports(v, el))
-      for (bool plastic : {false, true}) c.push_back({el, plastic, v});
+      for (bool plastic : {false, true})
+        c.push_back({el, plastic, v});
   return c;
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Mcc, Tangent,
-    ::testing::Values(Case{Elasticity::ConstantPoisson, false},
-                      Case{Elasticity::ConstantPoisson, true},
-                      Case{Elasticity::ConstantShear, false}, Case{Elasticity::ConstantShear, true},
-                      Case{Elasticity::Hyperelastic, false}, Case{Elasticity::Hyperelastic, true}),
-    case_name);
+INSTANTIATE_TEST_SUITE_P(Mcc, Tangent,
+                         ::testing::Values(Case{Elasticity::ConstantPoisson, false},
+                                           Case{Elasticity::ConstantPoisson, true},
+                                           Case{Elasticity::ConstantShear, false},
+                                           Case{Elasticity::ConstantShear, true},
+                                           Case{Elasticity::Hyperelastic, false},
+                                           Case{Elasticity::Hyperelastic, true}),
+                         case_name);
 INSTANTIATE_TEST_SUITE_P(BreakageNonAssociated, Tangent,
                          ::testing::ValuesIn(breakage_cases(variants()[1])), case_name);
 INSTANTIATE_TEST_SUITE_P(BreakageLnELnP, Tangent,
@@ -127,11 +130,14 @@ TEST(Tangent, ElasticModuliAtIsotropicState) {
     const double lam = K - 2.0 / 3.0 * G;
     Mat6 ref = Mat6::Zero();
     for (int i = 0; i < 3; ++i) {
-      for (int j = 0; j < 3; ++j) ref(i, j) = lam + (i == j ? 2 * G : 0);
+      for (int j = 0; j < 3; ++j)
+        ref(i, j) = lam + (i == j ? 2 * G : 0);
       ref(i + 3, i + 3) = G;
     }
     EXPECT_LT((D - ref).cwiseAbs().maxCoeff(), 1e-12 * ref.cwiseAbs().maxCoeff())
-        << name_of(el) << "\n" << D << "\nref\n" << ref;
+        << name_of(el) << "\n"
+        << D << "\nref\n"
+        << ref;
   }
 }
 

@@ -26,7 +26,9 @@ std::string parse_error(const std::string& text) {
   return "no error";
 }
 
-bool has(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
+bool has(const std::string& s, const std::string& part) {
+  return s.find(part) != std::string::npos;
+}
 
 } // namespace
 
@@ -65,8 +67,10 @@ TEST(Input, RecursiveAliasIsAnInputErrorNotACrash) {
     EXPECT_TRUE(has(m, "nested more than 256 levels deep")) << text << " -> " << m;
   }
   std::string deep = "a: ";
-  for (int k = 0; k < 100; ++k) deep += "[";
-  for (int k = 0; k < 100; ++k) deep += "]";
+  for (int k = 0; k < 100; ++k)
+    deep += "[";
+  for (int k = 0; k < 100; ++k)
+    deep += "]";
   EXPECT_EQ(parse_error(deep + "\n"), "no error");
 }
 
@@ -105,11 +109,11 @@ TEST(Input, HugeValueIsClippedInTheMessage) {
 TEST(Input, TableScalarsAreAlwaysFinite) {
   // No table allows NaN or an infinity, not even one with a closed infinite bound (a value that
   // means "no limit" needs its own key): core/src/params.cpp, in_range.
-  const ParamTable t("s", "test",
-                     {real("finite", "m", 0.0, -1e30, 1e30, "a finite value"),
-                      positive("pos", "m", 1.0, "open (0, inf)"),
-                      real("limit", "Pa", 0.0, 0.0, std::numeric_limits<double>::infinity(),
-                           "closed [0, inf]")});
+  const ParamTable t(
+      "s", "test",
+      {real("finite", "m", 0.0, -1e30, 1e30, "a finite value"),
+       positive("pos", "m", 1.0, "open (0, inf)"),
+       real("limit", "Pa", 0.0, 0.0, std::numeric_limits<double>::infinity(), "closed [0, inf]")});
   auto error_of = [&](const std::string& text) {
     try {
       (void)InputFile::parse(text, "in.yaml")->root().child("s").read(t);
@@ -119,12 +123,15 @@ TEST(Input, TableScalarsAreAlwaysFinite) {
     return std::string("no error");
   };
   for (const std::string key : {"finite", "pos", "limit"}) {
-    EXPECT_TRUE(has(error_of("s: {" + key + ": .nan}"), "s." + key + " = '.nan': not a finite number"))
+    EXPECT_TRUE(
+        has(error_of("s: {" + key + ": .nan}"), "s." + key + " = '.nan': not a finite number"))
         << key;
-    EXPECT_TRUE(has(error_of("s: {" + key + ": .inf}"), "s." + key + " = '.inf': not a finite number"))
+    EXPECT_TRUE(
+        has(error_of("s: {" + key + ": .inf}"), "s." + key + " = '.inf': not a finite number"))
         << key;
   }
-  EXPECT_TRUE(has(error_of("s: {pos: -.inf}"), "s.pos = '-.inf': not a finite number; allowed: (0, inf)"));
+  EXPECT_TRUE(
+      has(error_of("s: {pos: -.inf}"), "s.pos = '-.inf': not a finite number; allowed: (0, inf)"));
   EXPECT_EQ(error_of("s: {limit: 1.0e300}"), "no error");
 }
 
@@ -142,17 +149,17 @@ TEST(Files, StalePartsOfDeadProcessesAreRemoved) {
     std::ofstream(dir / name) << "x";
     if (aged) fs::last_write_time(dir / name, old);
   };
-  make(".rec.h5.part-" + dead, true);        // stale: removed
-  make(".run.ckpt.part-" + dead, true);      // stale: removed
-  make(".rec.h5.part-" + alive, true);       // this process: kept
-  make(".new.h5.part-" + dead, false);       // too recent (another machine?): kept
-  make("rec.h5.part-" + dead, true);         // not a hidden temporary: kept
-  make(".rec.h5.part-12ab", true);           // not a PID: kept
+  make(".rec.h5.part-" + dead, true);   // stale: removed
+  make(".run.ckpt.part-" + dead, true); // stale: removed
+  make(".rec.h5.part-" + alive, true);  // this process: kept
+  make(".new.h5.part-" + dead, false);  // too recent (another machine?): kept
+  make("rec.h5.part-" + dead, true);    // not a hidden temporary: kept
+  make(".rec.h5.part-12ab", true);      // not a PID: kept
   EXPECT_EQ(remove_stale_parts(dir.string(), std::chrono::seconds(600)), 2u);
   EXPECT_FALSE(fs::exists(dir / (".rec.h5.part-" + dead)));
   EXPECT_FALSE(fs::exists(dir / (".run.ckpt.part-" + dead)));
   for (const std::string& kept : {".rec.h5.part-" + alive, ".new.h5.part-" + dead,
-                                 "rec.h5.part-" + dead, std::string(".rec.h5.part-12ab")})
+                                  "rec.h5.part-" + dead, std::string(".rec.h5.part-12ab")})
     EXPECT_TRUE(fs::exists(dir / kept)) << kept;
   // write_text_atomic cleans the folder it writes into.
   make(".other.part-" + dead, true);

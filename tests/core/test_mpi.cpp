@@ -39,7 +39,8 @@ TEST(Mpi, CombineBytesKeepsLengthsAndOrder) {
     if (clastic::mpi::mine(k)) items[k] = std::string(3 * k, char('a' + k)); // item 0 is empty
   const auto all = clastic::mpi::combine_bytes(items);
   ASSERT_EQ(all.size(), n);
-  for (std::size_t k = 0; k < n; ++k) EXPECT_EQ(all[k], std::string(3 * k, char('a' + k)));
+  for (std::size_t k = 0; k < n; ++k)
+    EXPECT_EQ(all[k], std::string(3 * k, char('a' + k)));
 }
 
 TEST(Mpi, OwnershipPartitionsTheItems) {
@@ -48,12 +49,15 @@ TEST(Mpi, OwnershipPartitionsTheItems) {
   // are one per item, and the round-robin gives each rank n / size items, or one more.
   const int n = 11;
   std::vector<int> owned(n, 0);
-  for (int k = 0; k < n; ++k) owned[std::size_t(k)] = clastic::mpi::mine(std::size_t(k)) ? 1 : 0;
+  for (int k = 0; k < n; ++k)
+    owned[std::size_t(k)] = clastic::mpi::mine(std::size_t(k)) ? 1 : 0;
   std::vector<int> owners(n, -1);
   MPI_Allreduce(owned.data(), owners.data(), n, MPI_INT, MPI_SUM, MPI_COMM_WORLD);
-  for (int k = 0; k < n; ++k) EXPECT_EQ(owners[std::size_t(k)], 1) << "item " << k;
+  for (int k = 0; k < n; ++k)
+    EXPECT_EQ(owners[std::size_t(k)], 1) << "item " << k;
   int mine = 0;
-  for (int o : owned) mine += o;
+  for (int o : owned)
+    mine += o;
   const int ranks = clastic::mpi::size(), r = clastic::mpi::rank();
   EXPECT_EQ(mine, n / ranks + (r < n % ranks ? 1 : 0)) << "rank " << r << " of " << ranks;
 }

@@ -16,8 +16,7 @@ const ParamTable& table() {
   static const ParamTable t("material", "test table",
                             {positive("lambda", "-", 0.2, "NCL slope"),
                              real("nu", "-", 0.25, -1, 0.5, "Poisson ratio", true, true),
-                             integer("n", 10, 1, 100, "count"),
-                             boolean("flag", false, "a switch"),
+                             integer("n", 10, 1, 100, "count"), boolean("flag", false, "a switch"),
                              choice("law", {"a", "b"}, "a", "which law"),
                              positive("kappa", "-", std::nullopt, "required")});
   return t;
@@ -36,7 +35,8 @@ std::string error_of(const std::string& yaml) {
 } // namespace
 
 TEST(Params, ReadsValuesAndDefaults) {
-  auto f = InputFile::parse("material:\n  kappa: 0.02\n  n: 7\n  flag: true\n  law: b\n", "ok.yaml");
+  auto f =
+      InputFile::parse("material:\n  kappa: 0.02\n  n: 7\n  flag: true\n  law: b\n", "ok.yaml");
   const auto v = f->root().child("material").read(table());
   EXPECT_DOUBLE_EQ(v.real("kappa"), 0.02);
   EXPECT_DOUBLE_EQ(v.real("lambda"), 0.2);
@@ -57,9 +57,9 @@ TEST(Params, UnknownKeyNamesFileLineKeyAndChoices) {
 }
 
 TEST(Params, ARenamedKeyNamesItsNewName) {
-  static const ParamTable t = ParamTable("contact", "renamed keys",
-                                         {positive("ks", "N/m", 1.0, "shear stiffness")})
-                                  .renamed("kt", "ks");
+  static const ParamTable t =
+      ParamTable("contact", "renamed keys", {positive("ks", "N/m", 1.0, "shear stiffness")})
+          .renamed("kt", "ks");
   auto f = InputFile::parse("sim:\n  contact:\n    kt: 5.0\n", "old.yaml");
   std::string msg;
   try {
@@ -98,8 +98,7 @@ TEST(Params, WrongTypes) {
             std::string::npos);
   EXPECT_NE(error_of("material:\n  kappa: 1\n  law: c\n").find("one of: a, b"), std::string::npos);
   EXPECT_NE(error_of("material:\n  kappa: [1, 2]\n").find("expected a scalar"), std::string::npos);
-  EXPECT_NE(error_of("material:\n  kappa: .nan\n").find("not a finite number"),
-            std::string::npos);
+  EXPECT_NE(error_of("material:\n  kappa: .nan\n").find("not a finite number"), std::string::npos);
 }
 
 namespace {
@@ -172,8 +171,7 @@ TEST(Params, ValuesFromAMapGoThroughTheSameChecks) {
   EXPECT_NE(err({{"kappa", 1}}, {{"law", "c"}}).find("one of: a, b"), std::string::npos);
   EXPECT_NE(err({{"kappa", 1}}, {{"flag", "maybe"}}).find("not a boolean"), std::string::npos);
   EXPECT_NE(err({{"kappa", 1}}, {{"kappa", "x"}}).find("numeric parameter"), std::string::npos);
-  EXPECT_NE(err({{"kappa", 1}, {"law", 1}}, {}).find("not a numeric parameter"),
-            std::string::npos);
+  EXPECT_NE(err({{"kappa", 1}, {"law", 1}}, {}).find("not a numeric parameter"), std::string::npos);
 }
 
 TEST(Params, MissingRequiredAndMissingSection) {
@@ -207,5 +205,6 @@ TEST(Params, RelationErrorPointsAtTheKey) {
 
 TEST(Params, MarkdownListsEveryParameter) {
   const auto md = table().markdown();
-  for (const auto& s : table().specs()) EXPECT_NE(md.find("`" + s.name + "`"), std::string::npos);
+  for (const auto& s : table().specs())
+    EXPECT_NE(md.find("`" + s.name + "`"), std::string::npos);
 }

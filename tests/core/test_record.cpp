@@ -132,8 +132,8 @@ TEST(Record, IntegerQuantitiesAreStoredAsInt64) {
     EXPECT_NE(std::string(e.what()).find("series/p"), std::string::npos) << e.what();
   }
   EXPECT_THROW((void)r.integer_attribute("/", "run_seconds"), IoError);
-  EXPECT_EQ(r.datasets(), (std::vector<std::string>{"final/bonds/ball_id", "series/p",
-                                                    "series/step"}));
+  EXPECT_EQ(r.datasets(),
+            (std::vector<std::string>{"final/bonds/ball_id", "series/p", "series/step"}));
   EXPECT_EQ(r.layout_problems(), std::vector<std::string>{});
 }
 
@@ -154,7 +154,7 @@ TEST(Record, LayoutProblemsNameEveryDeparture) {
     RecordWriter w(path, "dem_run");
     w.write("breaks/step", std::vector<std::int64_t>{5, 9});
     w.write("breaks/ball_id", std::vector<std::int64_t>{0, 1, 2, 3}); // flat, not 2 x 2
-    w.write("breaks/force", std::vector<double>{1, 2, 3, 4}, 2, 2);  // not a /breaks column
+    w.write("breaks/force", std::vector<double>{1, 2, 3, 4}, 2, 2);   // not a /breaks column
     w.commit();
   }
   const auto bad = RecordReader(path).layout_problems();

@@ -12,8 +12,8 @@
 namespace clastic::dem::testing {
 
 /// n balls at random (overlaps allowed) in a box; radii uniform in [r_lo, r_hi].
-inline Particles random_balls(std::size_t n, Box box, double r_lo, double r_hi,
-                              std::uint64_t seed, double vmax = 0) {
+inline Particles random_balls(std::size_t n, Box box, double r_lo, double r_hi, std::uint64_t seed,
+                              double vmax = 0) {
   std::mt19937_64 g(seed);
   auto u = [&g] { return double(g() >> 11) * 0x1.0p-53; };
   Particles p;
@@ -60,7 +60,7 @@ inline void expect_threads(const clastic::dem::System& s, std::size_t n) {
       << "the run planned " << (s.thread_split().empty() ? 0 : s.thread_split().size() - 1)
       << " ball range(s), not " << n;
   int team = 0;
-#pragma omp parallel num_threads(static_cast<int>(n))
+#pragma omp parallel num_threads(static_cast <int>(n))
   {
 #pragma omp single
     team = omp_get_num_threads();

@@ -3,9 +3,9 @@
 // decimal form finds awkward come back bitwise, and pass timing leaves the run unchanged.
 #include "clastic/core/error.hpp"
 #include "clastic/core/record.hpp"
+#include "clastic/dem/engine/system.hpp"
 #include "clastic/dem/io/ball_csv.hpp"
 #include "clastic/dem/io/granular20k.hpp"
-#include "clastic/dem/engine/system.hpp"
 
 #include <gtest/gtest.h>
 
@@ -40,10 +40,12 @@ std::uint64_t checksum(const BallFile& f) {
   const auto& p = f.balls;
   for (std::size_t b = 0; b < p.size(); ++b) {
     mix(std::uint64_t(p.id[b]));
-    for (int k = 0; k < 3; ++k) mix(bits(p.x[b][k]));
+    for (int k = 0; k < 3; ++k)
+      mix(bits(p.x[b][k]));
     mix(bits(p.r[b]));
     mix(bits(f.density[b]));
-    for (int k = 0; k < 3; ++k) mix(bits(p.v[b][k]));
+    for (int k = 0; k < 3; ++k)
+      mix(bits(p.v[b][k]));
   }
   return h;
 }
@@ -56,8 +58,7 @@ bool same(const BallFile& a, const BallFile& b) {
   return checksum(a) == checksum(b);
 }
 
-const std::string kGranular =
-    std::string(CLASTIC_SOURCE_DIR) + "/" + granular20k::initial_file;
+const std::string kGranular = std::string(CLASTIC_SOURCE_DIR) + "/" + granular20k::initial_file;
 
 } // namespace
 
@@ -98,7 +99,9 @@ TEST(BallRecord, AwkwardNumbersComeBackBitwise) {
   f.box.periodic = {true, false, true};
   const double tiny = std::numeric_limits<double>::denorm_min();
   const double big = std::numeric_limits<double>::max();
-  const Vec3 xs[] = {{0.1, -0.0, 1.0 / 3.0}, {tiny, -tiny, big}, {-big, 3.141592653589793, 1e22},
+  const Vec3 xs[] = {{0.1, -0.0, 1.0 / 3.0},
+                     {tiny, -tiny, big},
+                     {-big, 3.141592653589793, 1e22},
                      {0.0, 2.0e-308, -123456789.0125}};
   const double r[] = {0.5e-3, 1.0 / 7.0, 1e-12, 0.2};
   const double rho[] = {2500.0, 2650.0, 0.1, 1e4};
@@ -111,7 +114,8 @@ TEST(BallRecord, AwkwardNumbersComeBackBitwise) {
   const BallFile g = read_ball_file(path);
   EXPECT_TRUE(same(f, g));
   EXPECT_TRUE(std::signbit(g.balls.x[0].y)); // -0 stays -0
-  for (std::size_t b = 0; b < 4; ++b) EXPECT_EQ(bits(g.balls.m[b]), bits(f.balls.m[b]));
+  for (std::size_t b = 0; b < 4; ++b)
+    EXPECT_EQ(bits(g.balls.m[b]), bits(f.balls.m[b]));
   const RecordReader rr(path);
   EXPECT_EQ(rr.layout_problems(), std::vector<std::string>{}); // docs/records.md, layout 2
   EXPECT_EQ(rr.attribute("/", "kind"), "ball_state");

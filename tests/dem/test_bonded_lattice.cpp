@@ -4,8 +4,8 @@
 // that stays at rest with every bond intact, and a compression that breaks bonds where grains
 // are loaded (flawed bonds first).
 #include "clastic/core/error.hpp"
-#include "clastic/dem/samples/bonded_lattice.hpp"
 #include "clastic/dem/crush/crush.hpp"
+#include "clastic/dem/samples/bonded_lattice.hpp"
 
 #include <gtest/gtest.h>
 
@@ -204,7 +204,8 @@ TEST(BondedLattice, CompressionBreaksBondsWhereGrainsAreLoaded) {
     EXPECT_EQ(s.balls.grain[std::size_t(e.ball_j)], e.grain);
   }
   for (std::size_t k = 0; k < s.bonds.size(); ++k)
-    if (!s.bonds.alive[k] && s.bonds.normal_strength[k] < spec.strength.normal_strength) ++flawed_broken;
+    if (!s.bonds.alive[k] && s.bonds.normal_strength[k] < spec.strength.normal_strength)
+      ++flawed_broken;
   // Flawed bonds are 20 times weaker: they make up far more of the broken bonds than of all
   // bonds (30 % on average).
   const double flawed_share_all = double(lat.n_flawed) / double(lat.n_bonds);

@@ -3,8 +3,8 @@
 // histories, and bonds both intact and broken in play (issue 3 item 7).
 #include "clastic/dem/io/checkpoint.hpp"
 
-#include <gtest/gtest.h>
 #include <fmt/format.h>
+#include <gtest/gtest.h>
 
 #include <cstring>
 #include <filesystem>
@@ -29,7 +29,9 @@ std::string scene_text() {
                              0.004 + 0.002 * j, 0.0035 + 0.002 * k);
   for (int i = 0; i < 3; ++i) // free balls on the floor, under the falling cube
     balls += fmt::format("    - [{}, 0.006, 0.001, 0.001]\n", 0.0045 + 0.0021 * i);
-  return "particles:\n  max_overlap: 1.0e-9\n  lo: [0, 0, 0]\n  hi: [0.02, 0.02, 0.02]\n  balls:\n" + balls +
+  return "particles:\n  max_overlap: 1.0e-9\n  lo: [0, 0, 0]\n  hi: [0.02, 0.02, 0.02]\n  "
+         "balls:\n" +
+         balls +
          R"(contact: {kn: 1.0e4, ks: 8.0e3, mu: 0.4, gamma_n: 2.0e4}
 bonds: {kn: 1.0e4, ks: 8.0e3, normal_strength: 0.15, shear_strength: 0.08, gap: 1.0e-9}
 walls:
@@ -74,8 +76,11 @@ TEST(Checkpoint, ResumeAfterKillIsBitwiseIdentical) {
   ASSERT_EQ(c.system.step_count(), 1200);
   // The checkpointed state has what the test is about: frictional histories and both bond states.
   bool any_shear = false;
-  for (const Vec3& u : c.system.shear_history()) any_shear = any_shear || !(u == Vec3{});
-  EXPECT_TRUE(any_shear) << c.system.pairs().size() << " pairs, " << c.system.break_events().size() << " breaks, " << c.system.bonds.n_intact() << "/" << c.system.bonds.size() << " intact";
+  for (const Vec3& u : c.system.shear_history())
+    any_shear = any_shear || !(u == Vec3{});
+  EXPECT_TRUE(any_shear) << c.system.pairs().size() << " pairs, " << c.system.break_events().size()
+                         << " breaks, " << c.system.bonds.n_intact() << "/" << c.system.bonds.size()
+                         << " intact";
   EXPECT_GT(c.system.bonds.n_intact(), 0u);
   EXPECT_LT(c.system.bonds.n_intact(), c.system.bonds.size());
   out.stop_at_step = -1;
@@ -148,7 +153,8 @@ TEST(Checkpoint, AFlippedByteAnywhereIsAnIoErrorNamingTheFile) {
     RunState sb;
     ASSERT_NO_THROW(read_checkpoint(ckpt, b, sb)); // the intact file loads
   }
-  for (const std::size_t at : {std::size_t(60), bytes.size() / 2, bytes.size() - 9, bytes.size() - 1}) {
+  for (const std::size_t at :
+       {std::size_t(60), bytes.size() / 2, bytes.size() - 9, bytes.size() - 1}) {
     std::string bad = bytes;
     bad[at] = char(bad[at] ^ 0x04);
     std::ofstream(ckpt, std::ios::binary | std::ios::trunc) << bad;

@@ -29,7 +29,9 @@ constexpr double kE = 7.0e10, kNu = 0.25;
 const double kEstar = kE / (2 * (1 - kNu * kNu));
 const double kGstar = kE / (4 * (2 - kNu) * (1 + kNu));
 
-double mass(double r, double rho) { return rho * 4.0 / 3.0 * std::numbers::pi * r * r * r; }
+double mass(double r, double rho) {
+  return rho * 4.0 / 3.0 * std::numbers::pi * r * r * r;
+}
 
 struct Impact {
   double duration = 0, restitution = 0;
@@ -84,8 +86,8 @@ TEST(ContactHertzMindlin, NormalForceIsHertzOverlapToTheThreeHalves) {
   for (double delta : {1e-8, 1e-7, 1e-6, 1e-5}) {
     Vec3 shear{};
     ContactForce c;
-    ASSERT_TRUE((law.pair<false, false, false>({ri + rj - delta, 0, 0}, ri, rj, {}, {}, {}, {},
-                                               1.0, 1e-8, shear, c)));
+    ASSERT_TRUE((law.pair<false, false, false>({ri + rj - delta, 0, 0}, ri, rj, {}, {}, {}, {}, 1.0,
+                                               1e-8, shear, c)));
     const double ref = 4.0 / 3.0 * kEstar * std::sqrt(rstar) * std::pow(delta, 1.5);
     // delta = (ri + rj) - |d| loses the last bits of |d| ~ 1.6e-3: relative 1e-16 / delta.
     EXPECT_NEAR(c.fn / ref, 1.0, 1e-15 * (ri + rj) / delta + 1e-14) << delta;
@@ -100,8 +102,8 @@ TEST(ContactHertzMindlin, TangentialStiffnessIsMindlin) {
   Vec3 shear{};
   ContactForce c;
   const double v = 1e-3;
-  ASSERT_TRUE((law.pair<false, true, false>({ri + rj - delta, 0, 0}, ri, rj, {0, v, 0}, {}, {},
-                                            {}, 1.0, dt, shear, c)));
+  ASSERT_TRUE((law.pair<false, true, false>({ri + rj - delta, 0, 0}, ri, rj, {0, v, 0}, {}, {}, {},
+                                            1.0, dt, shear, c)));
   const double kt = 8 * kGstar * std::sqrt(rstar * delta);
   EXPECT_NEAR(-c.f.y / (v * dt) / kt, 1.0, 1e-9);
   EXPECT_NEAR(law.tangential_stiffness(delta, rstar) / kt, 1.0, 1e-15);
@@ -176,13 +178,22 @@ TEST(ContactHertzMindlin, BatchEqualsScalarBitwise) {
         Vec3 s = shear[k];
         ContactForce c;
         bool ok = false;
-        if (v && t) ok = law.pair<true, true, false>(d[k], ri[k], rj[k], vr[k], {}, wi, {}, meff[k], dt, s, c);
-        if (v && !t) ok = law.pair<true, false, false>(d[k], ri[k], rj[k], vr[k], {}, wi, {}, meff[k], dt, s, c);
-        if (!v && t) ok = law.pair<false, true, false>(d[k], ri[k], rj[k], vr[k], {}, wi, {}, meff[k], dt, s, c);
-        if (!v && !t) ok = law.pair<false, false, false>(d[k], ri[k], rj[k], vr[k], {}, wi, {}, meff[k], dt, s, c);
+        if (v && t)
+          ok =
+              law.pair<true, true, false>(d[k], ri[k], rj[k], vr[k], {}, wi, {}, meff[k], dt, s, c);
+        if (v && !t)
+          ok = law.pair<true, false, false>(d[k], ri[k], rj[k], vr[k], {}, wi, {}, meff[k], dt, s,
+                                            c);
+        if (!v && t)
+          ok = law.pair<false, true, false>(d[k], ri[k], rj[k], vr[k], {}, wi, {}, meff[k], dt, s,
+                                            c);
+        if (!v && !t)
+          ok = law.pair<false, false, false>(d[k], ri[k], rj[k], vr[k], {}, wi, {}, meff[k], dt, s,
+                                             c);
         ASSERT_TRUE(ok);
         const double got[] = {b2.fx[k], b2.fy[k], b2.fz[k]};
-        for (int a = 0; a < 3; ++a) EXPECT_EQ(std::memcmp(&got[a], &c.f[a], 8), 0) << k << " " << a;
+        for (int a = 0; a < 3; ++a)
+          EXPECT_EQ(std::memcmp(&got[a], &c.f[a], 8), 0) << k << " " << a;
         if (t) {
           const double tq[] = {b2.tx[k], b2.ty[k], b2.tz[k]};
           const double us[] = {b2.ux[k], b2.uy[k], b2.uz[k]};
@@ -309,7 +320,8 @@ TEST(ContactHertzMindlin, CheckpointResumeIsBitwise) {
   ASSERT_EQ(c.system.step_count(), 1200);
   ASSERT_TRUE(std::holds_alternative<HertzMindlinContact>(c.system.contact_law()));
   bool any_shear = false;
-  for (const Vec3& u : c.system.shear_history()) any_shear = any_shear || !(u == Vec3{});
+  for (const Vec3& u : c.system.shear_history())
+    any_shear = any_shear || !(u == Vec3{});
   EXPECT_TRUE(any_shear);
   out.stop_at_step = -1;
   ASSERT_TRUE(run_scene(c, sc, out, quiet));

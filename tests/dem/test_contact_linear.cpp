@@ -24,7 +24,8 @@ TEST(LinearContact, SwappingThePairFlipsForcesAndKeepsTorques) {
   for (int step = 0; step < 5; ++step) {
     ContactForce a, b;
     ASSERT_TRUE((linear_contact<true, true>(kLaw, d, ri, rj, vi, vj, wi, wj, kMeff, kDt, s_ij, a)));
-    ASSERT_TRUE((linear_contact<true, true>(kLaw, -d, rj, ri, vj, vi, wj, wi, kMeff, kDt, s_ji, b)));
+    ASSERT_TRUE(
+        (linear_contact<true, true>(kLaw, -d, rj, ri, vj, vi, wj, wi, kMeff, kDt, s_ji, b)));
     // Bitwise: every operation is mirrored exactly (negation is exact in IEEE arithmetic),
     // except sums of three terms taken in a different order; allow 4 ulp-scale relative error.
     for (int k = 0; k < 3; ++k) {
@@ -42,7 +43,8 @@ TEST(LinearContact, NormalForceIsSpringPlusDashpotWithoutClamp) {
   Vec3 s{};
   ContactForce c;
   // Separating at 1 m/s: the dashpot pulls more than the spring pushes (no clamp).
-  ASSERT_TRUE((linear_contact<true, false>(kLaw, d, ri, rj, {1, 0, 0}, {}, {}, {}, kMeff, kDt, s, c)));
+  ASSERT_TRUE(
+      (linear_contact<true, false>(kLaw, d, ri, rj, {1, 0, 0}, {}, {}, {}, kMeff, kDt, s, c)));
   const double expected = kLaw.kn * delta - kMeff * kLaw.gamma_n * 1.0;
   // The overlap r_i + r_j - |d| cancels: its rounding is ~eps (r_i + r_j) = 2.2e-19 m, i.e.
   // kn * 2.2e-19 = 4.4e-16 N on the spring term; 1e-15 N bounds it.
@@ -64,7 +66,7 @@ TEST(LinearContact, ShearSpringSlipsAtTheCoulombLimitAndStaysInThePlane) {
     ASSERT_TRUE((linear_contact<false, true>(law, d, r, r, vi, {}, {}, {}, kMeff, kDt, s, c)));
     const double ft = std::hypot(c.f.x, c.f.y);
     EXPECT_LE(ft, law.mu * fn * (1 + 1e-12));
-    EXPECT_EQ(s.z, 0.0); // rotated into the contact plane
+    EXPECT_EQ(s.z, 0.0);   // rotated into the contact plane
     EXPECT_LT(c.f.x, 0.0); // opposes the sliding
     last_ft = ft;
   }
@@ -103,7 +105,8 @@ TEST(LinearContact, ViscousSlipLeavesTheSpringTheLimitLessTheDashpot) {
   int slipping = 0;
   for (int step = 0; step < 2000; ++step) {
     ContactForce c;
-    ASSERT_TRUE((linear_contact<true, true>(law, d, r, r, {v, 0, 0}, {}, {}, {}, kMeff, kDt, s, c)));
+    ASSERT_TRUE(
+        (linear_contact<true, true>(law, d, r, r, {v, 0, 0}, {}, {}, {}, kMeff, kDt, s, c)));
     const double ft = std::hypot(c.f.x, c.f.y);
     EXPECT_LE(ft, lim * (1 + 1e-12));
     EXPECT_LT(c.f.x, 0.0);

@@ -1,8 +1,8 @@
 // A bond that breaks joins the contact pair list at once, without a neighbour rebuild
 // (System::insert_broken_pairs): the list must stay a superset of the touching pairs that are
 // not joined by an intact bond, as a fresh build would give.
-#include "clastic/dem/samples/bonded_lattice.hpp"
 #include "clastic/dem/engine/measures.hpp"
+#include "clastic/dem/samples/bonded_lattice.hpp"
 
 #include <gtest/gtest.h>
 
@@ -24,7 +24,8 @@ std::set<std::pair<std::uint32_t, std::uint32_t>> touching_unbonded(const System
   for (std::uint32_t i = 0; i < n; ++i)
     for (std::uint32_t j = i + 1; j < n; ++j) {
       Vec3 d = s.balls.x[i] - s.balls.x[j];
-      for (int a = 0; a < 3; ++a) d[a] -= len[a] * std::nearbyint(d[a] / len[a]);
+      for (int a = 0; a < 3; ++a)
+        d[a] -= len[a] * std::nearbyint(d[a] / len[a]);
       const double rs = s.balls.r[i] + s.balls.r[j];
       if (dot(d, d) < rs * rs && !intact.count({i, j})) out.insert({i, j});
     }
@@ -57,7 +58,8 @@ TEST(EngineBreaks, BrokenBondsJoinThePairListWithoutARebuild) {
       const auto i = std::uint32_t(s.break_events()[e].ball_i); // ids are indices here
       const auto j = std::uint32_t(s.break_events()[e].ball_j);
       bool listed = false;
-      for (std::uint32_t q = p.first[i]; q < p.first[i + 1]; ++q) listed = listed || p.j[q] == j;
+      for (std::uint32_t q = p.first[i]; q < p.first[i + 1]; ++q)
+        listed = listed || p.j[q] == j;
       EXPECT_TRUE(listed) << "bond " << i << "-" << j << " broke at step " << s.step_count();
     }
     if (s.n_rebuilds() == nreb) ++breaks_without_rebuild;
@@ -79,7 +81,8 @@ TEST(EngineBreaks, BrokenBondsJoinThePairListWithoutARebuild) {
     for (std::size_t q = 1; q < p.size(); ++q)
       ASSERT_TRUE(p.i[q - 1] < p.i[q] || (p.i[q - 1] == p.i[q] && p.j[q - 1] < p.j[q])) << q;
     for (std::uint32_t b = 0; b < s.balls.size(); ++b)
-      for (std::uint32_t k2 = p.first[b]; k2 < p.first[b + 1]; ++k2) ASSERT_EQ(p.i[k2], b);
+      for (std::uint32_t k2 = p.first[b]; k2 < p.first[b + 1]; ++k2)
+        ASSERT_EQ(p.i[k2], b);
     ASSERT_EQ(p.first.back(), p.size());
   }
   ASSERT_GT(s.break_events().size(), 10u);

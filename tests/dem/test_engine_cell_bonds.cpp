@@ -17,9 +17,9 @@ using namespace clastic::dem;
 
 namespace {
 
-constexpr int kN = 5;          // 5^3 balls
-constexpr double kA = 1.0e-3;  // lattice spacing [m]
-constexpr double kKn = 5000;   // bond stiffness, normal and shear [N/m]
+constexpr int kN = 5;         // 5^3 balls
+constexpr double kA = 1.0e-3; // lattice spacing [m]
+constexpr double kKn = 5000;  // bond stiffness, normal and shear [N/m]
 
 // Bonds between lattice neighbours (the periodic ones included), reference length the
 // initial nearest-image distance: the lattice starts stress-free and at rest.
@@ -37,7 +37,8 @@ System bonded_lattice() {
         const std::uint32_t a = site(i, j, k);
         for (const std::uint32_t b : {site(i + 1, j, k), site(i, j + 1, k), site(i, j, k + 1)}) {
           Vec3 d = s.balls.x[a] - s.balls.x[b];
-          for (int c = 0; c < 3; ++c) d[c] -= len[c] * std::nearbyint(d[c] / len[c]);
+          for (int c = 0; c < 3; ++c)
+            d[c] -= len[c] * std::nearbyint(d[c] / len[c]);
           s.bonds.add(std::min(a, b), std::max(a, b), norm(d), kKn, kKn, 10.0, 10.0);
         }
       }
@@ -56,7 +57,8 @@ TEST(EngineCellBonds, ServoReachesTheTargetOnTheStressThatIncludesBonds) {
   // 20 kPa: an edge strain of sigma a / kn = 4e-3 in the bonds (0.02 N each, far below their
   // 10 N strength). Rate cap 1/s: at least 2000 steps of compression.
   const double target = 20e3;
-  for (int ax = 0; ax < 3; ++ax) s.set_cell_stress_control(ax, target, 1.0);
+  for (int ax = 0; ax < 3; ++ax)
+    s.set_cell_stress_control(ax, target, 1.0);
   s.init();
   s.run(10000); // settled after 2000 steps
   const Measures m = measure(s);
@@ -64,19 +66,21 @@ TEST(EngineCellBonds, ServoReachesTheTargetOnTheStressThatIncludesBonds) {
   EXPECT_EQ(s.bonds.n_intact(), s.bonds.size());
   // At rest the servo holds the target to round-off: measured 9e-15 on each axis (the bound
   // was 1 %).
-  for (int ax = 0; ax < 3; ++ax) EXPECT_NEAR(m.stress[ax] / target, 1.0, 1e-12) << "axis " << ax;
+  for (int ax = 0; ax < 3; ++ax)
+    EXPECT_NEAR(m.stress[ax] / target, 1.0, 1e-12) << "axis " << ax;
   // The strain it took: sigma = kn eps / a for a simple cubic lattice of bonds.
   const double eps = 1.0 - s.box.length().x / (kN * kA);
   EXPECT_NEAR(eps, target * kA / kKn, 0.05 * target * kA / kKn);
 
   // Work ledger: the cell's work is the bonds' strain energy, the kinetic energy and the local
-  // damping (the balls start at rest; the jitter makes them move a little). The ledger takes the stress of each step's force pass times that step's strain
-  // increment (a left Riemann sum of sigma dV): with the strain reached in no fewer than 2000
-  // steps its error is below 1/2000 of the work, so the balance must hold to 1e-3.
+  // damping (the balls start at rest; the jitter makes them move a little). The ledger takes the
+  // stress of each step's force pass times that step's strain increment (a left Riemann sum of
+  // sigma dV): with the strain reached in no fewer than 2000 steps its error is below 1/2000 of the
+  // work, so the balance must hold to 1e-3.
   const EnergyLedger& led = s.energy();
   ASSERT_GT(led.boundary_work, 0.0);
   const double stored = m.bond_energy + m.kinetic_energy + led.local_damping;
   EXPECT_NEAR(stored / led.boundary_work, 1.0, 1e-3)
-      << "bond " << m.bond_energy << " KE " << m.kinetic_energy << " damping "
-      << led.local_damping << " work " << led.boundary_work;
+      << "bond " << m.bond_energy << " KE " << m.kinetic_energy << " damping " << led.local_damping
+      << " work " << led.boundary_work;
 }

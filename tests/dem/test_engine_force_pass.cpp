@@ -62,8 +62,8 @@ template <bool V, bool T> void check_batch(std::uint64_t seed) {
     const In& c = in[k];
     Vec3 us = c.u;
     ContactForce cf;
-    ASSERT_TRUE((linear_contact<V, T>(kLaw, c.d, c.ri, c.rj, c.vi, c.vj, c.wi, c.wj, c.meff, kDt,
-                                      us, cf)));
+    ASSERT_TRUE(
+        (linear_contact<V, T>(kLaw, c.d, c.ri, c.rj, c.vi, c.vj, c.wi, c.wj, c.meff, kDt, us, cf)));
     // Bitwise: EXPECT_EQ on doubles compares exactly.
     EXPECT_EQ(b.fx[k], cf.f.x) << k;
     EXPECT_EQ(b.fy[k], cf.f.y) << k;
@@ -129,7 +129,8 @@ std::size_t max_pairs_per_ball(const System& s) {
 
 std::size_t n_touching(const System& s) {
   std::size_t c = 0;
-  for (const auto& rq : s.pair_reaction()) c += rq.f == Vec3{} ? 0 : 1;
+  for (const auto& rq : s.pair_reaction())
+    c += rq.f == Vec3{} ? 0 : 1;
   return c;
 }
 
@@ -158,7 +159,7 @@ TEST(EngineForcePass, BatchedPassEqualsTheScalarPassBitwise) {
   clastic::dem::testing::expect_threads(b, 2);
   EXPECT_GT(a.n_rebuilds(), 1);
   EXPECT_GT(n_touching(a), std::size_t(100)); // a loose gas, but contacts to compare
-  EXPECT_GT(b.energy().friction, 0.0); // sliding happened
+  EXPECT_GT(b.energy().friction, 0.0);        // sliding happened
   expect_same_state(a, b);
 }
 
@@ -235,8 +236,9 @@ TEST(EngineForcePass, UnevenEmptyAndMovedThreadRangesGiveTheOneThreadState) {
 TEST(EngineForcePass, AThreadSplitThatDoesNotCoverTheBallsIsRejected) {
   System s = packing(false);
   const std::size_t n = s.balls.size();
-  for (const auto& bad : {std::vector<std::size_t>{0}, std::vector<std::size_t>{1, n},
-                          std::vector<std::size_t>{0, n - 1}, std::vector<std::size_t>{0, 9, 5, n}}) {
+  for (const auto& bad :
+       {std::vector<std::size_t>{0}, std::vector<std::size_t>{1, n},
+        std::vector<std::size_t>{0, n - 1}, std::vector<std::size_t>{0, 9, 5, n}}) {
     try {
       s.set_thread_split(bad);
       ADD_FAILURE() << "accepted a split of " << bad.size() << " entries";

@@ -66,7 +66,8 @@ Box box_of(std::array<bool, 3> periodic, Vec3 hi) {
 
 // Periodic, open, mixed; one box only two contact reaches wide along y (every cell a
 // neighbour there).
-const std::array<bool, 3> kKinds[] = {{true, true, true}, {false, false, false}, {true, false, true}};
+const std::array<bool, 3> kKinds[] = {
+    {true, true, true}, {false, false, false}, {true, false, true}};
 
 } // namespace
 
@@ -120,14 +121,16 @@ TEST(EngineSceneGrid, OverlapCheckNamesTheFirstPairOfTheAllPairsOrder) {
         const Vec3 d = nearest_separation(box, p.x[i], p.x[j]);
         const double ov = p.r[i] + p.r[j] - norm(d);
         if (ov > 0.01 * std::min(p.r[i], p.r[j]))
-          want = "balls " + std::to_string(p.id[i]) + " and " + std::to_string(p.id[j]) + " overlap";
+          want =
+              "balls " + std::to_string(p.id[i]) + " and " + std::to_string(p.id[j]) + " overlap";
       }
     ASSERT_FALSE(want.empty());
     try {
       check_overlaps(p, box, 0.01, sec);
       FAIL() << "overlaps accepted";
     } catch (const InputError& e) {
-      EXPECT_NE(std::string(e.what()).find(want), std::string::npos) << e.what() << "\nwant " << want;
+      EXPECT_NE(std::string(e.what()).find(want), std::string::npos)
+          << e.what() << "\nwant " << want;
     }
   }
 }

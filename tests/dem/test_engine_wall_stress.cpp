@@ -53,7 +53,7 @@ TEST(EngineWallStress, WallAndLoveWeberStressAgreeOnASettledSample) {
   measure_row(s, series);
   ASSERT_EQ(series.n_walls, 6u);
   const Measures m = measure(s, walled_volume(s));
-  ASSERT_GT(m.n_contacts, 150); // a packing, not a gas
+  ASSERT_GT(m.n_contacts, 150);  // a packing, not a gas
   ASSERT_LT(m.unbalanced, 0.01); // at rest: what the identity needs
   for (std::size_t w = 0; w < 6; ++w) {
     const double sw = series.sigma_wall[w], lw = series.sigma_wall_lw[w];

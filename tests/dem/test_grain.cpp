@@ -1,7 +1,7 @@
 // Grain geometry: lattice counts and shapes against closed-form lattice geometry (the counts
 // and shapes tabulated in docs/grains.md, section 1).
-#include "clastic/dem/grains/grain.hpp"
 #include "clastic/dem/engine/random.hpp"
+#include "clastic/dem/grains/grain.hpp"
 
 #include <Eigen/Dense>
 #include <gtest/gtest.h>

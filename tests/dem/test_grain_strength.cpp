@@ -1,8 +1,8 @@
 // Bond strengths: the flaw scheme's statistics against their closed forms, the user
 // distributions' moments, determinism, and the declared `bond_strength` section.
 #include "clastic/core/input.hpp"
-#include "clastic/dem/grains/grain_strength.hpp"
 #include "clastic/dem/engine/random.hpp"
+#include "clastic/dem/grains/grain_strength.hpp"
 
 #include <gtest/gtest.h>
 

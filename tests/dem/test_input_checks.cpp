@@ -7,8 +7,8 @@
 
 #include "dem_fixtures.hpp"
 
-#include <gtest/gtest.h>
 #include <fmt/format.h>
+#include <gtest/gtest.h>
 
 #include <cmath>
 #include <filesystem>
@@ -39,7 +39,9 @@ std::string read_error(const std::string& text) {
   return "no error";
 }
 
-bool has(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
+bool has(const std::string& s, const std::string& part) {
+  return s.find(part) != std::string::npos;
+}
 
 std::string temp_path(const std::string& name) {
   return (std::filesystem::temp_directory_path() /
@@ -99,7 +101,8 @@ TEST(InputChecks, BallOutsideTheOpenBoxBeyondTheMarginIsNamed) {
 TEST(InputChecks, NonFiniteFieldsOfAParticleCsvAreNamed) {
   const std::string csv = temp_path("balls.csv");
   const std::string yaml = temp_path("scene.yaml");
-  std::ofstream(yaml) << "particles: {file: " << csv << "}\ncontact: {kn: 1.0e4}\nrun: {steps: 1}\n";
+  std::ofstream(yaml) << "particles: {file: " << csv
+                      << "}\ncontact: {kn: 1.0e4}\nrun: {steps: 1}\n";
   const std::string head = "# box 0 0.01 0 0.01 0 0.01\nid,x,y,z,radius,density,vx,vy,vz\n"
                            "0,0.002,0.005,0.005,0.001,2650,0,0,0\n";
   const std::pair<std::string, std::string> cases[] = {
@@ -136,7 +139,8 @@ TEST(InputChecks, FixedTimeStepAboveTheCriticalOneIsRefused) {
   const double m = 2650.0 * 4.0 / 3.0 * std::numbers::pi * 1e-9;
   const double crit = std::sqrt(m / 1.0e4);
   auto with_dt = [&](double dt, const std::string& more = "") {
-    return scene("[0.005, 0.005, 0.005, 0.001]", fmt::format("time: {{dt: {:.17g}{}}}\n", dt, more));
+    return scene("[0.005, 0.005, 0.005, 0.001]",
+                 fmt::format("time: {{dt: {:.17g}{}}}\n", dt, more));
   };
   Scene ok = read_scene(*InputFile::parse(with_dt(0.999 * crit), "scene.yaml"));
   EXPECT_NO_THROW(init_scene(ok));
@@ -150,12 +154,13 @@ TEST(InputChecks, FixedTimeStepAboveTheCriticalOneIsRefused) {
     EXPECT_TRUE(has(msg, fmt::format("above the critical time step {:.4g} s", crit))) << msg;
   }
   // The explicit override is accepted and stated among the parameters of the record.
-  Scene forced = read_scene(
-      *InputFile::parse(with_dt(1e-3, ", allow_unstable_dt: true"), "scene.yaml"));
+  Scene forced =
+      read_scene(*InputFile::parse(with_dt(1e-3, ", allow_unstable_dt: true"), "scene.yaml"));
   EXPECT_NO_THROW(init_scene(forced));
   bool stated = false;
   for (const auto& v : forced.values)
-    for (const auto& [k, val] : v.listing()) stated = stated || (k == "time.allow_unstable_dt" && val == "true");
+    for (const auto& [k, val] : v.listing())
+      stated = stated || (k == "time.allow_unstable_dt" && val == "true");
   EXPECT_TRUE(stated);
 }
 
@@ -170,11 +175,14 @@ TEST(InputChecks, ABallLeavingTheOpenBoxStopsTheRunNamingIt) {
   init_scene(sc);
   System& s = sc.system;
   std::vector<double> xk{0.005};
-  while (xk.back() <= 0.02) xk.push_back(xk.back() + 1.0e-6 * 50);
+  while (xk.back() <= 0.02)
+    xk.push_back(xk.back() + 1.0e-6 * 50);
   const long out = long(xk.size()) - 1;
-  for (int k = 0; k < 3; ++k) xk.push_back(xk.back() + 1.0e-6 * 50);
+  for (int k = 0; k < 3; ++k)
+    xk.push_back(xk.back() + 1.0e-6 * 50);
   try {
-    for (long k = 0; k < 1000; ++k) s.step();
+    for (long k = 0; k < 1000; ++k)
+      s.step();
     FAIL() << "the ball left the box unnoticed";
   } catch (const NumericalError& e) {
     const std::string m = e.what();
@@ -198,7 +206,8 @@ TEST(InputChecks, ANonFiniteStateStopsTheRunNamingStepBallAndQuantity) {
   s.set_time_step(1e-6);
   s.set_skin(1e-4);
   s.init();
-  for (int k = 0; k < 3; ++k) s.step();
+  for (int k = 0; k < 3; ++k)
+    s.step();
   System spin = s;
   s.balls.v[1].y = std::nan("");
   try {
@@ -240,7 +249,8 @@ TEST(InputChecks, NeighbourGridIsBoundedAndItsListExact) {
       const Vec3 d = p.x[i] - p.x[j];
       if (dot(d, d) < reach * reach) ref.insert({i, j});
     }
-  for (std::size_t q = 0; q < pl.size(); ++q) got.insert({pl.i[q], pl.j[q]});
+  for (std::size_t q = 0; q < pl.size(); ++q)
+    got.insert({pl.i[q], pl.j[q]});
   ASSERT_GT(ref.size(), 100u);
   EXPECT_TRUE(ref.count({300, 301}));
   EXPECT_EQ(got, ref);

@@ -3,8 +3,8 @@
 // without breakage, quasi-static loading.
 #include "test_lab_fixture.hpp"
 
-#include "clastic/dem/lab/lab_input.hpp"
 #include "clastic/dem/io/vtk.hpp"
+#include "clastic/dem/lab/lab_input.hpp"
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
@@ -19,7 +19,9 @@ namespace {
 using testing::packed_sample;
 using testing::small_control;
 
-std::size_t axis_col(int wall) { return std::size_t(wall); }
+std::size_t axis_col(int wall) {
+  return std::size_t(wall);
+}
 
 /// Mean wall stress of axis a at row r.
 double axis_stress(const LabSeries& s, std::size_t r, int a) {
@@ -31,7 +33,8 @@ TEST(LabIsotropic, ServoReachesThePressureAndHoldsInEquilibrium) {
   EXPECT_EQ(ps.packing.stop_reason, "target");
   const std::size_t r = ps.series.rows() - 1;
   // The hold criterion: every axis within 1 % of 2 MPa, unbalanced force ratio below 0.01.
-  for (int a = 0; a < 3; ++a) EXPECT_NEAR(axis_stress(ps.series, r, a), 2e6, 0.01 * 2e6) << a;
+  for (int a = 0; a < 3; ++a)
+    EXPECT_NEAR(axis_stress(ps.series, r, a), 2e6, 0.01 * 2e6) << a;
   EXPECT_LT(ps.series["unbalanced"][r], 0.01);
   // The grid packed: the grains touch (coordination above the 12 bonds' contribution alone is
   // not asked; contacts between grains exist and e fell from the grid's value).
@@ -136,7 +139,8 @@ TEST(LabProbe, StrainControlHoldsConstantPressure) {
 
 /// 1D compression of a copy of the packed sample at 50 /s to a vertical stress of `sv` or an
 /// axial strain of `max_strain`.
-LabSeries oedometer(double bond_strength, double sv, double max_strain, StageResult* res = nullptr) {
+LabSeries oedometer(double bond_strength, double sv, double max_strain,
+                    StageResult* res = nullptr) {
   const auto& ps = packed_sample(bond_strength);
   Sample s = ps.sample;
   LabReference ref = ps.ref;
@@ -176,10 +180,12 @@ TEST(LabOedometer, LateralStrainZeroAndBreakageGrowsWithStress) {
   // breakage is the engine's count of broken bonds at every row, that loading from 2 MPa to
   // sigma_v well above it breaks bonds, and that breakage rises with sigma_v (binned).
   const auto& b = s["breakage"];
-  for (std::size_t k = 1; k < s.rows(); ++k) EXPECT_GE(b[k], b[k - 1]);
+  for (std::size_t k = 1; k < s.rows(); ++k)
+    EXPECT_GE(b[k], b[k - 1]);
   EXPECT_GT(b.back(), b.front());
   std::size_t mid = 0;
-  while (mid < s.rows() && s["sigma_1"][mid] < 0.5 * (s["sigma_1"][0] + s["sigma_1"].back())) ++mid;
+  while (mid < s.rows() && s["sigma_1"][mid] < 0.5 * (s["sigma_1"][0] + s["sigma_1"].back()))
+    ++mid;
   EXPECT_LT(b[mid], b.back());
 }
 
@@ -237,7 +243,8 @@ TEST(LabSnapshots, OneSnapshotPerRowCadenceWithAnIndex) {
   EXPECT_EQ(ser.rows(), 21u);
   ASSERT_EQ(snaps.entries().size(), 4u);
   EXPECT_TRUE(std::filesystem::exists(snaps.pvd_path()));
-  for (const auto& e : snaps.entries()) EXPECT_TRUE(std::filesystem::exists(dir / e.file));
+  for (const auto& e : snaps.entries())
+    EXPECT_TRUE(std::filesystem::exists(dir / e.file));
   std::filesystem::remove_all(dir);
 }
 
@@ -298,8 +305,8 @@ TEST(LabSample, ABallBeyondTheWallsStopsTheRunNamingIt) {
       s.system.step();
       ADD_FAILURE() << "a ball beyond the walls' bounds stepped on";
     } catch (const NumericalError& e) {
-      EXPECT_NE(std::string(e.what()).find(fmt::format("ball {} (index 5) left the domain",
-                                                       s.system.balls.id[5])),
+      EXPECT_NE(std::string(e.what()).find(
+                    fmt::format("ball {} (index 5) left the domain", s.system.balls.id[5])),
                 std::string::npos)
           << e.what();
     }

@@ -133,7 +133,8 @@ TEST(LabFan, RecordHoldsOneGroupPerProbe) {
   setup.stages = {testing::isotropic_stage(2e6)};
   run.probes = run_fan(ps.sample, setup.fan, setup.control, ps.ref, 2);
   const std::string path =
-      (std::filesystem::temp_directory_path() / ("lab_fan_" + std::to_string(mpi::rank()) + ".h5")).string();
+      (std::filesystem::temp_directory_path() / ("lab_fan_" + std::to_string(mpi::rank()) + ".h5"))
+          .string();
   {
     RecordWriter w(path, "lab");
     write_lab_record(w, setup, ps.sample, run);
@@ -141,7 +142,7 @@ TEST(LabFan, RecordHoldsOneGroupPerProbe) {
   }
   RecordReader r(path);
   EXPECT_EQ(r.layout_problems(), std::vector<std::string>{}); // docs/records.md, layout 2
-  EXPECT_EQ(r.reals("series/step"), ps.series["step"]);      // int64, the same steps
+  EXPECT_EQ(r.reals("series/step"), ps.series["step"]);       // int64, the same steps
   EXPECT_EQ(r.integer_attribute("/", "n_balls"), std::int64_t(ps.sample.system.balls.size()));
   EXPECT_EQ(r.reals("series/p").size(), ps.series.rows());
   EXPECT_EQ(r.shape("series/sigma_wall"), (std::vector<std::size_t>{ps.series.rows(), 6}));

@@ -59,8 +59,10 @@ inline const PackedSample& packed_sample(double bond_strength = 5.0, double p0 =
   // preparation does the same): the packed state is bitwise the same for every bond strength.
   BondList& b = ps.sample.system.bonds;
   const std::vector<double> tensile = b.normal_strength, shear = b.shear_strength;
-  for (auto& x : b.normal_strength) x *= 1e6;
-  for (auto& x : b.shear_strength) x *= 1e6;
+  for (auto& x : b.normal_strength)
+    x *= 1e6;
+  for (auto& x : b.shear_strength)
+    x *= 1e6;
   ps.packing = run_stage(ps.sample, isotropic_stage(p0), 0, small_control(), ps.ref, ps.series);
   b.normal_strength = tensile;
   b.shear_strength = shear;

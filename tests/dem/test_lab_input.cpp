@@ -66,8 +66,8 @@ TEST(LabInput, UnknownStageTypeNamedWithLine) {
 }
 
 TEST(LabInput, StrainControlOnAPathWhereSigma1FallsIsRejected) {
-  const std::string m =
-      message_of(replaced(kGood, "{name: h, dp: -1, dq: 1}", "{name: h, dp: -1, dq: 1, control: strain}"));
+  const std::string m = message_of(
+      replaced(kGood, "{name: h, dp: -1, dq: 1}", "{name: h, dp: -1, dq: 1, control: strain}"));
   EXPECT_NE(m.find("lab.yaml:15"), std::string::npos) << m;
   EXPECT_NE(m.find("control"), std::string::npos) << m;
   EXPECT_NE(m.find("control: stress"), std::string::npos) << m;
@@ -75,7 +75,8 @@ TEST(LabInput, StrainControlOnAPathWhereSigma1FallsIsRejected) {
 
 TEST(LabInput, RelationsBetweenKeys) {
   // pressure and ocr together
-  std::string m = message_of(replaced(kGood, "name: unload, ocr: 2", "name: unload, ocr: 2, pressure: 1.0e+6"));
+  std::string m =
+      message_of(replaced(kGood, "name: unload, ocr: 2", "name: unload, ocr: 2, pressure: 1.0e+6"));
   EXPECT_NE(m.find("lab.yaml:7"), std::string::npos) << m;
   EXPECT_NE(m.find("exactly one of pressure, ocr"), std::string::npos) << m;
   // no stop criterion on a loading stage

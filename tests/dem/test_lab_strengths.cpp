@@ -67,7 +67,11 @@ stages:
   - {type: isotropic, pressure: 1.0e+6}
 )";
   // The file must exist for the reader; an empty one suffices (it is not opened here).
-  { FILE* f = std::fopen("lab_strengths_test.sample", "w"); ASSERT_NE(f, nullptr); std::fclose(f); }
+  {
+    FILE* f = std::fopen("lab_strengths_test.sample", "w");
+    ASSERT_NE(f, nullptr);
+    std::fclose(f);
+  }
   const LabSetup s = read_lab_setup(*InputFile::parse(base, "lab.yaml"));
   ASSERT_TRUE(s.strength_override.has_value());
   EXPECT_EQ(s.strength_override->scheme, StrengthScheme::Constant);

@@ -60,5 +60,6 @@ TEST(MeasureBonds, BrokenBondCarriesNoStress) {
   const System s = stretched_bond(0.05); // 0.1 N tension > 0.05 N strength: breaks at init
   ASSERT_EQ(s.break_events().size(), 1u);
   const Measures m = measure(s);
-  for (int c = 0; c < 6; ++c) EXPECT_EQ(m.stress[c], 0.0) << "component " << c;
+  for (int c = 0; c < 6; ++c)
+    EXPECT_EQ(m.stress[c], 0.0) << "component " << c;
 }

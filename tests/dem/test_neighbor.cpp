@@ -41,7 +41,8 @@ PairSet brute_force(const Particles& p, const Box& box, double skin) {
 
 PairSet listed(const PairList& pl) {
   PairSet out;
-  for (std::size_t q = 0; q < pl.size(); ++q) out.insert({pl.i[q], pl.j[q], int(pl.image[q])});
+  for (std::size_t q = 0; q < pl.size(); ++q)
+    out.insert({pl.i[q], pl.j[q], int(pl.image[q])});
   return out;
 }
 

@@ -49,8 +49,9 @@ bool same_state(const System& a, const System& b) {
             a.wall_states()[k].stress == b.wall_states()[k].stress;
   return walls && same_bits(a.balls.x, b.balls.x) && same_bits(a.balls.v, b.balls.v) &&
          same_bits(a.balls.w, b.balls.w) && same_bits(a.bonds.us, b.bonds.us) &&
-         same_bits(a.bonds.alive, b.bonds.alive) && same_bits(a.shear_history(), b.shear_history()) &&
-         a.dt() == b.dt() && a.step_count() == b.step_count();
+         same_bits(a.bonds.alive, b.bonds.alive) &&
+         same_bits(a.shear_history(), b.shear_history()) && a.dt() == b.dt() &&
+         a.step_count() == b.step_count();
 }
 
 bool same_evaluations(const CompactionSearch& a, const CompactionSearch& b) {
@@ -70,18 +71,18 @@ bool same_evaluations(const CompactionSearch& a, const CompactionSearch& b) {
 /// compaction ends where its creep at the stress falls below 1e-6 d per step instead of 1e-7
 /// (on a 20-grain trial: 90,200 steps instead of 243,000, e 0.3477 against 0.3481).
 PrepareSetup stressed_setup(double e0, double e_tolerance) {
-  const std::string yaml = fmt::format(
-      "grain: {{lattice: hcp, cutoff_ratio: 1.0, ball_diameter: 1.0e-4, seed: 7}}\n"
-      "bond_strength: {{scheme: flaws, normal_strength: 5, shear_strength: 5}}\n"
-      "sample:\n"
-      "  n_grains: 27\n"
-      "  e0: {}\n"
-      "  initial_stress: {}\n"
-      "  e_tolerance: {}\n"
-      "  kinetic_tolerance: 1.0e-6\n"
-      "  expansion_steps: 2000\n"
-      "  relax_steps: 4000\n",
-      e0, kTarget, e_tolerance);
+  const std::string yaml =
+      fmt::format("grain: {{lattice: hcp, cutoff_ratio: 1.0, ball_diameter: 1.0e-4, seed: 7}}\n"
+                  "bond_strength: {{scheme: flaws, normal_strength: 5, shear_strength: 5}}\n"
+                  "sample:\n"
+                  "  n_grains: 27\n"
+                  "  e0: {}\n"
+                  "  initial_stress: {}\n"
+                  "  e_tolerance: {}\n"
+                  "  kinetic_tolerance: 1.0e-6\n"
+                  "  expansion_steps: 2000\n"
+                  "  relax_steps: 4000\n",
+                  e0, kTarget, e_tolerance);
   auto f = InputFile::parse(yaml, "stressed_sample.yaml");
   return read_prepare_setup(*f);
 }
@@ -121,9 +122,11 @@ TEST(PrepareE0Stress, ReachableE0IsMetAtTheStressAfterTheFrictionIsRestored) {
       }
     }
     EXPECT_LE(long(c.evaluations.size()), su.sample.compaction_evaluations);
-    for (const auto& ev : c.evaluations) EXPECT_TRUE(ev.converged) << ev.friction;
+    for (const auto& ev : c.evaluations)
+      EXPECT_TRUE(ev.converged) << ev.friction;
     ASSERT_EQ(logged.size(), c.evaluations.size());
-    for (std::size_t k = 0; k < logged.size(); ++k) EXPECT_EQ(logged[k].e, c.evaluations[k].e);
+    for (std::size_t k = 0; k < logged.size(); ++k)
+      EXPECT_EQ(logged[k].e, c.evaluations[k].e);
   }
   {
     SCOPED_TRACE("e0 met by the sample kept, after the grains' friction is restored");
@@ -156,7 +159,8 @@ TEST(PrepareE0Stress, ReachableE0IsMetAtTheStressAfterTheFrictionIsRestored) {
     SCOPED_TRACE("at rest by both criteria, measured afresh (sample_prepare.hpp definitions)");
     sample_test::expect_at_rest(sys, su, p.sample.ball_diameter, /*require_contacts=*/true);
     ASSERT_EQ(p.stages.size(), 4u);
-    for (const auto& st : p.stages) EXPECT_TRUE(st.converged) << st.name;
+    for (const auto& st : p.stages)
+      EXPECT_TRUE(st.converged) << st.name;
   }
   {
     SCOPED_TRACE("record: every evaluation's mu_c and e, the kept one");
@@ -216,7 +220,8 @@ TEST(PrepareE0Stress, TooLooseE0IsAnInputErrorNamingBothEndsOfTheBracket) {
     EXPECT_NE(msg.find(fmt::format("e = {:.4f} with compaction_friction_max", logged[0].e)),
               std::string::npos)
         << msg;
-    EXPECT_NE(err.allowed().find(fmt::format("e0 <= {:.4f}", std::max(logged[0].e, logged[1].e) + su.sample.e_tolerance)),
+    EXPECT_NE(err.allowed().find(fmt::format("e0 <= {:.4f}", std::max(logged[0].e, logged[1].e) +
+                                                                 su.sample.e_tolerance)),
               std::string::npos)
         << msg;
   }
@@ -236,19 +241,23 @@ constexpr double kR = 0.5e-4; // the grains' ball radius [m]
 System spin_system(const std::vector<Vec3>& x, const std::vector<Vec3>& w,
                    const std::vector<std::array<std::uint32_t, 2>>& bonds, double mu) {
   System s;
-  for (std::size_t k = 0; k < x.size(); ++k) s.balls.add(std::int64_t(k), x[k], kR, 2650);
-  for (const auto& [a, b] : bonds) s.bonds.add(a, b, norm(x[a] - x[b]), 4e6, 4e6, 1, 1);
+  for (std::size_t k = 0; k < x.size(); ++k)
+    s.balls.add(std::int64_t(k), x[k], kR, 2650);
+  for (const auto& [a, b] : bonds)
+    s.bonds.add(a, b, norm(x[a] - x[b]), 4e6, 4e6, 1, 1);
   s.set_contact_law({4e6, 4e6, 0, 0, mu});
   s.set_time_step(1e-9);
   s.set_skin(1e-5);
   s.init();
-  for (std::size_t k = 0; k < x.size(); ++k) s.balls.w[k] = w[k];
+  for (std::size_t k = 0; k < x.size(); ++k)
+    s.balls.w[k] = w[k];
   return s;
 }
 
 double spin_energy(const System& s, const std::vector<std::size_t>& balls) {
   double e = 0;
-  for (std::size_t b : balls) e += 0.5 * dot(s.balls.w[b], s.balls.w[b]) / s.balls.inv_i[b];
+  for (std::size_t b : balls)
+    e += 0.5 * dot(s.balls.w[b], s.balls.w[b]) / s.balls.inv_i[b];
   return e;
 }
 

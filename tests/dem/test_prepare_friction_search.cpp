@@ -36,7 +36,8 @@ void expect_bisection(const CompactionSearch& s, double e0, double mu_max) {
   EXPECT_EQ(s.evaluations[1].friction, 0.0);
   double a = 0, b = mu_max, ea = s.evaluations[1].e, eb = s.evaluations[0].e;
   for (std::size_t k = 2; k < s.evaluations.size(); ++k) {
-    ASSERT_LT((ea - e0) * (eb - e0), 0.0) << "bracket without a sign change before evaluation " << k;
+    ASSERT_LT((ea - e0) * (eb - e0), 0.0)
+        << "bracket without a sign change before evaluation " << k;
     const double mid = s.evaluations[k].friction, em = s.evaluations[k].e;
     EXPECT_EQ(mid, 0.5 * (a + b)) << "evaluation " << k;
     if ((em - e0) * (ea - e0) > 0) {
@@ -53,8 +54,10 @@ void expect_bisection(const CompactionSearch& s, double e0, double mu_max) {
 void expect_best(const CompactionSearch& s, double e0) {
   for (std::size_t k = 0; k < s.evaluations.size(); ++k) {
     const double gap = std::abs(s.evaluations[k].e - e0), kept = std::abs(s.kept().e - e0);
-    if (k < s.best) EXPECT_GT(gap, kept) << k;
-    else EXPECT_GE(gap, kept) << k;
+    if (k < s.best)
+      EXPECT_GT(gap, kept) << k;
+    else
+      EXPECT_GE(gap, kept) << k;
   }
 }
 

@@ -39,7 +39,8 @@ TEST(Run, RecordLayoutUnitsAndBreakEvent) {
     w.commit();
   }
   RecordReader r(path);
-  for (const char* n : kSeriesNames) EXPECT_TRUE(r.has(std::string("series/") + n)) << n;
+  for (const char* n : kSeriesNames)
+    EXPECT_TRUE(r.has(std::string("series/") + n)) << n;
   EXPECT_EQ(r.attribute("series/p", "unit"), "Pa");
   EXPECT_EQ(r.attribute("series/time", "unit"), "s");
   EXPECT_EQ(r.attribute("series/kinetic_energy", "unit"), "J");

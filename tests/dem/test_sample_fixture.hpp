@@ -33,8 +33,8 @@ inline std::string small_sample_yaml(int n_grains, std::uint64_t seed, double in
 
 inline PrepareSetup small_setup(int n_grains, std::uint64_t seed, double initial_stress,
                                 double e0 = 0.5) {
-  auto f = InputFile::parse(small_sample_yaml(n_grains, seed, initial_stress, e0),
-                            "small_sample.yaml");
+  auto f =
+      InputFile::parse(small_sample_yaml(n_grains, seed, initial_stress, e0), "small_sample.yaml");
   return read_prepare_setup(*f);
 }
 

@@ -32,7 +32,7 @@ TEST(SampleInput, DefaultsAreThePapersPreparation) {
   auto f = InputFile::parse(kHead + std::string("  n_grains: 30\n"), "prep.yaml");
   const PrepareSetup s = read_prepare_setup(*f);
   EXPECT_EQ(s.sample.n_grains, 30);
-  EXPECT_EQ(s.sample.e0, 0.5);              // paper: macro void ratio 0.5
+  EXPECT_EQ(s.sample.e0, 0.5);               // paper: macro void ratio 0.5
   EXPECT_EQ(s.sample.stiffness_factor, 100); // paper: normal stiffness x100
   EXPECT_LT(s.sample.exo_ratio, 1.0);        // paper: exo-spheres slightly smaller
   EXPECT_EQ(s.seed, 3u);
@@ -71,8 +71,8 @@ TEST(SampleInput, OutOfRangeParametersAreErrors) {
   expect_has(error_of("  initial_stress: -1\n"), "sample.initial_stress");
   expect_has(error_of("  kinetic_tolerance: 0\n"), "sample.kinetic_tolerance");
   // A section the preparation does not read.
-  auto f = InputFile::parse(std::string(kHead) + "  n_grains: 3\ncrush:\n  n_grains: 3\n",
-                            "prep.yaml");
+  auto f =
+      InputFile::parse(std::string(kHead) + "  n_grains: 3\ncrush:\n  n_grains: 3\n", "prep.yaml");
   EXPECT_THROW((void)read_prepare_setup(*f), InputError);
 }
 

@@ -39,7 +39,8 @@ TEST(SamplePlace, SpheresDoNotOverlapAndStayInsideTheBox) {
       EXPECT_GE(c[i][a], 0.5 * d);
       EXPECT_LE(c[i][a], edge - 0.5 * d);
     }
-    for (int j = i + 1; j < n; ++j) dmin = std::min(dmin, norm(c[i] - c[j]));
+    for (int j = i + 1; j < n; ++j)
+      dmin = std::min(dmin, norm(c[i] - c[j]));
   }
   EXPECT_GE(dmin, d);
   // Unbiased: the placement is symmetric under reflections of the box, so the mean centre is
@@ -48,7 +49,8 @@ TEST(SamplePlace, SpheresDoNotOverlapAndStayInsideTheBox) {
   const double span = edge - d;
   for (int a = 0; a < 3; ++a) {
     double m = 0;
-    for (const auto& x : c) m += x[a];
+    for (const auto& x : c)
+      m += x[a];
     m /= n;
     EXPECT_NEAR(m, 0.5 * edge, 4 * span / std::sqrt(12.0 * n)) << "axis " << a;
   }
@@ -58,7 +60,8 @@ TEST(SamplePlace, SameSeedSamePlacementOtherSeedAnother) {
   const auto a = place_spheres(50, 1.0, 6.0, 11, 1000);
   const auto b = place_spheres(50, 1.0, 6.0, 11, 1000);
   const auto c = place_spheres(50, 1.0, 6.0, 12, 1000);
-  for (std::size_t i = 0; i < a.size(); ++i) EXPECT_TRUE(a[i] == b[i]);
+  for (std::size_t i = 0; i < a.size(); ++i)
+    EXPECT_TRUE(a[i] == b[i]);
   EXPECT_FALSE(a[0] == c[0]);
 }
 

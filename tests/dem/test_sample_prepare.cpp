@@ -46,7 +46,8 @@ bool same_state(const System& a, const System& b) {
   return walls && same_bits(a.balls.x, b.balls.x) && same_bits(a.balls.v, b.balls.v) &&
          same_bits(a.balls.w, b.balls.w) && same_bits(a.balls.f, b.balls.f) &&
          same_bits(a.balls.t, b.balls.t) && same_bits(a.bonds.us, b.bonds.us) &&
-         same_bits(a.bonds.alive, b.bonds.alive) && same_bits(a.bonds.normal_strength, b.bonds.normal_strength) &&
+         same_bits(a.bonds.alive, b.bonds.alive) &&
+         same_bits(a.bonds.normal_strength, b.bonds.normal_strength) &&
          same_bits(a.pairs().i, b.pairs().i) && same_bits(a.pairs().j, b.pairs().j) &&
          same_bits(a.shear_history(), b.shear_history()) && a.dt() == b.dt() &&
          a.step_count() == b.step_count() && a.time() == b.time();
@@ -66,7 +67,8 @@ void expect_well_made(const PreparedSample& p, const PrepareSetup& su) {
   {
     SCOPED_TRACE("every stage reaches its equilibrium criterion");
     ASSERT_EQ(p.stages.size(), 4u);
-    for (const auto& st : p.stages) EXPECT_TRUE(st.converged) << st.name;
+    for (const auto& st : p.stages)
+      EXPECT_TRUE(st.converged) << st.name;
     for (std::size_t k = 1; k < 4; ++k) {
       EXPECT_LT(p.stages[k].residual, su.sample.tolerance) << p.stages[k].name;
       EXPECT_LE(p.stages[k].kinetic_energy, p.stages[k].kinetic_limit) << p.stages[k].name;
@@ -101,7 +103,8 @@ void expect_well_made(const PreparedSample& p, const PrepareSetup& su) {
       const BondStrengths bs =
           draw_bond_strengths(su.bonds, kSmallGrainBonds, population_seed(su.seed, g));
       for (std::size_t b = 0; b < std::size_t(kSmallGrainBonds); ++b, ++k)
-        mismatched += sys.bonds.normal_strength[k] != bs.normal_strength[b] || sys.bonds.shear_strength[k] != bs.shear_strength[b] ||
+        mismatched += sys.bonds.normal_strength[k] != bs.normal_strength[b] ||
+                      sys.bonds.shear_strength[k] != bs.shear_strength[b] ||
                       sys.bonds.grain[k] != g;
     }
     EXPECT_EQ(mismatched, 0);
@@ -115,7 +118,8 @@ void expect_well_made(const PreparedSample& p, const PrepareSetup& su) {
       const double rs = sys.balls.r[i] + sys.balls.r[j];
       gg += norm(sys.pair_separation(q)) < rs && sys.balls.grain[i] != sys.balls.grain[j];
     }
-    for (const auto& ws : sys.wall_states()) wall += ws.n_contacts;
+    for (const auto& ws : sys.wall_states())
+      wall += ws.n_contacts;
     EXPECT_EQ(p.contacts.grain_grain, gg);
     EXPECT_EQ(p.contacts.wall, wall);
   }
@@ -133,10 +137,12 @@ TEST(SamplePrepare, ZeroInitialStressLeavesTheSampleAtRestInTheE0Box) {
     SCOPED_TRACE("e = e0: the walls never left the e0 box");
     // e0 -> edge (cube root) -> box volume -> e: a few roundings of 1e-16 each.
     EXPECT_NEAR(macro_void_ratio(p.sample), 0.5, 1e-12);
-    for (const auto& w : sys.walls) EXPECT_FALSE(w.servo);
+    for (const auto& w : sys.walls)
+      EXPECT_FALSE(w.servo);
     const double edge = box_edge_for(20, p.sample.grain_diameter, 0.5);
     const Vec3 L = box_size(sys);
-    for (int a = 0; a < 3; ++a) EXPECT_EQ(L[a], edge);
+    for (int a = 0; a < 3; ++a)
+      EXPECT_EQ(L[a], edge);
   }
   {
     SCOPED_TRACE("every ball inside the box");
@@ -220,7 +226,8 @@ TEST(SamplePrepare, ServoWallsCarryTheInitialStressAtRest) {
     const Vec3 L = box_size(sys);
     const Measures m = measure(sys, L.x * L.y * L.z);
     double wall_mean = 0;
-    for (const auto& ws : sys.wall_states()) wall_mean += ws.stress / 6;
+    for (const auto& ws : sys.wall_states())
+      wall_mean += ws.stress / 6;
     const double p_lw = (m.stress[0] + m.stress[1] + m.stress[2] + m.stress_walls[0] +
                          m.stress_walls[1] + m.stress_walls[2]) /
                         3;

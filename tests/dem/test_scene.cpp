@@ -40,7 +40,8 @@ TEST(Scene, GoodSceneEnablesOnlyNamedEffects) {
   EXPECT_FALSE(fx.tangential || fx.viscous || fx.gravity || fx.local_damping || fx.bonds);
   EXPECT_TRUE(sc.system.walls.empty());
   EXPECT_EQ(sc.run.n_steps, 10);
-  const Scene g = read_scene(*InputFile::parse(kBase + "gravity: {}\ndamping: {alpha: 0.5}\n", "s"));
+  const Scene g =
+      read_scene(*InputFile::parse(kBase + "gravity: {}\ndamping: {alpha: 0.5}\n", "s"));
   EXPECT_TRUE(g.system.effects().gravity);
   EXPECT_TRUE(g.system.effects().local_damping);
 }
@@ -55,8 +56,8 @@ TEST(Scene, UnknownKeyNamed) {
 
 TEST(Scene, TheOldBondStrengthKeyNamesItsNewName) {
   // Glossary: one name per quantity; `tensile_strength` of earlier scenes is `normal_strength`.
-  const std::string m = message_of(
-      kBase + "bonds: {kn: 1.0e4, ks: 1.0e4, tensile_strength: 1, shear_strength: 1}\n");
+  const std::string m =
+      message_of(kBase + "bonds: {kn: 1.0e4, ks: 1.0e4, tensile_strength: 1, shear_strength: 1}\n");
   EXPECT_NE(m.find("scene.yaml:9"), std::string::npos) << m;
   EXPECT_NE(m.find("bonds.tensile_strength"), std::string::npos) << m;
   EXPECT_NE(m.find("renamed to bonds.normal_strength"), std::string::npos) << m;
@@ -66,11 +67,11 @@ TEST(Scene, BadValueNamedWithAllowedRange) {
   const std::string m = message_of(kBase + "damping: {alpha: 1.5}\n");
   EXPECT_NE(m.find("damping.alpha"), std::string::npos) << m;
   EXPECT_NE(m.find("1.5"), std::string::npos) << m;
-  const std::string m2 = message_of(
-      std::string(kBase).replace(kBase.find("kn: 1.0e4"), 9, "kn: -3"));
+  const std::string m2 =
+      message_of(std::string(kBase).replace(kBase.find("kn: 1.0e4"), 9, "kn: -3"));
   EXPECT_NE(m2.find("contact.kn"), std::string::npos) << m2;
-  const std::string m3 = message_of(
-      std::string(kBase).replace(kBase.find("{kn: 1.0e4}"), 11, "{kn: 1.0e4, mu: 0.5}"));
+  const std::string m3 =
+      message_of(std::string(kBase).replace(kBase.find("{kn: 1.0e4}"), 11, "{kn: 1.0e4, mu: 0.5}"));
   EXPECT_NE(m3.find("ks > 0"), std::string::npos) << m3; // contact.kt was renamed ks (issue 18)
 }
 

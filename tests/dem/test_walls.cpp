@@ -1,8 +1,8 @@
 // Walls: a ball on an inclined wall starts to slide at tan(theta) = mu; a servo wall holds its
 // target stress; the critical time step of a two-ball contact; set-up rejects bad combinations.
 #include "clastic/dem/engine/measures.hpp"
-#include "clastic/dem/io/run.hpp"
 #include "clastic/dem/engine/system.hpp"
+#include "clastic/dem/io/run.hpp"
 
 #include "clastic/core/error.hpp"
 
@@ -180,10 +180,12 @@ TEST(PeriodicCell, ReachesATargetStressOnEveryAxis) {
   s.set_local_damping(0.7);
   s.set_time_step(2e-6);
   s.set_skin(0.05e-3);
-  for (int ax = 0; ax < 3; ++ax) s.set_cell_stress_control(ax, 2e3, 20.0);
+  for (int ax = 0; ax < 3; ++ax)
+    s.set_cell_stress_control(ax, 2e3, 20.0);
   s.init();
   s.run(60000);
   const auto m = measure(s);
-  for (int ax = 0; ax < 3; ++ax) EXPECT_NEAR(m.stress[ax] / 2e3, 1.0, 0.01) << "axis " << ax;
+  for (int ax = 0; ax < 3; ++ax)
+    EXPECT_NEAR(m.stress[ax] / 2e3, 1.0, 0.01) << "axis " << ax;
   EXPECT_LT(m.porosity, 0.7 - 0.05); // it was compressed
 }

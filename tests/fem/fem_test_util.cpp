@@ -46,11 +46,13 @@ ScratchDir::~ScratchDir() {
   std::filesystem::remove_all(path_, ec);
 }
 
-std::string ScratchDir::record() const { return (path_ / "run.h5").string(); }
+std::string ScratchDir::record() const {
+  return (path_ / "run.h5").string();
+}
 
 std::string ScratchDir::output(const std::string& more) const {
-  return fmt::format("output: {{directory: '{}', basename: run, vtu: false{}{}}}\n",
-                     path_.string(), more.empty() ? "" : ", ", more);
+  return fmt::format("output: {{directory: '{}', basename: run, vtu: false{}{}}}\n", path_.string(),
+                     more.empty() ? "" : ", ", more);
 }
 
 } // namespace clastic::fem::test

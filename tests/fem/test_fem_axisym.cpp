@@ -7,8 +7,8 @@
 #include "clastic/constitutive/element_test.hpp"
 #include "clastic/constitutive/mcc.hpp"
 
-#include <gtest/gtest.h>
 #include <fmt/format.h>
+#include <gtest/gtest.h>
 
 #include <cmath>
 #include <numbers>
@@ -80,7 +80,8 @@ SphereResult run_sphere(int degree, int refinements) {
 // a missing hoop term or weight gives an O(1) error, not a slower rate.
 TEST(FemAxisym, ThickSphereQ2ConvergesAtThirdOrder) {
   std::vector<SphereResult> res;
-  for (int r = 0; r < 5; ++r) res.push_back(run_sphere(2, r));
+  for (int r = 0; r < 5; ++r)
+    res.push_back(run_sphere(2, r));
   for (std::size_t i = 0; i < res.size(); ++i)
     std::printf("sphere Q2 refinement %zu: dofs %ld, error mean u_x %.3e, error ||u|| %.3e\n", i,
                 res[i].dofs, res[i].err_mean, res[i].err_l2);
@@ -92,7 +93,8 @@ TEST(FemAxisym, ThickSphereQ2ConvergesAtThirdOrder) {
 
 TEST(FemAxisym, ThickSphereQ1ConvergesAtSecondOrder) {
   std::vector<SphereResult> res;
-  for (int r = 1; r < 5; ++r) res.push_back(run_sphere(1, r));
+  for (int r = 1; r < 5; ++r)
+    res.push_back(run_sphere(1, r));
   for (std::size_t i = 0; i < res.size(); ++i)
     std::printf("sphere Q1 refinement %zu: dofs %ld, error mean u_x %.3e, error ||u|| %.3e\n",
                 i + 1, res[i].dofs, res[i].err_mean, res[i].err_l2);
@@ -108,18 +110,18 @@ constexpr double p0 = 1e5, ocr = 1.5, e0 = 0.6;
 /// The axisymmetric cylinder (radius 1, half height 1; y0 the mid-plane), axial y displaced by
 /// -ea ly over the run, the mantle x1 under `lateral` (a boundary item or a control).
 std::string cylinder(int n, double ea, const std::string& lateral, bool control) {
-  return fmt::format(
-      "mesh: {{dim: 2, axisymmetric: true, degree: 2, nx: 2, ny: 2}}\n"
-      "material: {{model: mcc, M: 1.25, lambda: 0.2, kappa: 0.02, nu: 0.25}}\n"
-      "initial_stress: {{kind: isotropic, p0: {}, ocr: {}, e0: {}}}\n"
-      "loading: {{t_end: 1, dt: {}, dt_max: {}, growth: 1}}\n"
-      "solver: {{tolerance: 1.0e-12}}\n"
-      "boundary:\n"
-      "  - {{face: x0, kind: displacement, component: x}}\n"
-      "  - {{face: y0, kind: displacement, component: y}}\n"
-      "  - {{face: y1, kind: displacement, component: y, rate: {}}}\n"
-      "{}{}\n",
-      p0, ocr, e0, 1.0 / n, 1.0 / n, -ea, control ? "controls:\n  - " : "  - ", lateral);
+  return fmt::format("mesh: {{dim: 2, axisymmetric: true, degree: 2, nx: 2, ny: 2}}\n"
+                     "material: {{model: mcc, M: 1.25, lambda: 0.2, kappa: 0.02, nu: 0.25}}\n"
+                     "initial_stress: {{kind: isotropic, p0: {}, ocr: {}, e0: {}}}\n"
+                     "loading: {{t_end: 1, dt: {}, dt_max: {}, growth: 1}}\n"
+                     "solver: {{tolerance: 1.0e-12}}\n"
+                     "boundary:\n"
+                     "  - {{face: x0, kind: displacement, component: x}}\n"
+                     "  - {{face: y0, kind: displacement, component: y}}\n"
+                     "  - {{face: y1, kind: displacement, component: y, rate: {}}}\n"
+                     "{}{}\n",
+                     p0, ocr, e0, 1.0 / n, 1.0 / n, -ea, control ? "controls:\n  - " : "  - ",
+                     lateral);
 }
 
 /// The driver's axial x, lateral y z in FE order (r, z = axial, theta): (s1, s0, s2, 0, 0, 0).
@@ -136,8 +138,7 @@ void expect_driver(const FemReport& rep, const constitutive::Stage& stage) {
   Vec6 s0 = Vec6::Zero();
   s0.head<3>().setConstant(p0);
   const auto initial = constitutive::mcc_state_from_stress(par, s0, ocr * p0, 1 + e0);
-  const constitutive::StepFunction law = [&](const constitutive::MaterialState& s,
-                                             const Vec6& de) {
+  const constitutive::StepFunction law = [&](const constitutive::MaterialState& s, const Vec6& de) {
     return constitutive::mcc_step(par, opt, s, de);
   };
   constitutive::DriverOptions dopt;
@@ -151,7 +152,8 @@ void expect_driver(const FemReport& rep, const constitutive::Stage& stage) {
     // 1e-8 relative, as the 3-D specimen (FE Newton 1e-12, driver 1e-12).
     EXPECT_LT((rep.steps[i].stress - sig).norm() / sig.norm(), 1e-8) << "step " << i;
     EXPECT_LT((rep.steps[i].strain - eps).norm() / eps.norm(), 1e-8) << "step " << i;
-    EXPECT_NEAR(rep.steps[i].internal[0], ref.steps[i].internal[0], 1e-8 * ref.steps[i].internal[0]) << "step " << i;
+    EXPECT_NEAR(rep.steps[i].internal[0], ref.steps[i].internal[0], 1e-8 * ref.steps[i].internal[0])
+        << "step " << i;
     EXPECT_LT(rep.steps[i].stress_spread, 1e-8 * p0) << "step " << i;
   }
   EXPECT_GT(rep.steps.back().yielded_fraction, 0.99);
@@ -162,26 +164,26 @@ void expect_driver(const FemReport& rep, const constitutive::Stage& stage) {
 TEST(FemAxisym, DrainedCylinderEqualsElementTestDriver) {
   const int n = 20;
   const double ea = 0.05;
-  const auto rep = run_yaml(
-      cylinder(n, ea, fmt::format("{{face: x1, kind: pressure, value: {}}}", p0), false));
+  const auto rep =
+      run_yaml(cylinder(n, ea, fmt::format("{{face: x1, kind: pressure, value: {}}}", p0), false));
   expect_driver(rep, constitutive::drained_triaxial_stage(constitutive::Target::EpsA, ea, n));
 }
 
 TEST(FemAxisym, ConstantPCylinderEqualsElementTestDriver) {
   const int n = 20;
   const double ea = 0.05;
-  const auto rep = run_yaml(cylinder(
-      n, ea, fmt::format("{{faces: [x1], hold: p, axial: y, pressure0: {}}}", p0), true));
+  const auto rep = run_yaml(
+      cylinder(n, ea, fmt::format("{{faces: [x1], hold: p, axial: y, pressure0: {}}}", p0), true));
   expect_driver(rep, constitutive::constant_p_stage(constitutive::Target::EpsA, ea, n));
 }
 
 TEST(FemAxisym, AxisNeedsZeroRadialDisplacement) {
-  const auto m = input_error(
-      "mesh: {dim: 2, axisymmetric: true}\n"
-      "material: {model: linear_elastic}\n"
-      "boundary:\n"
-      "  - {face: y0, kind: displacement, component: y}\n");
+  const auto m = input_error("mesh: {dim: 2, axisymmetric: true}\n"
+                             "material: {model: linear_elastic}\n"
+                             "boundary:\n"
+                             "  - {face: y0, kind: displacement, component: y}\n");
   EXPECT_NE(m.find("u_r = 0"), std::string::npos) << m;
-  const auto m3 = input_error("mesh: {dim: 3, axisymmetric: true}\nmaterial: {model: linear_elastic}\n");
+  const auto m3 =
+      input_error("mesh: {dim: 3, axisymmetric: true}\nmaterial: {model: linear_elastic}\n");
   EXPECT_NE(m3.find("dim: 2"), std::string::npos) << m3;
 }

@@ -9,8 +9,8 @@
 #include "clastic/core/input.hpp"
 #include "clastic/core/record.hpp"
 
-#include <gtest/gtest.h>
 #include <fmt/format.h>
+#include <gtest/gtest.h>
 
 #include <filesystem>
 #include <fstream>
@@ -30,7 +30,9 @@ const char* material =
     "material: {model: breakage_cam_clay, M: 1.25, M_yield: 1.0, lambda: 0.2, kappa: 0.02, "
     "nu: 0.25, p_B: 1.8e8, n_B: 0.7}\n";
 
-double rel(const Vec6& a, const Vec6& b) { return (a - b).norm() / b.norm(); }
+double rel(const Vec6& a, const Vec6& b) {
+  return (a - b).norm() / b.norm();
+}
 
 } // namespace
 
@@ -40,20 +42,20 @@ TEST(FemBreakage, DrainedSpecimenEqualsElementTestDriverAndRecordsBreakage) {
   const std::filesystem::path dir =
       std::filesystem::temp_directory_path() / fmt::format("clastic_fem_breakage_{}", ::getpid());
   std::filesystem::remove_all(dir);
-  const std::string yaml = fmt::format(
-      "mesh: {{dim: 3, degree: 1, nx: 1, ny: 1, nz: 1}}\n{}"
-      "initial_stress: {{kind: isotropic, p0: {}, ocr: {}, e0: {}}}\n"
-      "loading: {{t_end: 1, dt: {}, dt_max: {}, growth: 1}}\n"
-      "solver: {{tolerance: 1.0e-12}}\n"
-      "output: {{directory: '{}', basename: run, vtu_every: {}}}\n"
-      "boundary:\n"
-      "  - {{face: x0, kind: displacement, component: x}}\n"
-      "  - {{face: y0, kind: displacement, component: y}}\n"
-      "  - {{face: z0, kind: displacement, component: z}}\n"
-      "  - {{face: x1, kind: displacement, component: x, rate: {}}}\n"
-      "  - {{face: y1, kind: pressure, value: {}}}\n"
-      "  - {{face: z1, kind: pressure, value: {}}}\n",
-      material, p0, ocr, e0, 1.0 / n, 1.0 / n, dir.string(), n, -ea, p0, p0);
+  const std::string yaml =
+      fmt::format("mesh: {{dim: 3, degree: 1, nx: 1, ny: 1, nz: 1}}\n{}"
+                  "initial_stress: {{kind: isotropic, p0: {}, ocr: {}, e0: {}}}\n"
+                  "loading: {{t_end: 1, dt: {}, dt_max: {}, growth: 1}}\n"
+                  "solver: {{tolerance: 1.0e-12}}\n"
+                  "output: {{directory: '{}', basename: run, vtu_every: {}}}\n"
+                  "boundary:\n"
+                  "  - {{face: x0, kind: displacement, component: x}}\n"
+                  "  - {{face: y0, kind: displacement, component: y}}\n"
+                  "  - {{face: z0, kind: displacement, component: z}}\n"
+                  "  - {{face: x1, kind: displacement, component: x, rate: {}}}\n"
+                  "  - {{face: y1, kind: pressure, value: {}}}\n"
+                  "  - {{face: z1, kind: pressure, value: {}}}\n",
+                  material, p0, ocr, e0, 1.0 / n, 1.0 / n, dir.string(), n, -ea, p0, p0);
   const auto rep = run_yaml(yaml, MPI_COMM_WORLD, true);
   ASSERT_EQ(rep.status, RunStatus::Completed) << rep.message;
   ASSERT_EQ(rep.internal_names, (std::vector<std::string>{"pc", "breakage"}));

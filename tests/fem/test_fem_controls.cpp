@@ -10,8 +10,8 @@
 #include "clastic/core/error.hpp"
 #include "clastic/core/record.hpp"
 
-#include <gtest/gtest.h>
 #include <fmt/format.h>
+#include <gtest/gtest.h>
 
 #include <cmath>
 #include <string>
@@ -32,27 +32,28 @@ constitutive::MccParameters mcc_params() {
   return par;
 }
 
-double rel(const Vec6& a, const Vec6& b) { return (a - b).norm() / b.norm(); }
+double rel(const Vec6& a, const Vec6& b) {
+  return (a - b).norm() / b.norm();
+}
 
 /// The 3-D specimen (axial x, as the driver), rollers on x0 y0 z0, x1 displaced by -ea over
 /// the run, the lateral faces y1 z1 under the control `control` (a YAML flow map); `extra`
 /// (whole lines) follows the control: further control items or top-level keys.
 std::string specimen(int n, double ea, const std::string& control, const std::string& extra = "") {
-  return fmt::format(
-      "mesh: {{dim: 3, degree: 1, nx: 2, ny: 2, nz: 2}}\n"
-      "material: {{model: mcc, M: 1.25, lambda: 0.2, kappa: 0.02, nu: 0.25}}\n"
-      "initial_stress: {{kind: isotropic, p0: {}, ocr: {}, e0: {}}}\n"
-      "loading: {{t_end: 1, dt: {}, dt_max: {}, growth: 1}}\n"
-      "solver: {{tolerance: 1.0e-12}}\n"
-      "boundary:\n"
-      "  - {{face: x0, kind: displacement, component: x}}\n"
-      "  - {{face: y0, kind: displacement, component: y}}\n"
-      "  - {{face: z0, kind: displacement, component: z}}\n"
-      "  - {{face: x1, kind: displacement, component: x, rate: {}}}\n"
-      "controls:\n"
-      "  - {}\n"
-      "{}",
-      p0, ocr, e0, 1.0 / n, 1.0 / n, -ea, control, extra);
+  return fmt::format("mesh: {{dim: 3, degree: 1, nx: 2, ny: 2, nz: 2}}\n"
+                     "material: {{model: mcc, M: 1.25, lambda: 0.2, kappa: 0.02, nu: 0.25}}\n"
+                     "initial_stress: {{kind: isotropic, p0: {}, ocr: {}, e0: {}}}\n"
+                     "loading: {{t_end: 1, dt: {}, dt_max: {}, growth: 1}}\n"
+                     "solver: {{tolerance: 1.0e-12}}\n"
+                     "boundary:\n"
+                     "  - {{face: x0, kind: displacement, component: x}}\n"
+                     "  - {{face: y0, kind: displacement, component: y}}\n"
+                     "  - {{face: z0, kind: displacement, component: z}}\n"
+                     "  - {{face: x1, kind: displacement, component: x, rate: {}}}\n"
+                     "controls:\n"
+                     "  - {}\n"
+                     "{}",
+                     p0, ocr, e0, 1.0 / n, 1.0 / n, -ea, control, extra);
 }
 
 constitutive::ElementTestResult driver(const constitutive::Stage& stage) {
@@ -61,8 +62,7 @@ constitutive::ElementTestResult driver(const constitutive::Stage& stage) {
   Vec6 s0 = Vec6::Zero();
   s0.head<3>().setConstant(p0);
   const auto initial = constitutive::mcc_state_from_stress(par, s0, ocr * p0, 1 + e0);
-  const constitutive::StepFunction law = [&](const constitutive::MaterialState& s,
-                                             const Vec6& de) {
+  const constitutive::StepFunction law = [&](const constitutive::MaterialState& s, const Vec6& de) {
     return constitutive::mcc_step(par, opt, s, de);
   };
   constitutive::DriverOptions dopt;
@@ -99,7 +99,8 @@ void expect_equal(const FemReport& rep, const constitutive::ElementTestResult& r
 TEST(FemControls, ConstantPEqualsElementTestDriver) {
   const int n = 20;
   const double ea = 0.05;
-  const auto rep = run_yaml(specimen(n, ea, fmt::format("{{faces: [y1, z1], hold: p, pressure0: {}}}", p0)));
+  const auto rep =
+      run_yaml(specimen(n, ea, fmt::format("{{faces: [y1, z1], hold: p, pressure0: {}}}", p0)));
   expect_equal(rep, driver(constitutive::constant_p_stage(constitutive::Target::EpsA, ea, n)));
   for (const auto& s : rep.steps)
     EXPECT_NEAR(constitutive::mean_stress(s.stress), p0, 1e-9 * p0);
@@ -112,8 +113,7 @@ TEST(FemControls, StraightPathEqualsElementTestDriver) {
   const double ea = 0.05, k = 1.5;
   const auto rep = run_yaml(specimen(
       n, ea, fmt::format("{{faces: [y1, z1], hold: path, slope: {}, pressure0: {}}}", k, p0)));
-  expect_equal(rep,
-               driver(constitutive::stress_path_stage(k, constitutive::Target::EpsA, ea, n)));
+  expect_equal(rep, driver(constitutive::stress_path_stage(k, constitutive::Target::EpsA, ea, n)));
   for (const auto& s : rep.steps) {
     const double dp = constitutive::mean_stress(s.stress) - p0;
     EXPECT_NEAR(constitutive::deviator_q(s.stress), k * dp, 1e-9 * p0);
@@ -125,11 +125,12 @@ TEST(FemControls, StraightPathEqualsElementTestDriver) {
 TEST(FemControls, UndrainedEqualsElementTestDriver) {
   const int n = 20;
   const double ea = 0.05;
-  const auto rep = run_yaml(
-      specimen(n, ea, fmt::format("{{faces: [y1, z1], hold: eps_v, pressure0: {}}}", p0)));
+  const auto rep =
+      run_yaml(specimen(n, ea, fmt::format("{{faces: [y1, z1], hold: eps_v, pressure0: {}}}", p0)));
   expect_equal(rep,
                driver(constitutive::undrained_triaxial_stage(constitutive::Target::EpsA, ea, n)));
-  for (const auto& s : rep.steps) EXPECT_NEAR(constitutive::volumetric_strain(s.strain), 0, 1e-12);
+  for (const auto& s : rep.steps)
+    EXPECT_NEAR(constitutive::volumetric_strain(s.strain), 0, 1e-12);
 }
 
 // The Newton of the bordered system keeps the consistent tangent's quadratic convergence:
@@ -143,7 +144,8 @@ TEST(FemControls, BorderedNewtonConvergesQuadratically) {
   for (std::size_t i = 1; i < rep.steps.size(); ++i) {
     const auto& r = rep.steps[i].residuals;
     std::string seq;
-    for (double x : r) seq += fmt::format(" {:.2e}", x);
+    for (double x : r)
+      seq += fmt::format(" {:.2e}", x);
     for (std::size_t k = 0; k + 1 < r.size(); ++k) {
       if (r[k] > 1e-2 || r[k + 1] < 1e-13) continue;
       ++pairs;
@@ -192,10 +194,11 @@ TEST(FemControls, PressureThatDoesNoWorkIsAnInputError) {
 }
 
 // The record carries each control's pressure (series/control_pressure, rows = steps, one column
-// per control; one control is a 1-D series). Read back from the file, on the smooth specimen it is the driver's lateral
-// stress sigma_3 at every step and for every kind of hold (1e-8 relative, as expect_equal:
-// the file keeps the doubles unchanged, the difference is the two Newtons' tolerances), and
-// it equals the recorded lateral stress of the specimen itself (series/sigma yy and zz).
+// per control; one control is a 1-D series). Read back from the file, on the smooth specimen it is
+// the driver's lateral stress sigma_3 at every step and for every kind of hold (1e-8 relative, as
+// expect_equal: the file keeps the doubles unchanged, the difference is the two Newtons'
+// tolerances), and it equals the recorded lateral stress of the specimen itself (series/sigma yy
+// and zz).
 TEST(FemControls, RecordHoldsControlPressureOfEachHold) {
   using constitutive::Target;
   const int n = 20;
@@ -207,8 +210,7 @@ TEST(FemControls, RecordHoldsControlPressureOfEachHold) {
   const std::vector<Case> cases{
       {"p", fmt::format("{{faces: [y1, z1], hold: p, pressure0: {}}}", p0), "hold p on y1 z1",
        constitutive::constant_p_stage(Target::EpsA, ea, n)},
-      {"path",
-       fmt::format("{{faces: [y1, z1], hold: path, slope: {}, pressure0: {}}}", k, p0),
+      {"path", fmt::format("{{faces: [y1, z1], hold: path, slope: {}, pressure0: {}}}", k, p0),
        "hold path (slope 1.5) on y1 z1", constitutive::stress_path_stage(k, Target::EpsA, ea, n)},
       {"eps_v", fmt::format("{{faces: [y1, z1], hold: eps_v, pressure0: {}}}", p0),
        "hold eps_v on y1 z1", constitutive::undrained_triaxial_stage(Target::EpsA, ea, n)},
@@ -253,11 +255,11 @@ TEST(FemControls, RecordHoldsControlPressureOfEachHold) {
 TEST(FemControls, RecordHasOneColumnPerControl) {
   const int n = 10;
   const ScratchDir dir("control_record_two");
-  const auto rep = run_yaml(
-      specimen(n, 0.05, fmt::format("{{faces: [y1], hold: p, pressure0: {}}}", p0),
-               fmt::format("  - {{faces: [z1], hold: q, axial: z, pressure0: {}}}\n", p0) +
-                   dir.output()),
-      MPI_COMM_WORLD, true);
+  const auto rep =
+      run_yaml(specimen(n, 0.05, fmt::format("{{faces: [y1], hold: p, pressure0: {}}}", p0),
+                        fmt::format("  - {{faces: [z1], hold: q, axial: z, pressure0: {}}}\n", p0) +
+                            dir.output()),
+               MPI_COMM_WORLD, true);
   ASSERT_EQ(rep.status, RunStatus::Completed) << rep.message;
   const RecordReader r(dir.record());
   ASSERT_EQ(r.shape("series/control_pressure"), (std::vector<std::size_t>{n + 1u, 2u}));

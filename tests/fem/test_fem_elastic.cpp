@@ -2,8 +2,8 @@
 // thick-walled cylinder under internal pressure (Lame), with its convergence under refinement.
 #include "fem_test_util.hpp"
 
-#include <gtest/gtest.h>
 #include <fmt/format.h>
+#include <gtest/gtest.h>
 
 #include <cmath>
 #include <numbers>
@@ -29,13 +29,13 @@ void patch_test(int dim, int degree) {
   if (dim == 3)
     bcs += "  - {face: z0, kind: displacement, component: z}\n"
            "  - {face: z1, kind: pressure, rate: 3.0e5}\n";
-  const std::string yaml = fmt::format(
-      "mesh: {{dim: {}, degree: {}, nx: 3, ny: 3{}, distortion: 0.3, seed: 7}}\n"
-      "material: {{model: linear_elastic, E: {}, nu: {}}}\n"
-      "loading: {{t_end: 1, dt: 1, dt_max: 1}}\n"
-      "output: {{monitor_face: x1}}\n"
-      "boundary:\n{}",
-      dim, degree, dim == 3 ? ", nz: 3" : "", E, nu, bcs);
+  const std::string yaml =
+      fmt::format("mesh: {{dim: {}, degree: {}, nx: 3, ny: 3{}, distortion: 0.3, seed: 7}}\n"
+                  "material: {{model: linear_elastic, E: {}, nu: {}}}\n"
+                  "loading: {{t_end: 1, dt: 1, dt_max: 1}}\n"
+                  "output: {{monitor_face: x1}}\n"
+                  "boundary:\n{}",
+                  dim, degree, dim == 3 ? ", nz: 3" : "", E, nu, bcs);
   const auto rep = run_yaml(yaml);
   ASSERT_EQ(rep.status, RunStatus::Completed) << rep.message;
   const auto& s = rep.steps.back();
@@ -45,12 +45,15 @@ void patch_test(int dim, int degree) {
   double eps[3];
   for (int i = 0; i < 3; ++i)
     eps[i] = (sig[i] - nu * (sig[(i + 1) % 3] + sig[(i + 2) % 3])) / E;
-  for (int i = 0; i < 3; ++i) EXPECT_NEAR(s.stress[i], sig[i], 1e-9 * P[2]) << "component " << i;
-  for (int i = 3; i < 6; ++i) EXPECT_NEAR(s.stress[i], 0.0, 1e-9 * P[2]);
+  for (int i = 0; i < 3; ++i)
+    EXPECT_NEAR(s.stress[i], sig[i], 1e-9 * P[2]) << "component " << i;
+  for (int i = 3; i < 6; ++i)
+    EXPECT_NEAR(s.stress[i], 0.0, 1e-9 * P[2]);
   EXPECT_LT(s.stress_spread, 1e-8 * P[2]);
   // ||u||_L2^2 over the unit box for u_i = -eps_i x_i: sum eps_i^2 / 3.
   double u2 = 0;
-  for (int i = 0; i < dim; ++i) u2 += eps[i] * eps[i] / 3;
+  for (int i = 0; i < dim; ++i)
+    u2 += eps[i] * eps[i] / 3;
   EXPECT_NEAR(s.u_l2, std::sqrt(u2), 1e-9 * std::sqrt(u2));
   EXPECT_NEAR(s.settlement, eps[0], 1e-9 * std::abs(eps[0]));
   EXPECT_NEAR(s.load, P[0], 1e-9 * P[0]); // unit face
@@ -58,10 +61,18 @@ void patch_test(int dim, int degree) {
 
 } // namespace
 
-TEST(FemPatch, PlaneStrainQ1) { patch_test(2, 1); }
-TEST(FemPatch, PlaneStrainQ2) { patch_test(2, 2); }
-TEST(FemPatch, ThreeDQ1) { patch_test(3, 1); }
-TEST(FemPatch, ThreeDQ2) { patch_test(3, 2); }
+TEST(FemPatch, PlaneStrainQ1) {
+  patch_test(2, 1);
+}
+TEST(FemPatch, PlaneStrainQ2) {
+  patch_test(2, 2);
+}
+TEST(FemPatch, ThreeDQ1) {
+  patch_test(3, 1);
+}
+TEST(FemPatch, ThreeDQ2) {
+  patch_test(3, 2);
+}
 
 namespace {
 
@@ -116,7 +127,8 @@ LameResult run_lame(int degree, int refinements) {
 
 void lame_convergence(int degree, int r0, int n, double min_rate, double max_err) {
   std::vector<LameResult> res;
-  for (int r = r0; r < r0 + n; ++r) res.push_back(run_lame(degree, r));
+  for (int r = r0; r < r0 + n; ++r)
+    res.push_back(run_lame(degree, r));
   for (std::size_t i = 0; i < res.size(); ++i)
     std::printf("Lame Q%d refinement %zu: dofs %ld, error mean u_x %.3e, error ||u|| %.3e\n",
                 degree, r0 + i, res[i].dofs, res[i].err_mean, res[i].err_l2);
@@ -134,5 +146,9 @@ void lame_convergence(int degree, int r0, int n, double min_rate, double max_err
 // Displacement functionals of a smooth solution converge at least like the L2 error,
 // O(h^(k+1)) for Qk on a mapping of degree k (Ciarlet 1978); the thresholds leave 0.3 for
 // pre-asymptotic meshes.
-TEST(FemLame, PlaneStrainQ1ConvergesAtSecondOrder) { lame_convergence(1, 1, 4, 1.7, 1e-3); }
-TEST(FemLame, PlaneStrainQ2ConvergesAtThirdOrder) { lame_convergence(2, 0, 4, 2.7, 1e-5); }
+TEST(FemLame, PlaneStrainQ1ConvergesAtSecondOrder) {
+  lame_convergence(1, 1, 4, 1.7, 1e-3);
+}
+TEST(FemLame, PlaneStrainQ2ConvergesAtThirdOrder) {
+  lame_convergence(2, 0, 4, 2.7, 1e-5);
+}

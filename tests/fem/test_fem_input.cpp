@@ -13,7 +13,8 @@ const std::string elastic = "material: {model: linear_elastic}\n";
 
 void expect_has(const std::string& msg, const std::vector<std::string>& parts) {
   ASSERT_FALSE(msg.empty()) << "no InputError";
-  for (const auto& p : parts) EXPECT_NE(msg.find(p), std::string::npos) << msg << "\n  lacks: " << p;
+  for (const auto& p : parts)
+    EXPECT_NE(msg.find(p), std::string::npos) << msg << "\n  lacks: " << p;
 }
 
 } // namespace
@@ -68,7 +69,8 @@ TEST(FemInput, ShapeParametersMustBeUsed) {
   expect_has(input_error("mesh: {dim: 2, inner_radius: 0.3}\n" + elastic),
              {"mesh.inner_radius", "not used by shape: box"});
   expect_has(input_error("mesh: {dim: 2, shape: quarter_ring, inner_radius: 0.3, "
-                         "outer_radius: 0.2}\n" + elastic),
+                         "outer_radius: 0.2}\n" +
+                         elastic),
              {"mesh.outer_radius", "must exceed inner_radius"});
 }
 
@@ -79,8 +81,9 @@ TEST(FemInput, HistoryTable) {
   expect_has(input_error("mesh: {dim: 2}\n" + elastic +
                          "boundary:\n  - {face: x1, kind: pressure, table: [0, 0, 0, 1]}\n"),
              {"boundary[0].table", "times must increase"});
-  const auto cfg = config_from("mesh: {dim: 2}\n" + elastic +
-                               "boundary:\n  - {face: x1, kind: pressure, table: [0, 0, 1, 10, 3, 0]}\n");
+  const auto cfg =
+      config_from("mesh: {dim: 2}\n" + elastic +
+                  "boundary:\n  - {face: x1, kind: pressure, table: [0, 0, 1, 10, 3, 0]}\n");
   ASSERT_EQ(cfg.boundary.size(), 1u);
   EXPECT_DOUBLE_EQ(cfg.boundary[0].at(0.5), 5.0);
   EXPECT_DOUBLE_EQ(cfg.boundary[0].at(2.0), 5.0);

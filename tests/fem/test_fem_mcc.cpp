@@ -7,8 +7,8 @@
 #include "clastic/constitutive/mcc.hpp"
 #include "clastic/core/record.hpp"
 
-#include <gtest/gtest.h>
 #include <fmt/format.h>
+#include <gtest/gtest.h>
 
 #include <cmath>
 #include <filesystem>
@@ -29,7 +29,9 @@ constitutive::MccParameters mcc_params() {
   return par;
 }
 
-double rel(const Vec6& a, const Vec6& b) { return (a - b).norm() / b.norm(); }
+double rel(const Vec6& a, const Vec6& b) {
+  return (a - b).norm() / b.norm();
+}
 
 } // namespace
 
@@ -41,18 +43,18 @@ double rel(const Vec6& a, const Vec6& b) { return (a - b).norm() / b.norm(); }
 TEST(FemMcc, UndrainedSpecimenEqualsMaterialPointSequence) {
   const int n = 20;
   const double ea = 0.1; // total axial strain
-  const std::string yaml = fmt::format(
-      "mesh: {{dim: 3, degree: 2, nx: 2, ny: 2, nz: 2}}\n{}"
-      "initial_stress: {{kind: isotropic, p0: {}, ocr: {}, e0: {}}}\n"
-      "loading: {{t_end: 1, dt: {}, dt_max: {}, growth: 1}}\n"
-      "boundary:\n"
-      "  - {{face: x0, kind: displacement, component: x}}\n"
-      "  - {{face: y0, kind: displacement, component: y}}\n"
-      "  - {{face: z0, kind: displacement, component: z}}\n"
-      "  - {{face: x1, kind: displacement, component: x, rate: {}}}\n"
-      "  - {{face: y1, kind: displacement, component: y, rate: {}}}\n"
-      "  - {{face: z1, kind: displacement, component: z, rate: {}}}\n",
-      material, p0, ocr, e0, 1.0 / n, 1.0 / n, ea / 2, ea / 2, -ea);
+  const std::string yaml =
+      fmt::format("mesh: {{dim: 3, degree: 2, nx: 2, ny: 2, nz: 2}}\n{}"
+                  "initial_stress: {{kind: isotropic, p0: {}, ocr: {}, e0: {}}}\n"
+                  "loading: {{t_end: 1, dt: {}, dt_max: {}, growth: 1}}\n"
+                  "boundary:\n"
+                  "  - {{face: x0, kind: displacement, component: x}}\n"
+                  "  - {{face: y0, kind: displacement, component: y}}\n"
+                  "  - {{face: z0, kind: displacement, component: z}}\n"
+                  "  - {{face: x1, kind: displacement, component: x, rate: {}}}\n"
+                  "  - {{face: y1, kind: displacement, component: y, rate: {}}}\n"
+                  "  - {{face: z1, kind: displacement, component: z, rate: {}}}\n",
+                  material, p0, ocr, e0, 1.0 / n, 1.0 / n, ea / 2, ea / 2, -ea);
   const auto rep = run_yaml(yaml);
   ASSERT_EQ(rep.status, RunStatus::Completed) << rep.message;
   ASSERT_EQ(rep.steps.size(), static_cast<std::size_t>(n + 1));
@@ -72,7 +74,8 @@ TEST(FemMcc, UndrainedSpecimenEqualsMaterialPointSequence) {
     yielded = yielded || r.plastic;
     const auto& s = rep.steps[static_cast<std::size_t>(i)];
     EXPECT_LT(rel(s.stress, state.stress), 1e-8) << "step " << i;
-    EXPECT_NEAR(s.internal[0], constitutive::pc_of(state), 1e-8 * constitutive::pc_of(state)) << "step " << i;
+    EXPECT_NEAR(s.internal[0], constitutive::pc_of(state), 1e-8 * constitutive::pc_of(state))
+        << "step " << i;
     EXPECT_LT(s.stress_spread, 1e-8 * p0) << "step " << i << ": not homogeneous";
     EXPECT_EQ(s.cutbacks, 0);
   }
@@ -83,19 +86,18 @@ namespace {
 
 std::string drained_yaml(int n, double ea, int nx, int degree, double ocr_) {
   // Axial direction x, as in the element-test driver; cell pressure p0 on y1 and z1.
-  return fmt::format(
-      "mesh: {{dim: 3, degree: {}, nx: {}, ny: {}, nz: {}}}\n{}"
-      "initial_stress: {{kind: isotropic, p0: {}, ocr: {}, e0: {}}}\n"
-      "loading: {{t_end: 1, dt: {}, dt_max: {}, growth: 1}}\n"
-      "solver: {{tolerance: 1.0e-12}}\n"
-      "boundary:\n"
-      "  - {{face: x0, kind: displacement, component: x}}\n"
-      "  - {{face: y0, kind: displacement, component: y}}\n"
-      "  - {{face: z0, kind: displacement, component: z}}\n"
-      "  - {{face: x1, kind: displacement, component: x, rate: {}}}\n"
-      "  - {{face: y1, kind: pressure, value: {}}}\n"
-      "  - {{face: z1, kind: pressure, value: {}}}\n",
-      degree, nx, nx, nx, material, p0, ocr_, e0, 1.0 / n, 1.0 / n, -ea, p0, p0);
+  return fmt::format("mesh: {{dim: 3, degree: {}, nx: {}, ny: {}, nz: {}}}\n{}"
+                     "initial_stress: {{kind: isotropic, p0: {}, ocr: {}, e0: {}}}\n"
+                     "loading: {{t_end: 1, dt: {}, dt_max: {}, growth: 1}}\n"
+                     "solver: {{tolerance: 1.0e-12}}\n"
+                     "boundary:\n"
+                     "  - {{face: x0, kind: displacement, component: x}}\n"
+                     "  - {{face: y0, kind: displacement, component: y}}\n"
+                     "  - {{face: z0, kind: displacement, component: z}}\n"
+                     "  - {{face: x1, kind: displacement, component: x, rate: {}}}\n"
+                     "  - {{face: y1, kind: pressure, value: {}}}\n"
+                     "  - {{face: z1, kind: pressure, value: {}}}\n",
+                     degree, nx, nx, nx, material, p0, ocr_, e0, 1.0 / n, 1.0 / n, -ea, p0, p0);
 }
 
 } // namespace
@@ -116,8 +118,7 @@ TEST(FemMcc, DrainedSpecimenEqualsElementTestDriver) {
   Vec6 s0 = Vec6::Zero();
   s0.head<3>().setConstant(p0);
   const auto initial = constitutive::mcc_state_from_stress(par, s0, ocr * p0, 1 + e0);
-  const constitutive::StepFunction law = [&](const constitutive::MaterialState& s,
-                                             const Vec6& de) {
+  const constitutive::StepFunction law = [&](const constitutive::MaterialState& s, const Vec6& de) {
     return constitutive::mcc_step(par, opt, s, de);
   };
   constitutive::DriverOptions dopt;
@@ -130,7 +131,8 @@ TEST(FemMcc, DrainedSpecimenEqualsElementTestDriver) {
   for (std::size_t i = 1; i < ref.steps.size(); ++i) {
     EXPECT_LT(rel(rep.steps[i].stress, ref.steps[i].sigma), 1e-8) << "step " << i;
     EXPECT_LT(rel(rep.steps[i].strain, ref.steps[i].eps), 1e-8) << "step " << i;
-    EXPECT_NEAR(rep.steps[i].internal[0], ref.steps[i].internal[0], 1e-8 * ref.steps[i].internal[0]);
+    EXPECT_NEAR(rep.steps[i].internal[0], ref.steps[i].internal[0],
+                1e-8 * ref.steps[i].internal[0]);
   }
   EXPECT_GT(rep.steps.back().yielded_fraction, 0.99);
 }
@@ -147,7 +149,8 @@ TEST(FemMcc, NewtonConvergesQuadratically) {
   for (std::size_t i = 1; i < rep.steps.size(); ++i) {
     const auto& r = rep.steps[i].residuals;
     std::string seq;
-    for (double x : r) seq += fmt::format(" {:.2e}", x);
+    for (double x : r)
+      seq += fmt::format(" {:.2e}", x);
     std::printf("step %zu residuals%s\n", i, seq.c_str());
     for (std::size_t k = 0; k + 1 < r.size(); ++k) {
       if (r[k] > 1e-2 || r[k + 1] < 1e-13) continue;
@@ -165,18 +168,17 @@ TEST(FemMcc, NewtonConvergesQuadratically) {
 namespace {
 
 std::string softening_specimen() {
-  return fmt::format(
-      "mesh: {{dim: 3, degree: 1, nx: 2, ny: 2, nz: 2}}\n{}"
-      "initial_stress: {{kind: isotropic, p0: {}, ocr: 10, e0: {}}}\n"
-      "loading: {{t_end: 1, dt: 0.1, dt_max: 0.1, dt_min: 1.0e-3}}\n"
-      "boundary:\n"
-      "  - {{face: x0, kind: displacement, component: x}}\n"
-      "  - {{face: y0, kind: displacement, component: y}}\n"
-      "  - {{face: z0, kind: displacement, component: z}}\n"
-      "  - {{face: x1, kind: pressure, value: {}, rate: 8.0e5}}\n"
-      "  - {{face: y1, kind: pressure, value: {}}}\n"
-      "  - {{face: z1, kind: pressure, value: {}}}\n",
-      material, p0, e0, p0, p0, p0);
+  return fmt::format("mesh: {{dim: 3, degree: 1, nx: 2, ny: 2, nz: 2}}\n{}"
+                     "initial_stress: {{kind: isotropic, p0: {}, ocr: 10, e0: {}}}\n"
+                     "loading: {{t_end: 1, dt: 0.1, dt_max: 0.1, dt_min: 1.0e-3}}\n"
+                     "boundary:\n"
+                     "  - {{face: x0, kind: displacement, component: x}}\n"
+                     "  - {{face: y0, kind: displacement, component: y}}\n"
+                     "  - {{face: z0, kind: displacement, component: z}}\n"
+                     "  - {{face: x1, kind: pressure, value: {}, rate: 8.0e5}}\n"
+                     "  - {{face: y1, kind: pressure, value: {}}}\n"
+                     "  - {{face: z1, kind: pressure, value: {}}}\n",
+                     material, p0, e0, p0, p0, p0);
 }
 
 } // namespace
@@ -189,7 +191,8 @@ TEST(FemMcc, SofteningUnderStressControlEndsWithClearStatus) {
   // (dry side, p = 2.9e5 < pc / 2): the run must stop before the axial stress exceeds it.
   const double q_peak = 5.66e5;
   for (const auto& s : rep.steps) {
-    for (int k = 0; k < 6; ++k) ASSERT_TRUE(std::isfinite(s.stress[k]));
+    for (int k = 0; k < 6; ++k)
+      ASSERT_TRUE(std::isfinite(s.stress[k]));
     EXPECT_LT(constitutive::deviator_q(s.stress), q_peak);
   }
   EXPECT_GT(rep.steps.size(), 3u);

@@ -13,8 +13,8 @@
 #include "fem_restraint_check.hpp"
 #include "fem_test_util.hpp"
 
-#include <gtest/gtest.h>
 #include <fmt/format.h>
+#include <gtest/gtest.h>
 
 #include <cmath>
 #include <numbers>

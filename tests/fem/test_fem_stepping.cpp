@@ -6,8 +6,8 @@
 
 #include "clastic/constitutive/mcc.hpp"
 
-#include <gtest/gtest.h>
 #include <fmt/format.h>
+#include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstdio>
@@ -28,14 +28,13 @@ constexpr double p0 = 1e5, ocr = 1.5, e0 = 0.6;
 // and the last step is shortened to end at t_end: on an elastic problem (every step easy) with
 // dt 0.1, growth 2, dt_max 0.4 the steps end at 0.1, 0.3, 0.7, 1.0.
 TEST(FemStepping, StepGrowsAfterEasySteps) {
-  const auto rep = run_yaml(
-      "mesh: {dim: 2, degree: 1}\n"
-      "material: {model: linear_elastic, E: 1.0e8, nu: 0.3}\n"
-      "loading: {t_end: 1, dt: 0.1, dt_max: 0.4, growth: 2}\n"
-      "boundary:\n"
-      "  - {face: x0, kind: displacement, component: x}\n"
-      "  - {face: y0, kind: displacement, component: y}\n"
-      "  - {face: x1, kind: pressure, rate: 1.0e5}\n");
+  const auto rep = run_yaml("mesh: {dim: 2, degree: 1}\n"
+                            "material: {model: linear_elastic, E: 1.0e8, nu: 0.3}\n"
+                            "loading: {t_end: 1, dt: 0.1, dt_max: 0.4, growth: 2}\n"
+                            "boundary:\n"
+                            "  - {face: x0, kind: displacement, component: x}\n"
+                            "  - {face: y0, kind: displacement, component: y}\n"
+                            "  - {face: x1, kind: pressure, rate: 1.0e5}\n");
   ASSERT_EQ(rep.status, RunStatus::Completed) << rep.message;
   const std::vector<double> t{0, 0.1, 0.3, 0.7, 1.0};
   ASSERT_EQ(rep.steps.size(), t.size());
@@ -57,20 +56,20 @@ TEST(FemStepping, StepGrowsAfterEasySteps) {
 // in the history (a trial state committed, u not restored) would break the sequence.
 TEST(FemStepping, RejectedStepsAreRolledBack) {
   const double rate = 0.1; // axial strain per unit pseudo-time
-  const auto rep = run_yaml(fmt::format(
-      "mesh: {{dim: 3, degree: 1, nx: 1, ny: 1, nz: 1}}\n"
-      "material: {{model: mcc, M: 1.25, lambda: 0.2, kappa: 0.02, nu: 0.25}}\n"
-      "integrator: {{method: implicit, max_iterations: 1}}\n"
-      "initial_stress: {{kind: isotropic, p0: {}, ocr: {}, e0: {}}}\n"
-      "loading: {{t_end: 0.25, dt: 0.25, dt_max: 0.25, growth: 2, dt_min: 1.0e-6}}\n"
-      "boundary:\n"
-      "  - {{face: x0, kind: displacement, component: x}}\n"
-      "  - {{face: y0, kind: displacement, component: y}}\n"
-      "  - {{face: z0, kind: displacement, component: z}}\n"
-      "  - {{face: x1, kind: displacement, component: x, rate: {}}}\n"
-      "  - {{face: y1, kind: displacement, component: y, rate: {}}}\n"
-      "  - {{face: z1, kind: displacement, component: z, rate: {}}}\n",
-      p0, ocr, e0, -rate, rate / 2, rate / 2));
+  const auto rep = run_yaml(
+      fmt::format("mesh: {{dim: 3, degree: 1, nx: 1, ny: 1, nz: 1}}\n"
+                  "material: {{model: mcc, M: 1.25, lambda: 0.2, kappa: 0.02, nu: 0.25}}\n"
+                  "integrator: {{method: implicit, max_iterations: 1}}\n"
+                  "initial_stress: {{kind: isotropic, p0: {}, ocr: {}, e0: {}}}\n"
+                  "loading: {{t_end: 0.25, dt: 0.25, dt_max: 0.25, growth: 2, dt_min: 1.0e-6}}\n"
+                  "boundary:\n"
+                  "  - {{face: x0, kind: displacement, component: x}}\n"
+                  "  - {{face: y0, kind: displacement, component: y}}\n"
+                  "  - {{face: z0, kind: displacement, component: z}}\n"
+                  "  - {{face: x1, kind: displacement, component: x, rate: {}}}\n"
+                  "  - {{face: y1, kind: displacement, component: y, rate: {}}}\n"
+                  "  - {{face: z1, kind: displacement, component: z, rate: {}}}\n",
+                  p0, ocr, e0, -rate, rate / 2, rate / 2));
   ASSERT_EQ(rep.status, RunStatus::Completed) << rep.message;
 
   constitutive::MccParameters par;
@@ -94,7 +93,8 @@ TEST(FemStepping, RejectedStepsAreRolledBack) {
     state = r.state;
     yielded = yielded || r.plastic;
     EXPECT_LT((s.stress - state.stress).norm(), 1e-8 * state.stress.norm()) << "step " << i;
-    EXPECT_NEAR(s.internal[0], constitutive::pc_of(state), 1e-8 * constitutive::pc_of(state)) << "step " << i;
+    EXPECT_NEAR(s.internal[0], constitutive::pc_of(state), 1e-8 * constitutive::pc_of(state))
+        << "step " << i;
   }
   std::printf("rolled back: %zu steps, %d after cut-backs\n", rep.steps.size() - 1, cut_steps);
   EXPECT_TRUE(yielded);
@@ -110,20 +110,21 @@ TEST(FemStepping, RejectedStepsAreRolledBack) {
 // would cause in an elastic layer of the initial stiffness, K = v p / kappa).
 TEST(FemStepping, GeostaticLayerIsAtRest) {
   const double B = 2, H = 4, gamma = 2e4, qs = 5e4, k0 = 0.5;
-  const auto rep = run_yaml(fmt::format(
-      "mesh: {{dim: 2, degree: 2, lx: {}, ly: {}, nx: 2, ny: 4}}\n"
-      "material: {{model: mcc, M: 1.25, lambda: 0.2, kappa: 0.02, nu: 0.25}}\n"
-      "initial_stress: {{kind: geostatic, unit_weight: {}, surcharge: {}, k0: {}, ocr: 1.5, e0: 0.6}}\n"
-      "loading: {{t_end: 1, dt: 0.5, dt_max: 0.5}}\n"
-      "solver: {{tolerance: 1.0e-12}}\n"
-      "output: {{monitor_face: y0}}\n"
-      "boundary:\n"
-      "  - {{face: x0, kind: displacement, component: x}}\n"
-      "  - {{face: x1, kind: displacement, component: x}}\n"
-      "  - {{face: y0, kind: displacement, component: x}}\n"
-      "  - {{face: y0, kind: displacement, component: y}}\n"
-      "  - {{face: y1, kind: pressure, value: {}}}\n",
-      B, H, gamma, qs, k0, qs));
+  const auto rep =
+      run_yaml(fmt::format("mesh: {{dim: 2, degree: 2, lx: {}, ly: {}, nx: 2, ny: 4}}\n"
+                           "material: {{model: mcc, M: 1.25, lambda: 0.2, kappa: 0.02, nu: 0.25}}\n"
+                           "initial_stress: {{kind: geostatic, unit_weight: {}, surcharge: {}, k0: "
+                           "{}, ocr: 1.5, e0: 0.6}}\n"
+                           "loading: {{t_end: 1, dt: 0.5, dt_max: 0.5}}\n"
+                           "solver: {{tolerance: 1.0e-12}}\n"
+                           "output: {{monitor_face: y0}}\n"
+                           "boundary:\n"
+                           "  - {{face: x0, kind: displacement, component: x}}\n"
+                           "  - {{face: x1, kind: displacement, component: x}}\n"
+                           "  - {{face: y0, kind: displacement, component: x}}\n"
+                           "  - {{face: y0, kind: displacement, component: y}}\n"
+                           "  - {{face: y1, kind: pressure, value: {}}}\n",
+                           B, H, gamma, qs, k0, qs));
   ASSERT_EQ(rep.status, RunStatus::Completed) << rep.message;
   const double sv_mean = qs + gamma * H / 2; // volume average of sigma_v over the layer
   const double K = 1.6 * qs / 0.02;          // smallest initial bulk modulus v p / kappa
@@ -146,19 +147,19 @@ TEST(FemStepping, GeostaticLayerIsAtRest) {
 TEST(FemStepping, ShearTractionGivesSimpleShear) {
   const double E = 1e8, nu = 0.3, tau = 1e4, B = 2, H = 1;
   const double G = E / (2 * (1 + nu));
-  const auto rep = run_yaml(fmt::format(
-      "mesh: {{dim: 2, degree: 1, lx: {}, ly: {}, nx: 4, ny: 2}}\n"
-      "material: {{model: linear_elastic, E: {}, nu: {}}}\n"
-      "loading: {{t_end: 1, dt: 1, dt_max: 1}}\n"
-      "solver: {{tolerance: 1.0e-12}}\n"
-      "output: {{monitor_face: y1, monitor_component: x}}\n"
-      "boundary:\n"
-      "  - {{face: y0, kind: displacement, component: x}}\n"
-      "  - {{face: y0, kind: displacement, component: y}}\n"
-      "  - {{face: y1, kind: traction, component: x, rate: {}}}\n"
-      "  - {{face: x1, kind: traction, component: y, rate: {}}}\n"
-      "  - {{face: x0, kind: traction, component: y, rate: {}}}\n",
-      B, H, E, nu, tau, tau, -tau));
+  const auto rep =
+      run_yaml(fmt::format("mesh: {{dim: 2, degree: 1, lx: {}, ly: {}, nx: 4, ny: 2}}\n"
+                           "material: {{model: linear_elastic, E: {}, nu: {}}}\n"
+                           "loading: {{t_end: 1, dt: 1, dt_max: 1}}\n"
+                           "solver: {{tolerance: 1.0e-12}}\n"
+                           "output: {{monitor_face: y1, monitor_component: x}}\n"
+                           "boundary:\n"
+                           "  - {{face: y0, kind: displacement, component: x}}\n"
+                           "  - {{face: y0, kind: displacement, component: y}}\n"
+                           "  - {{face: y1, kind: traction, component: x, rate: {}}}\n"
+                           "  - {{face: x1, kind: traction, component: y, rate: {}}}\n"
+                           "  - {{face: x0, kind: traction, component: y, rate: {}}}\n",
+                           B, H, E, nu, tau, tau, -tau));
   ASSERT_EQ(rep.status, RunStatus::Completed) << rep.message;
   const auto& s = rep.steps.back();
   // monitor_component x: "into the body" is -x, so the top moving along +x is a negative

@@ -12,14 +12,14 @@
 #include "clastic/constitutive/element_test_io.hpp"
 #include "clastic/core/error.hpp"
 #include "clastic/core/input.hpp"
+#include "clastic/dem/crush/crush.hpp"
 #include "clastic/dem/io/ball_csv.hpp"
 #include "clastic/dem/io/checkpoint.hpp"
-#include "clastic/dem/crush/crush.hpp"
-#include "clastic/dem/lab/lab_input.hpp"
 #include "clastic/dem/io/run.hpp"
+#include "clastic/dem/io/scene.hpp"
+#include "clastic/dem/lab/lab_input.hpp"
 #include "clastic/dem/samples/sample.hpp"
 #include "clastic/dem/samples/sample_prepare.hpp"
-#include "clastic/dem/io/scene.hpp"
 #ifdef CLASTIC_FUZZ_FEM
 #include "clastic/fem/fem_params.hpp"
 #endif
@@ -89,7 +89,8 @@ std::vector<std::string> split_lines(const std::string& t) {
 
 std::string join_lines(const std::vector<std::string>& lines) {
   std::string t;
-  for (const auto& l : lines) t += l + "\n";
+  for (const auto& l : lines)
+    t += l + "\n";
   return t;
 }
 
@@ -97,7 +98,9 @@ struct Span {
   std::size_t line, at, len;
 };
 
-bool ident_char(char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; }
+bool ident_char(char c) {
+  return std::isalnum(static_cast<unsigned char>(c)) || c == '_';
+}
 
 // Scalars after "key: ", "[", "," or "- " (values), and mapping keys, of the lines outside
 // comments: the places a mutation replaces. Scanned by hand: std::regex recurses once per
@@ -112,34 +115,70 @@ std::vector<Span> spans(const std::vector<std::string>& lines, bool keys) {
       if (keys) {
         if (c != ':' || (i + 1 < n && code[i + 1] != ' ' && code[i + 1] != '\t')) continue;
         std::size_t k = i;
-        while (k > 0 && ident_char(code[k - 1])) --k;
-        if (k < i && !std::isdigit(static_cast<unsigned char>(code[k]))) out.push_back({l, k, i - k});
+        while (k > 0 && ident_char(code[k - 1]))
+          --k;
+        if (k < i && !std::isdigit(static_cast<unsigned char>(code[k])))
+          out.push_back({l, k, i - k});
         continue;
       }
       const bool after_colon = c == ':' && i + 1 < n && (code[i + 1] == ' ' || code[i + 1] == '\t');
-      const bool after_dash = c == '-' && i + 1 < n && code[i + 1] == ' ' &&
-                              code.find_first_not_of(' ') == i;
+      const bool after_dash =
+          c == '-' && i + 1 < n && code[i + 1] == ' ' && code.find_first_not_of(' ') == i;
       if (!(after_colon || after_dash || c == '[' || c == ',')) continue;
       std::size_t a = i + 1;
-      while (a < n && (code[a] == ' ' || code[a] == '\t')) ++a;
+      while (a < n && (code[a] == ' ' || code[a] == '\t'))
+        ++a;
       if (a >= n || std::string_view(",[]{}").find(code[a]) != std::string_view::npos) continue;
       std::size_t e = a;
-      while (e < n && std::string_view(",[]{}").find(code[e]) == std::string_view::npos) ++e;
-      while (e > a && (code[e - 1] == ' ' || code[e - 1] == '\t')) --e;
+      while (e < n && std::string_view(",[]{}").find(code[e]) == std::string_view::npos)
+        ++e;
+      while (e > a && (code[e - 1] == ' ' || code[e - 1] == '\t'))
+        --e;
       if (e > a) out.push_back({l, a, e - a});
     }
   }
   return out;
 }
 
-const std::vector<std::string> kScalars = {
-    ".nan", ".inf", "-.inf", "-1", "0", "1", "-0", "1e308", "-1e308", "1e-320", "4.9e-324",
-    "99999999999999999999999", "9223372036854775807", "-9223372036854775808", "2147483648",
-    "4294967296", "", "''", "\"\"", "abc", "[1, 2]", "[]", "[[1]]", "[.nan, .inf, 1]", "{a: 1}",
-    "{}", "~", "null", "true", "0x1F", "1_000", "1.5", "2.5e-3", "*nope", "&x 1", "!!binary x"};
-const std::vector<std::string> kJunk = {"- ", ": :", "&a [*a, *a]", "key: [", "\t", "{", "]",
-                                        "? [a]", "---", "...", "x: !!map 1", "%YAML 1.2",
-                                        "'unterminated", "<<: *nope"};
+const std::vector<std::string> kScalars = {".nan",
+                                           ".inf",
+                                           "-.inf",
+                                           "-1",
+                                           "0",
+                                           "1",
+                                           "-0",
+                                           "1e308",
+                                           "-1e308",
+                                           "1e-320",
+                                           "4.9e-324",
+                                           "99999999999999999999999",
+                                           "9223372036854775807",
+                                           "-9223372036854775808",
+                                           "2147483648",
+                                           "4294967296",
+                                           "",
+                                           "''",
+                                           "\"\"",
+                                           "abc",
+                                           "[1, 2]",
+                                           "[]",
+                                           "[[1]]",
+                                           "[.nan, .inf, 1]",
+                                           "{a: 1}",
+                                           "{}",
+                                           "~",
+                                           "null",
+                                           "true",
+                                           "0x1F",
+                                           "1_000",
+                                           "1.5",
+                                           "2.5e-3",
+                                           "*nope",
+                                           "&x 1",
+                                           "!!binary x"};
+const std::vector<std::string> kJunk = {
+    "- ",  ": :",        "&a [*a, *a]", "key: [",        "\t",       "{", "]", "? [a]", "---",
+    "...", "x: !!map 1", "%YAML 1.2",   "'unterminated", "<<: *nope"};
 
 /// One mutation of a YAML text, described in `log`.
 std::string mutate_text(const std::string& text, Rng& rng, std::string& log) {
@@ -169,7 +208,8 @@ std::string mutate_text(const std::string& text, Rng& rng, std::string& log) {
     if (sp.empty()) break;
     const Span s = sp[rng.below(sp.size())];
     const std::string& r = kScalars[rng.below(kScalars.size())];
-    log += fmt::format("line {}: value '{}' -> '{}'; ", s.line + 1, lines[s.line].substr(s.at, s.len), r);
+    log += fmt::format("line {}: value '{}' -> '{}'; ", s.line + 1,
+                       lines[s.line].substr(s.at, s.len), r);
     lines[s.line].replace(s.at, s.len, r);
     break;
   }
@@ -180,7 +220,8 @@ std::string mutate_text(const std::string& text, Rng& rng, std::string& log) {
     const Span o = sp[rng.below(sp.size())];
     std::string r = lines[o.line].substr(o.at, o.len);
     if (rng.below(4) == 0) r += "x";
-    log += fmt::format("line {}: key '{}' -> '{}'; ", s.line + 1, lines[s.line].substr(s.at, s.len), r);
+    log += fmt::format("line {}: key '{}' -> '{}'; ", s.line + 1, lines[s.line].substr(s.at, s.len),
+                       r);
     lines[s.line].replace(s.at, s.len, r);
     break;
   }
@@ -190,12 +231,14 @@ std::string mutate_text(const std::string& text, Rng& rng, std::string& log) {
     if (code.find('{') != std::string::npos && !ks.empty()) {
       const Span k = ks[rng.below(ks.size())];
       std::size_t e = k.at + k.len + 1;
-      while (e < code.size() && code[e] == ' ') ++e;
+      while (e < code.size() && code[e] == ' ')
+        ++e;
       if (e < code.size() && code[e] == '[') {
         e = code.find(']', e);
         e = e == std::string::npos ? code.size() : e + 1;
       } else {
-        while (e < code.size() && code[e] != ',' && code[e] != '}') ++e;
+        while (e < code.size() && code[e] != ',' && code[e] != '}')
+          ++e;
       }
       const std::string pair = code.substr(k.at, e - k.at);
       log += fmt::format("line {}: key '{}' duplicated; ", l + 1, code.substr(k.at, k.len));
@@ -304,7 +347,8 @@ void fuzz_yaml(const std::string& name, const std::vector<fs::path>& files, std:
     const std::size_t k = rng.below(files.size());
     std::string log, text = texts[k];
     const int n_mut = 1 + int(rng.below(3));
-    for (int m = 0; m < n_mut; ++m) text = mutate_text(text, rng, log);
+    for (int m = 0; m < n_mut; ++m)
+      text = mutate_text(text, rng, log);
     const std::string file = files[k].string();
     check_outcome([&] { read(*InputFile::parse(text, file)); }, file,
                   fmt::format("{} case {} (seed {:#x}) of {}: {}", name, c, seed,
@@ -319,7 +363,8 @@ void fuzz_yaml(const std::string& name, const std::vector<fs::path>& files, std:
 
 std::vector<fs::path> examples(const std::vector<std::string>& names) {
   std::vector<fs::path> out;
-  for (const auto& n : names) out.push_back(kSource / n);
+  for (const auto& n : names)
+    out.push_back(kSource / n);
   return out;
 }
 
@@ -333,8 +378,8 @@ std::vector<fs::path> examples_in(const std::string& dir) {
 
 /// A folder of its own for the binary files of one test.
 fs::path work_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() /
-                     fmt::format("clastic_fuzz_{}_{}", name, ::getpid());
+  const fs::path d =
+      fs::temp_directory_path() / fmt::format("clastic_fuzz_{}_{}", name, ::getpid());
   fs::create_directories(d);
   return d;
 }
@@ -372,7 +417,8 @@ std::string mutate_bytes(const std::string& bytes, Rng& rng, std::string& log) {
     const std::size_t a8 = at & ~std::size_t(7);
     const char fill = rng.below(2) ? char(0xff) : char(0);
     log += fmt::format("8 bytes at {} set to {:#04x}; ", a8, fill & 0xff);
-    for (std::size_t k = a8; k < std::min(b.size(), a8 + 8); ++k) b[k] = fill;
+    for (std::size_t k = a8; k < std::min(b.size(), a8 + 8); ++k)
+      b[k] = fill;
     break;
   }
   }
@@ -392,17 +438,17 @@ void fuzz_binary(const std::string& name, const fs::path& path, std::uint64_t se
     std::string log;
     std::string b = bytes;
     const int n_mut = 1 + int(rng.below(2));
-    for (int m = 0; m < n_mut; ++m) b = mutate_bytes(b, rng, log);
+    for (int m = 0; m < n_mut; ++m)
+      b = mutate_bytes(b, rng, log);
     if (b == bytes) { // e.g. zeros written over zeros: not a mutant
       ++t.unchanged;
       continue;
     }
     spit(path, b);
-    check_outcome(read, path.string(),
-                  fmt::format("{} case {} (seed {:#x}): {}", name, c, seed, log),
-                  fmt::format("{} bytes (the valid file has {}); mutations: {}", b.size(),
-                              bytes.size(), log),
-                  t);
+    check_outcome(
+        read, path.string(), fmt::format("{} case {} (seed {:#x}): {}", name, c, seed, log),
+        fmt::format("{} bytes (the valid file has {}); mutations: {}", b.size(), bytes.size(), log),
+        t);
   }
   report(name, seed, count, t);
   EXPECT_EQ(t.ok, 0) << "a mutated file was accepted (the checksum should refuse every one)";
@@ -531,8 +577,7 @@ TEST(FuzzInputs, SampleFiles) {
   const fs::path path = dir / "one.sample";
   const auto input = InputFile::load((kSource / "tests/app/inputs/tiny_lab.yaml").string());
   dem::write_sample(path.string(), dem::lab_sample(dem::read_lab_setup(*input)));
-  fuzz_binary("sample file", path, 0x5a3b1e09, 200,
-              [&] { (void)dem::read_sample(path.string()); });
+  fuzz_binary("sample file", path, 0x5a3b1e09, 200, [&] { (void)dem::read_sample(path.string()); });
   fs::remove_all(dir);
 }
 

@@ -16,7 +16,8 @@ constexpr double inf = std::numeric_limits<double>::infinity();
 
 std::string join(const std::vector<std::string>& v) {
   std::string s;
-  for (const auto& x : v) s += (s.empty() ? "" : ", ") + x;
+  for (const auto& x : v)
+    s += (s.empty() ? "" : ", ") + x;
   return s;
 }
 } // namespace
@@ -142,16 +143,16 @@ const ParamTable& solver_param_table() {
 
 const ParamTable& output_param_table() {
   static const ParamTable t(
-      "fem.output",
-      "The `output:` section: VTU/PVTU fields and the HDF5 record of the curve.",
+      "fem.output", "The `output:` section: VTU/PVTU fields and the HDF5 record of the curve.",
       {
           text("directory", ".", "where outputs go (created if missing)"),
           text("basename", "fem", "file stem of VTU/PVTU/PVD and the record <basename>.h5"),
           boolean("vtu", true, "write VTU/PVTU (last converged state always, when true)"),
           integer("vtu_every", 0, 0, 1000000, "also every n converged steps (0: off)"),
           boolean("record", true, "write the HDF5 record (rank 0)"),
-          text("monitor_face", "", "face whose resultant force and mean displacement are "
-                                   "recorded as load and settlement (empty: none)"),
+          text("monitor_face", "",
+               "face whose resultant force and mean displacement are "
+               "recorded as load and settlement (empty: none)"),
           choice("monitor_component", {"normal", "x", "y", "z"}, "normal",
                  "component of load and settlement; normal: into the body"),
       });
@@ -199,9 +200,9 @@ std::vector<std::string> faces_of(const MeshConfig& m) {
     return m.dim == 2 ? std::vector<std::string>{"inner", "outer", "x0", "y0"}
                       : std::vector<std::string>{"inner", "outer", "x0", "y0", "z0"};
   case Shape::Footing:
-    return m.dim == 2 ? std::vector<std::string>{"x0", "x1", "y0", "footing", "surface"}
-                      : std::vector<std::string>{"x0", "x1", "y0", "y1", "z0", "footing",
-                                                 "surface"};
+    return m.dim == 2
+               ? std::vector<std::string>{"x0", "x1", "y0", "footing", "surface"}
+               : std::vector<std::string>{"x0", "x1", "y0", "y1", "z0", "footing", "surface"};
   }
   return {};
 }
@@ -232,8 +233,8 @@ MeshConfig read_mesh(const ParamValues& v) {
     v.require(m.footing_half_width < m.size[0], "footing_half_width", "must be inside the box",
               fmt::format("< lx = {}", m.size[0]));
     if (m.dim == 3)
-      v.require(m.footing_half_width < m.size[1], "footing_half_width",
-                "must be inside the box", fmt::format("< ly = {}", m.size[1]));
+      v.require(m.footing_half_width < m.size[1], "footing_half_width", "must be inside the box",
+                fmt::format("< ly = {}", m.size[1]));
   }
   // A parameter the chosen shape does not use is an error, never silently ignored.
   const bool ring = m.shape == Shape::QuarterRing;
@@ -295,8 +296,10 @@ ControlConfig read_control(const Section& item, const MeshConfig& mesh, ParamVal
   const auto v = item.read(control_param_table(), {"faces"});
   ControlConfig c;
   const auto& h = v.text("hold");
-  c.hold = h == "p" ? ControlHold::P : h == "q" ? ControlHold::Q
-           : h == "eps_v" ? ControlHold::EpsV : ControlHold::Path;
+  c.hold = h == "p"       ? ControlHold::P
+           : h == "q"     ? ControlHold::Q
+           : h == "eps_v" ? ControlHold::EpsV
+                          : ControlHold::Path;
   c.axial = v.text("axial")[0] - 'x';
   v.require(c.axial < mesh.dim || mesh.axisymmetric, "axial", "no such axis in plane strain",
             "x or y");
@@ -364,15 +367,15 @@ FemConfig read_fem_config(const Section& root, std::vector<ParamValues>* values)
     keep(iv);
     integrator = constitutive::step_options_from(iv);
   } else if (root.has("integrator")) {
-    root.child("integrator").fail("", "", "not used by material.model: " + model.name,
-                                  "remove the integrator section");
+    root.child("integrator")
+        .fail("", "", "not used by material.model: " + model.name, "remove the integrator section");
   }
   c.material.law = model.build(matv, integrator);
   const bool confined = c.material.law->needs_confinement();
 
   const auto isec = root.optional_child("initial_stress");
-  const auto iv = isec ? isec->read(initial_stress_param_table())
-                       : initial_stress_param_table().defaults();
+  const auto iv =
+      isec ? isec->read(initial_stress_param_table()) : initial_stress_param_table().defaults();
   keep(iv);
   const auto& ik = iv.text("kind");
   c.initial.kind = ik == "none"        ? InitialStress::None
@@ -415,8 +418,7 @@ FemConfig read_fem_config(const Section& root, std::vector<ParamValues>* values)
       held = held || (bc.face == "x0" && bc.kind == BcKind::Displacement && bc.component == 0 &&
                       bc.table.empty() && bc.value == 0 && bc.rate == 0);
     if (!held)
-      root.child("mesh").fail("axisymmetric", "true",
-                              "the axis (face x0, r = 0) needs u_r = 0",
+      root.child("mesh").fail("axisymmetric", "true", "the axis (face x0, r = 0) needs u_r = 0",
                               "a boundary item {face: x0, kind: displacement, component: x}");
   }
 
@@ -495,11 +497,10 @@ FemConfig read_fem_config(const Section& root, std::vector<ParamValues>* values)
     ov.require(std::find(faces.begin(), faces.end(), c.output.monitor_face) != faces.end(),
                "monitor_face", "no such face on this mesh", "one of: " + join(faces));
   }
-  ov.require(c.output.monitor_component < c.mesh.dim, "monitor_component",
-             "no such axis in 2-D", "normal, x or y");
-  ov.require(!c.output.stem.empty() &&
-                 c.output.stem.find('/') == std::string::npos,
-             "basename", "must be a plain file stem", "letters, digits, _ and -");
+  ov.require(c.output.monitor_component < c.mesh.dim, "monitor_component", "no such axis in 2-D",
+             "normal, x or y");
+  ov.require(!c.output.stem.empty() && c.output.stem.find('/') == std::string::npos, "basename",
+             "must be a plain file stem", "letters, digits, _ and -");
   return c;
 }
 

@@ -34,17 +34,20 @@ std::vector<double> graded(double a, int n1, double length, int n2) {
   // h (r^n2 - 1) / (r - 1) = rest, solved for r > 1 by bisection.
   double lo = 1 + 1e-12, hi = 2;
   const auto sum = [&](double r) { return h * (std::pow(r, n2) - 1) / (r - 1); };
-  while (sum(hi) < rest) hi *= 2;
+  while (sum(hi) < rest)
+    hi *= 2;
   for (int i = 0; i < 200; ++i) {
     const double mid = 0.5 * (lo + hi);
     (sum(mid) < rest ? lo : hi) = mid;
   }
   const double r = 0.5 * (lo + hi);
   double x = h;
-  for (int i = 0; i < n2; ++i, x *= r) s.push_back(x);
+  for (int i = 0; i < n2; ++i, x *= r)
+    s.push_back(x);
   // Remove the round-off so that the last vertex is exactly at `length`.
   double total = 0;
-  for (double v : s) total += v;
+  for (double v : s)
+    total += v;
   s.back() += length - total;
   return s;
 }
@@ -65,9 +68,9 @@ void make_mesh(const MeshConfig& cfg, parallel::distributed::Triangulation<dim>&
   Triangulation<dim> coarse;
   const int top_axis = dim - 1; // vertical axis: y in 2-D, z in 3-D
   Point<dim> extent;
-  for (int d = 0; d < dim; ++d) extent[d] = cfg.size[d];
-  const double tol = 1e-9 * (cfg.shape == Shape::QuarterRing ? cfg.outer_radius
-                                                              : extent.norm());
+  for (int d = 0; d < dim; ++d)
+    extent[d] = cfg.size[d];
+  const double tol = 1e-9 * (cfg.shape == Shape::QuarterRing ? cfg.outer_radius : extent.norm());
   faces.clear();
   const char* axis = "xyz";
 
@@ -76,7 +79,8 @@ void make_mesh(const MeshConfig& cfg, parallel::distributed::Triangulation<dim>&
                                        static_cast<unsigned>(cfg.ring_cells), false);
     faces["inner"] = {10, -1, 0};
     faces["outer"] = {11, -1, 0};
-    for (int d = 0; d < dim; ++d) faces[fmt::format("{}0", axis[d])] = {types::boundary_id(2 * d), d, -1};
+    for (int d = 0; d < dim; ++d)
+      faces[fmt::format("{}0", axis[d])] = {types::boundary_id(2 * d), d, -1};
   } else {
     std::vector<std::vector<double>> steps(dim);
     for (int d = 0; d < dim; ++d) {
@@ -142,7 +146,8 @@ void make_mesh(const MeshConfig& cfg, parallel::distributed::Triangulation<dim>&
       }
       if (!found)
         throw NumericalError(fmt::format("mesh: a boundary face at ({}, {}) matches no named "
-                                         "face", face->center()[0], face->center()[1]));
+                                         "face",
+                                         face->center()[0], face->center()[1]));
     }
 
   tria.copy_triangulation(coarse);

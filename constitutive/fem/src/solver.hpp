@@ -21,8 +21,8 @@
 #include <deal.II/distributed/tria.h>
 #include <deal.II/dofs/dof_handler.h>
 #include <deal.II/fe/fe_system.h>
-#include <deal.II/fe/mapping_q.h>
 #include <deal.II/fe/fe_values.h>
+#include <deal.II/fe/mapping_q.h>
 #include <deal.II/lac/affine_constraints.h>
 #include <deal.II/lac/trilinos_precondition.h>
 #include <deal.II/lac/trilinos_sparse_matrix.h>
@@ -66,8 +66,7 @@ constitutive::Vec6 voigt(const dealii::SymmetricTensor<2, dim>& t, double hoop =
 /// full circle of the ring through the point). Needs update_quadrature_points when axisymmetric.
 template <int dim>
 double weight(const dealii::FEValuesBase<dim>& fv, unsigned q, bool axisymmetric) {
-  return axisymmetric ? fv.JxW(q) * 2 * std::numbers::pi * fv.quadrature_point(q)[0]
-                      : fv.JxW(q);
+  return axisymmetric ? fv.JxW(q) * 2 * std::numbers::pi * fv.quadrature_point(q)[0] : fv.JxW(q);
 }
 
 /// A stress-path control as linear weights: g = a . sigma + b . eps (compression positive).
@@ -79,15 +78,15 @@ ControlWeights control_weights(const ControlConfig& c);
 
 /// Result of one global evaluation (reduced over all ranks).
 struct Evaluation {
-  bool ok = true;           ///< every point returned Ok
-  double cut_factor = 1;    ///< smallest factor requested by a point (Cut)
-  std::string reason;       ///< a point's reason (rank-local text of the first failure)
-  double residual = 0;      ///< ||R|| over the free degrees of freedom [N]
-  double scale = 0;         ///< max(||f_int||, ||f_ext||) over all degrees of freedom [N]
+  bool ok = true;        ///< every point returned Ok
+  double cut_factor = 1; ///< smallest factor requested by a point (Cut)
+  std::string reason;    ///< a point's reason (rank-local text of the first failure)
+  double residual = 0;   ///< ||R|| over the free degrees of freedom [N]
+  double scale = 0;      ///< max(||f_int||, ||f_ext||) over all degrees of freedom [N]
   constitutive::Vec6 avg_sigma = constitutive::Vec6::Zero(); ///< volume average [Pa]
   constitutive::Vec6 avg_deps = constitutive::Vec6::Zero();  ///< of the increment
-  std::vector<double> control;  ///< residual c_k of each control condition [Pa or -]
-  double merit = 0;  ///< sqrt(||R||^2 + sum (scale c_k / cscale_k)^2) [N]: Newton's measure
+  std::vector<double> control; ///< residual c_k of each control condition [Pa or -]
+  double merit = 0; ///< sqrt(||R||^2 + sum (scale c_k / cscale_k)^2) [N]: Newton's measure
 };
 
 /// Face name -> boundary id, and each face's outward unit normal when it is planar.
@@ -101,8 +100,7 @@ template <int dim>
 void make_mesh(const MeshConfig& cfg, dealii::parallel::distributed::Triangulation<dim>& tria,
                std::map<std::string, FaceInfo>& faces);
 
-template <int dim>
-class Solver {
+template <int dim> class Solver {
 public:
   Solver(const FemConfig& cfg, MPI_Comm comm, const Log& log);
   FemReport run(const InputFile* input, const std::vector<const ParamValues*>& parameters,
@@ -159,11 +157,11 @@ private:
   dealii::IndexSet owned_, relevant_;
 
   dealii::TrilinosWrappers::SparseMatrix matrix_;
-  Vector rhs_;        ///< condensed residual f_ext - f_int (owned)
-  Vector f_int_;      ///< internal force incl. reactions, unconstrained (owned)
-  Vector f_body_;     ///< consistent nodal body force (gravity), unconstrained (owned)
-  Vector u_n_;        ///< committed displacement (owned)
-  Vector u_;          ///< current iterate (owned)
+  Vector rhs_;    ///< condensed residual f_ext - f_int (owned)
+  Vector f_int_;  ///< internal force incl. reactions, unconstrained (owned)
+  Vector f_body_; ///< consistent nodal body force (gravity), unconstrained (owned)
+  Vector u_n_;    ///< committed displacement (owned)
+  Vector u_;      ///< current iterate (owned)
   dealii::CellDataStorage<CellIt, PointData> history_;
 
   // Stress-path controls: the unit-pressure load of each (condensed), the gradient h_k of its
@@ -176,8 +174,8 @@ private:
 
   // AMG reuse (solver.amg_rebuild).
   std::unique_ptr<dealii::TrilinosWrappers::PreconditionAMG> amg_;
-  bool matrix_fresh_ = true;   ///< assembled since the last AMG build
-  bool step_start_ = true;     ///< the next solve is a load step's first
+  bool matrix_fresh_ = true; ///< assembled since the last AMG build
+  bool step_start_ = true;   ///< the next solve is a load step's first
   unsigned amg_ref_iterations_ = 0;
   long n_linear_solves_ = 0, n_krylov_ = 0, n_amg_builds_ = 0;
   double amg_seconds_ = 0;

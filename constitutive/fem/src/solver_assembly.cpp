@@ -41,9 +41,15 @@ ControlWeights control_weights(const ControlConfig& c) {
   wq.head<3>().setConstant(-0.5);
   wq[c.axial] = 1;
   switch (c.hold) {
-  case ControlHold::P: w.a = wp; break;
-  case ControlHold::Q: w.a = wq; break;
-  case ControlHold::Path: w.a = wq - c.slope * wp; break;
+  case ControlHold::P:
+    w.a = wp;
+    break;
+  case ControlHold::Q:
+    w.a = wq;
+    break;
+  case ControlHold::Path:
+    w.a = wq - c.slope * wp;
+    break;
   case ControlHold::EpsV:
     w.b.head<3>().setConstant(1.0);
     w.on_stress = false;
@@ -59,8 +65,7 @@ Solver<dim>::Solver(const FemConfig& cfg, MPI_Comm comm, const Log& log)
       mapping_(cfg.mesh.degree), quadrature_(cfg.mesh.degree + 1),
       face_quadrature_(cfg.mesh.degree + 1), dof_handler_(tria_) {}
 
-template <int dim>
-void Solver<dim>::setup() {
+template <int dim> void Solver<dim>::setup() {
   make_mesh<dim>(cfg_.mesh, tria_, faces_);
   dof_handler_.distribute_dofs(fe_);
   owned_ = dof_handler_.locally_owned_dofs();
@@ -111,7 +116,8 @@ void Solver<dim>::setup() {
       for (const auto fi : cell->face_indices()) {
         if (!cell->face(fi)->at_boundary()) continue;
         bool mine = false;
-        for (const auto& name : c.faces) mine = mine || faces_.at(name).id == cell->face(fi)->boundary_id();
+        for (const auto& name : c.faces)
+          mine = mine || faces_.at(name).id == cell->face(fi)->boundary_id();
         if (!mine) continue;
         ffv.reinit(cell, fi);
         f_cell = 0;
@@ -166,8 +172,7 @@ void Solver<dim>::make_constraints(double t_from, double t_to, AffineConstraints
   hom.close();
 }
 
-template <int dim>
-void Solver<dim>::initialise_history() {
+template <int dim> void Solver<dim>::initialise_history() {
   FEValues<dim> fv(mapping_, fe_, quadrature_, update_quadrature_points);
   const int top = dim - 1;
   const double top_level = cfg_.mesh.size[top];
@@ -210,8 +215,7 @@ Evaluation Solver<dim>::evaluate(const Vector& du, bool predictor, double t,
 
   const bool axi = cfg_.mesh.axisymmetric;
   FEValues<dim> fv(mapping_, fe_, quadrature_,
-                   update_values | update_gradients | update_JxW_values |
-                       update_quadrature_points);
+                   update_values | update_gradients | update_JxW_values | update_quadrature_points);
   FEFaceValues<dim> ffv(mapping_, fe_, face_quadrature_,
                         update_values | update_normal_vectors | update_JxW_values |
                             update_quadrature_points);
@@ -227,7 +231,8 @@ Evaluation Solver<dim>::evaluate(const Vector& du, bool predictor, double t,
   const std::size_t n_c = cfg_.controls.size();
   std::vector<dealii::Vector<double>> h_cell(n_c, dealii::Vector<double>(n_dofs));
   std::vector<Vec6> ca(n_c);
-  for (auto& h : control_grad_) h = 0;
+  for (auto& h : control_grad_)
+    h = 0;
   // [volume, sigma (6), d_eps (6)] over the body, for the controls and their scales
   std::array<double, 13> avg{};
   Tensor<1, dim> body;
@@ -242,7 +247,8 @@ Evaluation Solver<dim>::evaluate(const Vector& du, bool predictor, double t,
     fint_cell = 0;
     fext_cell = 0;
     fbody_cell = 0;
-    for (auto& h : h_cell) h = 0;
+    for (auto& h : h_cell)
+      h = 0;
     if (!predictor) {
       fv[disp].get_function_symmetric_gradients(du, grad_du);
       if (axi) fv[disp].get_function_values(du, du_q);
@@ -275,21 +281,27 @@ Evaluation Solver<dim>::evaluate(const Vector& du, bool predictor, double t,
       }
       const double jxw = weight(fv, q, axi);
       for (unsigned i = 0; i < n_dofs; ++i)
-        B[i] = voigt<dim>(fv[disp].symmetric_gradient(i, q),
-                          axi ? fv[disp].value(i, q)[0] / r : 0.0);
+        B[i] =
+            voigt<dim>(fv[disp].symmetric_gradient(i, q), axi ? fv[disp].value(i, q)[0] / r : 0.0);
       avg[0] += jxw;
-      for (int k = 0; k < 6; ++k) avg[1 + k] += (*sigma)[k] * jxw, avg[7 + k] += d_eps[k] * jxw;
+      for (int k = 0; k < 6; ++k)
+        avg[1 + k] += (*sigma)[k] * jxw, avg[7 + k] += d_eps[k] * jxw;
       for (std::size_t k = 0; k < n_c; ++k) {
         ca[k] = C->transpose() * control_w_[k].a + control_w_[k].b;
-        for (unsigned i = 0; i < n_dofs; ++i) h_cell[k](i) -= B[i].dot(ca[k]) * jxw;
+        for (unsigned i = 0; i < n_dofs; ++i)
+          h_cell[k](i) -= B[i].dot(ca[k]) * jxw;
       }
       // f_int with the tension-positive stress -sigma; K with C unchanged (two sign flips).
-      for (unsigned i = 0; i < n_dofs; ++i) fint_cell(i) -= B[i].dot(*sigma) * jxw;
-      for (unsigned j = 0; j < n_dofs; ++j) CB[j] = (*C) * B[j];
       for (unsigned i = 0; i < n_dofs; ++i)
-        for (unsigned j = 0; j < n_dofs; ++j) k_cell(i, j) += B[i].dot(CB[j]) * jxw;
+        fint_cell(i) -= B[i].dot(*sigma) * jxw;
+      for (unsigned j = 0; j < n_dofs; ++j)
+        CB[j] = (*C) * B[j];
+      for (unsigned i = 0; i < n_dofs; ++i)
+        for (unsigned j = 0; j < n_dofs; ++j)
+          k_cell(i, j) += B[i].dot(CB[j]) * jxw;
       if (has_body)
-        for (unsigned i = 0; i < n_dofs; ++i) fbody_cell(i) += fv[disp].value(i, q) * body * jxw;
+        for (unsigned i = 0; i < n_dofs; ++i)
+          fbody_cell(i) += fv[disp].value(i, q) * body * jxw;
     }
     fext_cell += fbody_cell;
     // Tractions: pressure acts against the outward normal (compression positive); a control's
@@ -317,13 +329,15 @@ Evaluation Solver<dim>::evaluate(const Vector& du, bool predictor, double t,
         for (const auto& name : cfg_.controls[k].faces)
           if (faces_.at(name).id == id) add_traction(BcKind::Pressure, 0, lambda_[k]);
     }
-    for (unsigned i = 0; i < n_dofs; ++i) r_cell(i) = fext_cell(i) - fint_cell(i);
+    for (unsigned i = 0; i < n_dofs; ++i)
+      r_cell(i) = fext_cell(i) - fint_cell(i);
     cell->get_dof_indices(dofs);
     constraints.distribute_local_to_global(k_cell, r_cell, dofs, matrix_, rhs_);
     f_int_.add(dofs, fint_cell);
     f_ext.add(dofs, fext_cell);
     if (has_body) f_body_.add(dofs, fbody_cell);
-    for (std::size_t k = 0; k < n_c; ++k) control_grad_[k].add(dofs, h_cell[k]);
+    for (std::size_t k = 0; k < n_c; ++k)
+      control_grad_[k].add(dofs, h_cell[k]);
   }
   matrix_.compress(VectorOperation::add);
   rhs_.compress(VectorOperation::add);
@@ -367,8 +381,7 @@ Evaluation Solver<dim>::evaluate(const Vector& du, bool predictor, double t,
   return ev;
 }
 
-template <int dim>
-void Solver<dim>::commit() {
+template <int dim> void Solver<dim>::commit() {
   for (const auto& cell : tria_.active_cell_iterators()) {
     if (!cell->is_locally_owned()) continue;
     for (auto& pd : history_.get_data(cell)) {

@@ -23,11 +23,11 @@
 
 #include <deal.II/dofs/dof_tools.h>
 #include <deal.II/lac/full_matrix.h>
-#include <deal.II/lac/vector.h>
 #include <deal.II/lac/solver_control.h>
 #include <deal.II/lac/solver_gmres.h>
 #include <deal.II/lac/trilinos_precondition.h>
 #include <deal.II/lac/trilinos_solver.h>
+#include <deal.II/lac/vector.h>
 
 #include <fmt/format.h>
 
@@ -38,8 +38,7 @@ namespace clastic::fem {
 
 using namespace dealii;
 
-template <int dim>
-bool Solver<dim>::solve_linear(Vector& x, const Vector& b) {
+template <int dim> bool Solver<dim>::solve_linear(Vector& x, const Vector& b) {
   const auto start = std::chrono::steady_clock::now();
   x = 0;
   const double bnorm = b.l2_norm();
@@ -108,7 +107,8 @@ bool Solver<dim>::solve_linear(Vector& x, const Vector& b) {
           fresh = true;
           its = gmres_solve();
         }
-        if (fresh || amg_ref_iterations_ == 0) amg_ref_iterations_ = std::max(its, 1u);
+        if (fresh || amg_ref_iterations_ == 0)
+          amg_ref_iterations_ = std::max(its, 1u);
         else if (policy == AmgRebuild::Adaptive &&
                  its > cfg_.solver.amg_growth * amg_ref_iterations_)
           amg_.reset(); // the next solve builds a hierarchy of its matrix
@@ -140,7 +140,8 @@ bool Solver<dim>::solve_update(const Evaluation& ev, const AffineConstraints<dou
   dealii::Vector<double> r(n), d(n);
   for (unsigned k = 0; k < n; ++k) {
     r(k) = ev.control[k] + control_grad_[k] * du;
-    for (unsigned l = 0; l < n; ++l) S(k, l) = control_grad_[k] * W[l];
+    for (unsigned l = 0; l < n; ++l)
+      S(k, l) = control_grad_[k] * W[l];
   }
   // S is regular when each control's pressure changes its own condition (e.g. a lateral
   // pressure and p): a singular S means the controls cannot be met by these faces.
@@ -184,13 +185,14 @@ bool Solver<dim>::newton_step(double t, double dt, StepRecord& rec, double& cut_
   const Evaluation ev_pred = evaluate(ghosted, true, t1, inhom);
   if (!solve_update(ev_pred, inhom, hom, du, dlambda)) {
     why = control_load_.empty() ? "linear solver did not converge (predictor)"
-                                 : "linear solve failed (predictor): the Krylov solver did not "
-                                   "converge or the controls' matrix h^T W is singular";
+                                : "linear solve failed (predictor): the Krylov solver did not "
+                                  "converge or the controls' matrix h^T W is singular";
     return false;
   }
   u_ = u_n_;
   u_ += du;
-  for (std::size_t k = 0; k < lambda_.size(); ++k) lambda_[k] += dlambda[k];
+  for (std::size_t k = 0; k < lambda_.size(); ++k)
+    lambda_[k] += dlambda[k];
   int solves = 1;
   Evaluation ev = evaluate_at(u_);
   rec.residuals.clear();
@@ -214,8 +216,9 @@ bool Solver<dim>::newton_step(double t, double dt, StepRecord& rec, double& cut_
       return false;
     }
     if (!solve_update(ev, hom, hom, du, dlambda)) {
-      why = fmt::format("linear solve failed (Newton iteration {}){}", solves,
-                        control_load_.empty() ? "" : " (Krylov, or the controls' matrix h^T W singular)");
+      why = fmt::format(
+          "linear solve failed (Newton iteration {}){}", solves,
+          control_load_.empty() ? "" : " (Krylov, or the controls' matrix h^T W singular)");
       return false;
     }
     ++solves;
@@ -231,8 +234,7 @@ bool Solver<dim>::newton_step(double t, double dt, StepRecord& rec, double& cut_
       for (std::size_t c = 0; c < lambda_.size(); ++c)
         lambda_[c] = lambda_k[c] + alpha * dlambda[c];
       ev_try = evaluate_at(u_try);
-      if (ev_try.ok && (!cfg_.solver.line_search ||
-                        ev_try.merit < (1 - 1e-4 * alpha) * ev.merit))
+      if (ev_try.ok && (!cfg_.solver.line_search || ev_try.merit < (1 - 1e-4 * alpha) * ev.merit))
         break;
     }
     // Without sufficient decrease the shortest step is kept if usable (max_iterations bounds
@@ -248,7 +250,8 @@ FemReport Solver<dim>::run(const InputFile* input,
                            const std::string& command_line) {
   const auto start = std::chrono::steady_clock::now();
   FemReport rep;
-  for (const auto& iv : law_.internals()) rep.internal_names.push_back(iv.name);
+  for (const auto& iv : law_.internals())
+    rep.internal_names.push_back(iv.name);
   setup();
   rep.n_dofs = static_cast<long>(dof_handler_.n_dofs());
   rep.n_cells = static_cast<long>(tria_.n_global_active_cells());
@@ -265,7 +268,8 @@ FemReport Solver<dim>::run(const InputFile* input,
     Vector zero(owned_, relevant_, comm_);
     const auto ev = evaluate(zero, true, 0.0, hom);
     // The held quantities of the controls start from the initial state (strain zero).
-    for (std::size_t k = 0; k < g0_.size(); ++k) g0_[k] = control_w_[k].a.dot(ev.avg_sigma);
+    for (std::size_t k = 0; k < g0_.size(); ++k)
+      g0_[k] = control_w_[k].a.dot(ev.avg_sigma);
     const double r0 = ev.residual / std::max(ev.scale, 1e-300);
     if (r0 > 1e-6 && rank0_)
       log_.warn(fmt::format("fem: the initial stress is not in equilibrium with the loads at "
@@ -302,14 +306,17 @@ FemReport Solver<dim>::run(const InputFile* input,
       rep.steps.push_back(m);
       if (rank0_) {
         std::string rs;
-        for (double r : rec.residuals) rs += fmt::format(" {:.1e}", r);
+        for (double r : rec.residuals)
+          rs += fmt::format(" {:.1e}", r);
         log_.detail(fmt::format("step {:4d} t {:.5g} dt {:.3g} newton {:2d} residuals{}", n_steps,
                                 t, h, rec.newton_iterations, rs));
       }
       if (cfg_.output.vtu && cfg_.output.vtu_every > 0 && n_steps % cfg_.output.vtu_every == 0)
         write_vtu(n_steps, t);
-      if (rec.newton_iterations <= L.easy_iterations) dt = std::min(h * L.growth, L.dt_max);
-      else dt = h;
+      if (rec.newton_iterations <= L.easy_iterations)
+        dt = std::min(h * L.growth, L.dt_max);
+      else
+        dt = h;
       cutbacks = 0;
     } else {
       u_ = u_n_; // roll back: trial states are recomputed from the committed ones
@@ -317,8 +324,8 @@ FemReport Solver<dim>::run(const InputFile* input,
       ++cutbacks;
       dt = h * std::min(L.cut, cut);
       if (rank0_)
-        log_.detail(fmt::format("step at t {:.5g} dt {:.3g} rejected ({}); dt -> {:.3g}", t, h,
-                                why, dt));
+        log_.detail(
+            fmt::format("step at t {:.5g} dt {:.3g} rejected ({}); dt -> {:.3g}", t, h, why, dt));
       if (dt < L.dt_min) {
         rep.status = RunStatus::Failed;
         rep.message = fmt::format("cannot go on at t = {:.6g} of {:.6g}: the load step was cut "
@@ -338,7 +345,8 @@ FemReport Solver<dim>::run(const InputFile* input,
   rep.n_krylov_iterations = n_krylov_;
   rep.n_amg_builds = n_amg_builds_;
   rep.amg_seconds = Utilities::MPI::max(amg_seconds_, comm_);
-  rep.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  rep.wall_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (cfg_.output.record) write_record(rep, input, parameters, command_line);
   if (rank0_) {
     if (cfg_.output.vtu)

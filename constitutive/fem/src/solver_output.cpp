@@ -31,21 +31,29 @@ std::string control_columns(const std::vector<ControlConfig>& controls) {
   for (const auto& c : controls) {
     if (!out.empty()) out += "; ";
     switch (c.hold) {
-    case ControlHold::P: out += "hold p"; break;
-    case ControlHold::Q: out += fmt::format("hold q (axial {})", "xyz"[c.axial]); break;
-    case ControlHold::EpsV: out += "hold eps_v"; break;
-    case ControlHold::Path: out += fmt::format("hold path (slope {})", c.slope); break;
+    case ControlHold::P:
+      out += "hold p";
+      break;
+    case ControlHold::Q:
+      out += fmt::format("hold q (axial {})", "xyz"[c.axial]);
+      break;
+    case ControlHold::EpsV:
+      out += "hold eps_v";
+      break;
+    case ControlHold::Path:
+      out += fmt::format("hold path (slope {})", c.slope);
+      break;
     }
     out += " on";
-    for (const auto& f : c.faces) out += " " + f;
+    for (const auto& f : c.faces)
+      out += " " + f;
   }
   return out;
 }
 
 } // namespace
 
-template <int dim>
-StepRecord Solver<dim>::measure(double t) const {
+template <int dim> StepRecord Solver<dim>::measure(double t) const {
   StepRecord r;
   r.time = t;
   Vector u(owned_, relevant_, comm_);
@@ -54,8 +62,7 @@ StepRecord Solver<dim>::measure(double t) const {
   // Volume averages over the body; total strain from the displacement (compression positive).
   const bool axi = cfg_.mesh.axisymmetric;
   FEValues<dim> fv(mapping_, fe_, quadrature_,
-                   update_values | update_gradients | update_JxW_values |
-                       update_quadrature_points);
+                   update_values | update_gradients | update_JxW_values | update_quadrature_points);
   const FEValuesExtractors::Vector disp(0);
   std::vector<SymmetricTensor<2, dim>> eps(quadrature_.size());
   std::vector<Tensor<1, dim>> u_q(quadrature_.size());
@@ -77,8 +84,10 @@ StepRecord Solver<dim>::measure(double t) const {
       const auto& s = data[q]->committed;
       const Vec6 e = -voigt<dim>(eps[q], axi ? u_q[q][0] / fv.quadrature_point(q)[0] : 0.0);
       sums[0] += w;
-      for (int k = 0; k < 6; ++k) sums[1 + k] += w * s.stress[k], sums[7 + k] += w * e[k];
-      for (std::size_t k = 0; k < n_iv; ++k) sums[kIv + k] += w * s.internal[k];
+      for (int k = 0; k < 6; ++k)
+        sums[1 + k] += w * s.stress[k], sums[7 + k] += w * e[k];
+      for (std::size_t k = 0; k < n_iv; ++k)
+        sums[kIv + k] += w * s.internal[k];
       sums[13] += w * s.v;
       sums[14] += data[q]->plastic_committed ? w : 0.0;
       for (int k = 0; k < 6; ++k)
@@ -95,13 +104,16 @@ StepRecord Solver<dim>::measure(double t) const {
     if (!cell->is_locally_owned()) continue;
     fvu.reinit(cell);
     fvu[disp].get_function_values(u, uf_q);
-    for (unsigned q = 0; q < fine.size(); ++q) sums[15] += weight(fvu, q, axi) * uf_q[q].norm_square();
+    for (unsigned q = 0; q < fine.size(); ++q)
+      sums[15] += weight(fvu, q, axi) * uf_q[q].norm_square();
   }
   Utilities::MPI::sum(ArrayView<const double>(sums.data(), sums.size()), comm_,
                       ArrayView<double>(sums.data(), sums.size()));
   const double V = sums[0];
-  for (int k = 0; k < 6; ++k) r.stress[k] = sums[1 + k] / V, r.strain[k] = sums[7 + k] / V;
-  for (std::size_t k = 0; k < n_iv; ++k) r.internal[k] = sums[kIv + k] / V;
+  for (int k = 0; k < 6; ++k)
+    r.stress[k] = sums[1 + k] / V, r.strain[k] = sums[7 + k] / V;
+  for (std::size_t k = 0; k < n_iv; ++k)
+    r.internal[k] = sums[kIv + k] / V;
   r.v = sums[13] / V;
   r.yielded_fraction = sums[14] / V;
   r.u_l2 = std::sqrt(sums[15]);
@@ -150,15 +162,15 @@ StepRecord Solver<dim>::measure(double t) const {
       }
     }
     std::array<double, 3> s{force, area, u_int};
-    Utilities::MPI::sum(ArrayView<const double>(s.data(), 3), comm_, ArrayView<double>(s.data(), 3));
+    Utilities::MPI::sum(ArrayView<const double>(s.data(), 3), comm_,
+                        ArrayView<double>(s.data(), 3));
     r.load = -sign * s[0];
     r.settlement = -sign * s[2] / s[1];
   }
   return r;
 }
 
-template <int dim>
-void Solver<dim>::write_vtu(int step, double t) {
+template <int dim> void Solver<dim>::write_vtu(int step, double t) {
   namespace fs = std::filesystem;
   if (rank0_) fs::create_directories(cfg_.output.directory);
   MPI_Barrier(comm_);
@@ -181,14 +193,16 @@ void Solver<dim>::write_vtu(int step, double t) {
     for (const auto& d : data) {
       sp += w * constitutive::mean_stress(d->committed.stress);
       sq += w * constitutive::deviator_q(d->committed.stress);
-      for (std::size_t j = 0; j < ivs.size(); ++j) siv[j] += w * d->committed.internal[j];
+      for (std::size_t j = 0; j < ivs.size(); ++j)
+        siv[j] += w * d->committed.internal[j];
       se += w * constitutive::shear_strain(d->committed.eps_p);
       sv += w * constitutive::volumetric_strain(d->committed.eps_p);
       sy += w * (d->plastic_committed ? 1.0 : 0.0);
       it = std::max(it, d->iterations_committed);
     }
     p[k] = static_cast<float>(sp), q[k] = static_cast<float>(sq);
-    for (std::size_t j = 0; j < ivs.size(); ++j) iv[j][k] = static_cast<float>(siv[j]);
+    for (std::size_t j = 0; j < ivs.size(); ++j)
+      iv[j][k] = static_cast<float>(siv[j]);
     eps_p[k] = static_cast<float>(se), eps_v_p[k] = static_cast<float>(sv);
     yielded[k] = static_cast<float>(sy), iters[k] = static_cast<float>(it);
     rank[k] = static_cast<float>(tria_.locally_owned_subdomain());
@@ -202,7 +216,8 @@ void Solver<dim>::write_vtu(int step, double t) {
   out.add_data_vector(u, names, DataOut<dim>::type_dof_data, interp);
   out.add_data_vector(p, "p");
   out.add_data_vector(q, "q");
-  for (std::size_t j = 0; j < ivs.size(); ++j) out.add_data_vector(iv[j], ivs[j].name);
+  for (std::size_t j = 0; j < ivs.size(); ++j)
+    out.add_data_vector(iv[j], ivs[j].name);
   out.add_data_vector(eps_p, "eps_q_p");
   out.add_data_vector(eps_v_p, "eps_v_p");
   out.add_data_vector(yielded, "yielding");
@@ -210,9 +225,8 @@ void Solver<dim>::write_vtu(int step, double t) {
   out.add_data_vector(rank, "rank");
   out.build_patches(mapping_, static_cast<unsigned>(cfg_.mesh.degree),
                     DataOut<dim>::curved_inner_cells);
-  const auto pvtu = out.write_vtu_with_pvtu_record(cfg_.output.directory + "/",
-                                                   cfg_.output.stem, static_cast<unsigned>(step),
-                                                   comm_, 5, 0);
+  const auto pvtu = out.write_vtu_with_pvtu_record(cfg_.output.directory + "/", cfg_.output.stem,
+                                                   static_cast<unsigned>(step), comm_, 5, 0);
   if (rank0_) {
     pvd_.emplace_back(t, pvtu);
     std::ofstream pvd(cfg_.output.directory + "/" + cfg_.output.stem + ".pvd");
@@ -233,7 +247,8 @@ void Solver<dim>::write_record(const FemReport& rep, const InputFile* input,
     if (!cell->is_locally_owned()) continue;
     const auto data = history_.get_data(cell);
     const auto c = cell->center();
-    for (int d = 0; d < dim; ++d) mine.push_back(c[d]);
+    for (int d = 0; d < dim; ++d)
+      mine.push_back(c[d]);
     double y = 0, p = 0, q = 0, e = 0;
     std::array<double, constitutive::kMaxInternal> iv{};
     const double w = 1.0 / static_cast<double>(data.size());
@@ -242,7 +257,8 @@ void Solver<dim>::write_record(const FemReport& rep, const InputFile* input,
       p += w * constitutive::mean_stress(pd->committed.stress);
       q += w * constitutive::deviator_q(pd->committed.stress);
       e += w * constitutive::shear_strain(pd->committed.eps_p);
-      for (std::size_t k = 0; k < ivs.size(); ++k) iv[k] += w * pd->committed.internal[k];
+      for (std::size_t k = 0; k < ivs.size(); ++k)
+        iv[k] += w * pd->committed.internal[k];
     }
     mine.insert(mine.end(), {y, p, q, e});
     mine.insert(mine.end(), iv.begin(), iv.begin() + static_cast<std::ptrdiff_t>(ivs.size()));
@@ -250,12 +266,14 @@ void Solver<dim>::write_record(const FemReport& rep, const InputFile* input,
   const auto all = Utilities::MPI::gather(comm_, mine, 0);
   if (!rank0_) return;
   std::vector<double> final_cells;
-  for (const auto& part : all) final_cells.insert(final_cells.end(), part.begin(), part.end());
+  for (const auto& part : all)
+    final_cells.insert(final_cells.end(), part.begin(), part.end());
   namespace fs = std::filesystem;
   fs::create_directories(cfg_.output.directory);
   RecordWriter w(cfg_.output.directory + "/" + cfg_.output.stem + ".h5", "fem");
   w.provenance(input, command_line);
-  for (const auto* v : parameters) w.parameters(*v);
+  for (const auto* v : parameters)
+    w.parameters(*v);
   const auto n = rep.steps.size();
   std::vector<double> time(n), load(n), settlement(n), p(n), q(n), ev(n), eq(n), v(n), yf(n),
       res(n), sigma(6 * n), eps(6 * n);
@@ -266,11 +284,13 @@ void Solver<dim>::write_record(const FemReport& rep, const InputFile* input,
     time[i] = s.time, load[i] = s.load, settlement[i] = s.settlement;
     p[i] = constitutive::mean_stress(s.stress), q[i] = constitutive::deviator_q(s.stress);
     ev[i] = constitutive::volumetric_strain(s.strain), eq[i] = constitutive::shear_strain(s.strain);
-    for (std::size_t k = 0; k < ivs.size(); ++k) iv[k][i] = s.internal[k];
+    for (std::size_t k = 0; k < ivs.size(); ++k)
+      iv[k][i] = s.internal[k];
     v[i] = s.v, yf[i] = s.yielded_fraction;
     res[i] = s.residuals.empty() ? 0.0 : s.residuals.back();
     iters[i] = s.newton_iterations, cuts[i] = s.cutbacks;
-    for (int k = 0; k < 6; ++k) sigma[6 * i + k] = s.stress[k], eps[6 * i + k] = s.strain[k];
+    for (int k = 0; k < 6; ++k)
+      sigma[6 * i + k] = s.stress[k], eps[6 * i + k] = s.strain[k];
   }
   w.write("series/time", time);
   w.write("series/load", load);
@@ -279,7 +299,8 @@ void Solver<dim>::write_record(const FemReport& rep, const InputFile* input,
   w.write("series/q", q);
   w.write("series/eps_v", ev);
   w.write("series/eps_q", eq);
-  for (std::size_t k = 0; k < ivs.size(); ++k) w.write("series/" + ivs[k].name, iv[k]);
+  for (std::size_t k = 0; k < ivs.size(); ++k)
+    w.write("series/" + ivs[k].name, iv[k]);
   w.write("series/v", v);
   w.write("series/yielded_fraction", yf);
   w.write("series/residual", res);
@@ -293,7 +314,8 @@ void Solver<dim>::write_record(const FemReport& rep, const InputFile* input,
   if (const std::size_t nk = cfg_.controls.size(); nk > 0) {
     std::vector<double> cp(n * nk);
     for (std::size_t i = 0; i < n; ++i)
-      for (std::size_t k = 0; k < nk; ++k) cp[nk * i + k] = rep.steps[i].control_pressure.at(k);
+      for (std::size_t k = 0; k < nk; ++k)
+        cp[nk * i + k] = rep.steps[i].control_pressure.at(k);
     w.write("series/control_pressure", cp, n, nk);
     w.attribute("series/control_pressure", "columns", control_columns(cfg_.controls));
   }
@@ -305,16 +327,19 @@ void Solver<dim>::write_record(const FemReport& rep, const InputFile* input,
   std::vector<std::vector<double>> fiv(ivs.size(), std::vector<double>(nc));
   for (std::size_t c = 0; c < nc; ++c) {
     const double* row = &f[c * row_size];
-    for (int d = 0; d < dim; ++d) pos[c * dim + d] = row[d];
+    for (int d = 0; d < dim; ++d)
+      pos[c * dim + d] = row[d];
     yl[c] = row[dim], fp[c] = row[dim + 1], fq[c] = row[dim + 2], fe[c] = row[dim + 3];
-    for (std::size_t k = 0; k < ivs.size(); ++k) fiv[k][c] = row[dim + 4 + k];
+    for (std::size_t k = 0; k < ivs.size(); ++k)
+      fiv[k][c] = row[dim + 4 + k];
   }
   w.write("final/position", pos, nc, dim);
   w.write("final/yielding", yl);
   w.write("final/p", fp);
   w.write("final/q", fq);
   w.write("final/eps_q_p", fe);
-  for (std::size_t k = 0; k < ivs.size(); ++k) w.write("final/" + ivs[k].name, fiv[k]);
+  for (std::size_t k = 0; k < ivs.size(); ++k)
+    w.write("final/" + ivs[k].name, fiv[k]);
   w.attribute("/", "status", rep.status == RunStatus::Completed ? "completed" : "failed");
   w.attribute("/", "message", rep.message);
   w.attribute("/", "dofs", static_cast<std::int64_t>(rep.n_dofs));

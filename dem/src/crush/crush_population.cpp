@@ -64,8 +64,8 @@ run_population(std::size_t n, std::uint64_t base_seed, int threads,
   for (std::size_t k = 0; k < n; ++k) {
     if (message[k].empty()) continue;
     if (error[k]) std::rethrow_exception(error[k]);
-    throw Error(fmt::format("grain {} (on MPI rank {}): {}", k, k % std::size_t(mpi::size()),
-                            message[k]));
+    throw Error(
+        fmt::format("grain {} (on MPI rank {}): {}", k, k % std::size_t(mpi::size()), message[k]));
   }
   mpi::combine(out.grains);
 

@@ -10,7 +10,8 @@ namespace {
 template <class F> void for_each_law(F&& f) {
   [&]<std::size_t... I>(std::index_sequence<I...>) {
     (f(std::variant_alternative_t<I, ContactLaw>{}), ...);
-  }(std::make_index_sequence<std::variant_size_v<ContactLaw>>{});
+  }
+  (std::make_index_sequence<std::variant_size_v<ContactLaw>>{});
 }
 } // namespace
 

@@ -51,8 +51,8 @@ Measures measure(const System& s, double volume) {
     const Vec3 f = bf[k].f;
     if (bonds.alive[k]) {
       const double stretch = bonds.d0[k] - norm(d);
-      m.bond_energy += 0.5 * bonds.kn[k] * stretch * stretch +
-                       0.5 * bonds.ks[k] * dot(bonds.us[k], bonds.us[k]);
+      m.bond_energy +=
+          0.5 * bonds.kn[k] * stretch * stretch + 0.5 * bonds.ks[k] * dot(bonds.us[k], bonds.us[k]);
     }
     m.stress[0] += d.x * f.x;
     m.stress[1] += d.y * f.y;
@@ -61,10 +61,12 @@ Measures measure(const System& s, double volume) {
     m.stress[4] += 0.5 * (d.x * f.z + d.z * f.x);
     m.stress[5] += 0.5 * (d.x * f.y + d.y * f.x);
   }
-  for (auto& c : m.stress) c /= m.volume;
+  for (auto& c : m.stress)
+    c /= m.volume;
   if (!s.walls.empty()) {
     m.stress_walls = s.wall_virial();
-    for (auto& c : m.stress_walls) c /= m.volume;
+    for (auto& c : m.stress_walls)
+      c /= m.volume;
   }
   m.pressure = (m.stress[0] + m.stress[1] + m.stress[2]) / 3.0;
   double solid = 0, sum_fb = 0;
@@ -80,7 +82,8 @@ Measures measure(const System& s, double volume) {
     solid += 4.0 / 3.0 * std::numbers::pi * p.r[b] * p.r[b] * p.r[b];
     sum_fb += norm(p.f[b]);
   }
-  for (auto& c : m.stress_kinetic) c /= m.volume;
+  for (auto& c : m.stress_kinetic)
+    c /= m.volume;
   m.coordination = p.size() ? 2.0 * double(m.n_contacts) / double(p.size()) : 0.0;
   m.porosity = 1.0 - solid / m.volume;
   // Unbalanced force ratio (Itasca): mean resultant ball force over mean contact force.
@@ -96,8 +99,10 @@ Vec3 walled_extent(const System& s) {
     double lo = -1e300, hi = 1e300;
     for (const Wall& w : s.walls) {
       if (std::abs(std::abs(w.normal[a]) - 1.0) > 1e-12) continue;
-      if (w.normal[a] > 0) lo = std::max(lo, w.point[a]);
-      else hi = std::min(hi, w.point[a]);
+      if (w.normal[a] > 0)
+        lo = std::max(lo, w.point[a]);
+      else
+        hi = std::min(hi, w.point[a]);
     }
     if (lo > -1e300 && hi < 1e300 && hi > lo) len[a] = hi - lo;
   }

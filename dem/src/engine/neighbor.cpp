@@ -15,7 +15,8 @@ void NeighborSearch::bin(Particles& p, const Box& box, Vec3& lo, Vec3& cs) {
   periodic_ = box.periodic;
   const Vec3 len = box.length();
   double rmax = 0;
-  for (double r : p.r) rmax = std::max(rmax, r);
+  for (double r : p.r)
+    rmax = std::max(rmax, r);
   rc_max_ = 2 * rmax;
   const double cut = std::max(rc_max_ + skin_, std::numeric_limits<double>::min());
 
@@ -46,7 +47,8 @@ void NeighborSearch::bin(Particles& p, const Box& box, Vec3& lo, Vec3& cs) {
     const double ext = hi[k] - lo[k];
     if (!(ext >= 0 && ext <= std::numeric_limits<double>::max()))
       throw NumericalError(fmt::format("neighbour grid: the balls span {:g} m along {} (a "
-                                       "position is not finite)", ext, "xyz"[k]));
+                                       "position is not finite)",
+                                       ext, "xyz"[k]));
     nc_[k] = std::max(1, int(std::min(ext / cut, 1024.0)));
     if (periodic_[k] && nc_[k] < 3)
       throw NumericalError(fmt::format(
@@ -74,11 +76,13 @@ void NeighborSearch::bin(Particles& p, const Box& box, Vec3& lo, Vec3& cs) {
   cell_start_.assign(std::size_t(ncell) + 1, 0);
   for (std::size_t b = 0; b < n; ++b) {
     int c[3];
-    for (int k = 0; k < 3; ++k) c[k] = std::clamp(int((p.x[b][k] - lo[k]) / cs[k]), 0, nc_[k] - 1);
+    for (int k = 0; k < 3; ++k)
+      c[k] = std::clamp(int((p.x[b][k] - lo[k]) / cs[k]), 0, nc_[k] - 1);
     cell_of_[b] = std::uint32_t(c[0] + nc_[0] * (c[1] + nc_[1] * c[2]));
     ++cell_start_[cell_of_[b] + 1];
   }
-  for (int c = 0; c < ncell; ++c) cell_start_[c + 1] += cell_start_[c];
+  for (int c = 0; c < ncell; ++c)
+    cell_start_[c + 1] += cell_start_[c];
   cell_balls_.resize(n);
   count_.assign(std::size_t(ncell), 0);
   for (std::size_t b = 0; b < n; ++b) {
@@ -109,7 +113,8 @@ std::vector<std::uint32_t> insert_pairs(PairList& p, std::size_t n,
                                         const std::vector<AddedPair>& add) {
   const std::size_t np0 = p.size(), np = np0 + add.size();
   if (np >= kAddedPair)
-    throw NumericalError(fmt::format("pair list of {} pairs: more than the 2^31 the index holds", np));
+    throw NumericalError(
+        fmt::format("pair list of {} pairs: more than the 2^31 the index holds", np));
   PairList out;
   out.i.resize(np), out.j.resize(np), out.image.resize(np);
   out.first.assign(n + 1, 0);
@@ -117,9 +122,8 @@ std::vector<std::uint32_t> insert_pairs(PairList& p, std::size_t n,
   std::size_t a = 0, o = 0;
   for (std::size_t q = 0; q < np; ++q) {
     // Take the added pair when it sorts before the next old one by (i, j).
-    const bool take_add =
-        a < add.size() &&
-        (o == np0 || add[a].i < p.i[o] || (add[a].i == p.i[o] && add[a].j < p.j[o]));
+    const bool take_add = a < add.size() && (o == np0 || add[a].i < p.i[o] ||
+                                             (add[a].i == p.i[o] && add[a].j < p.j[o]));
     if (take_add) {
       out.i[q] = add[a].i, out.j[q] = add[a].j, out.image[q] = add[a].image;
       from[q] = kAddedPair | std::uint32_t(a++);
@@ -129,7 +133,8 @@ std::vector<std::uint32_t> insert_pairs(PairList& p, std::size_t n,
     }
     ++out.first[out.i[q] + 1];
   }
-  for (std::size_t b = 0; b < n; ++b) out.first[b + 1] += out.first[b];
+  for (std::size_t b = 0; b < n; ++b)
+    out.first[b + 1] += out.first[b];
   p = std::move(out);
   return from;
 }

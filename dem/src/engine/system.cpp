@@ -61,7 +61,8 @@ void System::rebuild() {
   std::swap(old_shear_, shear_);
   ++pairs_version_;
   if (fx_.bonds)
-    ns_.build(balls, box, pairs_, [this](std::uint32_t i, std::uint32_t j) { return bonded(i, j); });
+    ns_.build(balls, box, pairs_,
+              [this](std::uint32_t i, std::uint32_t j) { return bonded(i, j); });
   else
     ns_.build(balls, box, pairs_);
   const std::size_t n = balls.size(), np = pairs_.size();
@@ -80,7 +81,8 @@ void System::rebuild() {
     std::uint32_t o = old_pairs_.first[b];
     const std::uint32_t oe = old_pairs_.first[b + 1];
     for (std::uint32_t q = pairs_.first[b]; q < pairs_.first[b + 1] && o < oe; ++q) {
-      while (o < oe && old_pairs_.j[o] < pairs_.j[q]) ++o;
+      while (o < oe && old_pairs_.j[o] < pairs_.j[q])
+        ++o;
       if (o < oe && old_pairs_.j[o] == pairs_.j[q]) shear_[q] = old_shear_[o];
     }
   }
@@ -100,9 +102,11 @@ void System::set_bond_strengths(const std::vector<double>& normal,
   const std::size_t nb = bonds.size();
   if (normal.size() != nb || shear.size() != nb)
     throw std::invalid_argument(fmt::format("set_bond_strengths: {} normal and {} shear "
-                                            "strengths for {} bonds", normal.size(), shear.size(), nb));
+                                            "strengths for {} bonds",
+                                            normal.size(), shear.size(), nb));
   if (bond_added_.size() > nb) bond_added_.clear();
-  for (std::size_t k = bond_added_.size(); k < nb; ++k) bond_added_.push_back(std::uint32_t(k));
+  for (std::size_t k = bond_added_.size(); k < nb; ++k)
+    bond_added_.push_back(std::uint32_t(k));
   for (std::size_t k = 0; k < nb; ++k) {
     bonds.normal_strength[k] = normal[bond_added_[k]];
     bonds.shear_strength[k] = shear[bond_added_[k]];
@@ -116,22 +120,26 @@ void System::setup_bonds() {
   for (std::size_t k = 0; k < nb; ++k)
     if (bonds.j[k] >= n || bonds.i[k] == bonds.j[k])
       throw NumericalError(fmt::format("bond {} joins balls {} and {}: not two distinct balls of "
-                                       "the {} in the system", k, bonds.i[k], bonds.j[k], n));
+                                       "the {} in the system",
+                                       k, bonds.i[k], bonds.j[k], n));
   // Sort by (i, j): the order of the per-ball sums and of the break events.
   std::vector<std::size_t> order(nb);
-  for (std::size_t k = 0; k < nb; ++k) order[k] = k;
+  for (std::size_t k = 0; k < nb; ++k)
+    order[k] = k;
   std::stable_sort(order.begin(), order.end(), [this](std::size_t a, std::size_t b) {
     return bonds.i[a] != bonds.i[b] ? bonds.i[a] < bonds.i[b] : bonds.j[a] < bonds.j[b];
   });
   if (bond_added_.size() > nb) bond_added_.clear(); // bonds replaced: their order as given
-  for (std::size_t k = bond_added_.size(); k < nb; ++k) bond_added_.push_back(std::uint32_t(k));
+  for (std::size_t k = bond_added_.size(); k < nb; ++k)
+    bond_added_.push_back(std::uint32_t(k));
   std::vector<std::uint32_t> added(nb);
-  for (std::size_t k = 0; k < nb; ++k) added[k] = bond_added_[order[k]];
+  for (std::size_t k = 0; k < nb; ++k)
+    added[k] = bond_added_[order[k]];
   bond_added_ = std::move(added);
   BondList sorted;
   for (std::size_t k : order) {
-    sorted.add(bonds.i[k], bonds.j[k], bonds.d0[k], bonds.kn[k], bonds.ks[k], bonds.normal_strength[k],
-               bonds.shear_strength[k], bonds.grain[k]);
+    sorted.add(bonds.i[k], bonds.j[k], bonds.d0[k], bonds.kn[k], bonds.ks[k],
+               bonds.normal_strength[k], bonds.shear_strength[k], bonds.grain[k]);
     sorted.us.back() = bonds.us[k];
     sorted.alive.back() = bonds.alive[k];
   }
@@ -141,7 +149,8 @@ void System::setup_bonds() {
     ++bond_first_[bonds.i[k] + 1];
     ++bond_first_[bonds.j[k] + 1];
   }
-  for (std::size_t b = 0; b < n; ++b) bond_first_[b + 1] += bond_first_[b];
+  for (std::size_t b = 0; b < n; ++b)
+    bond_first_[b + 1] += bond_first_[b];
   bond_of_ball_.assign(2 * nb, 0);
   std::vector<std::uint32_t> fill(n, 0);
   for (std::size_t k = 0; k < nb; ++k) {
@@ -253,7 +262,8 @@ template <class L, bool V> void System::bond_pass() {
       us = bonds.us[k];
       const double lim = law.mu * fn;
       if (ev.fs > lim && ev.fs > 0) us = (lim / ev.fs) * us;
-      us = law.history_from_bond(us, bonds.ks[k], bonds.d0[k] - norm(d), r[i] * r[j] / (r[i] + r[j]));
+      us = law.history_from_bond(us, bonds.ks[k], bonds.d0[k] - norm(d),
+                                 r[i] * r[j] / (r[i] + r[j]));
     }
     added_.push_back(ap);
     added_shear_.push_back(us);
@@ -320,7 +330,8 @@ inline void thread_range(std::size_t n, int nt, int t, std::size_t& lo, std::siz
 inline std::uint32_t own_end(const std::uint32_t* first, const std::uint32_t* pj, std::size_t i,
                              std::size_t hi) {
   std::uint32_t q = first[i + 1];
-  while (q > first[i] && pj[q - 1] >= hi) --q;
+  while (q > first[i] && pj[q - 1] >= hi)
+    --q;
   return q;
 }
 } // namespace
@@ -346,8 +357,9 @@ void System::set_thread_split(std::vector<std::size_t> split) {
       !std::is_sorted(split.begin(), split.end()))
     throw NumericalError(fmt::format(
         "thread split of {} entries (first {}, last {}): needs at least two, 0 first, the "
-        "number of balls ({}) last, non-decreasing", split.size(),
-        split.empty() ? 0 : split.front(), split.empty() ? 0 : split.back(), balls.size()));
+        "number of balls ({}) last, non-decreasing",
+        split.size(), split.empty() ? 0 : split.front(), split.empty() ? 0 : split.back(),
+        balls.size()));
   split_ = std::move(split);
   busy_.assign((split_.size() - 1) * kBusyStride, 0.0);
   balance_ = false;
@@ -393,7 +405,7 @@ void System::rebalance() {
     speed_sum += speed[t];
   }
   const double least = double(n) / double(8 * nt); // no range shrinks below an eighth of equal
-  const double most = double(n) / double(16 * nt);  // nor moves more than a sixteenth at once
+  const double most = double(n) / double(16 * nt); // nor moves more than a sixteenth at once
   std::vector<std::size_t> next(nt + 1, 0);
   double acc = 0;
   for (std::size_t t = 0; t + 1 < nt; ++t) {
@@ -434,7 +446,8 @@ void System::make_cross_plan(int nt) {
       bound[std::size_t(t) + 1] = hi;
       c.own[std::size_t(t)] = std::uint32_t(c.q.size());
       for (std::size_t i = lo; i < hi; ++i)
-        for (std::uint32_t q = own_end(first, pj, i, hi); q < first[i + 1]; ++q) c.q.push_back(q);
+        for (std::uint32_t q = own_end(first, pj, i, hi); q < first[i + 1]; ++q)
+          c.q.push_back(q);
     }
     c.own[std::size_t(nt)] = std::uint32_t(c.q.size());
     // Group by the thread owning the second member (counting sort, stable: ascending q), then
@@ -443,23 +456,27 @@ void System::make_cross_plan(int nt) {
     auto range_of = [&](std::size_t b) {
       return std::size_t(std::upper_bound(bound.begin(), bound.end(), b) - bound.begin()) - 1;
     };
-    for (std::uint32_t q : c.q) ++c.in_start[range_of(pj[q]) + 1];
-    for (int t = 0; t < nt; ++t) c.in_start[std::size_t(t) + 1] += c.in_start[std::size_t(t)];
+    for (std::uint32_t q : c.q)
+      ++c.in_start[range_of(pj[q]) + 1];
+    for (int t = 0; t < nt; ++t)
+      c.in_start[std::size_t(t) + 1] += c.in_start[std::size_t(t)];
     c.in.resize(c.q.size());
     std::vector<std::uint32_t> fill(c.in_start.begin(), c.in_start.end() - 1);
-    for (std::uint32_t k = 0; k < c.q.size(); ++k) c.in[fill[range_of(pj[c.q[k]])]++] = k;
+    for (std::uint32_t k = 0; k < c.q.size(); ++k)
+      c.in[fill[range_of(pj[c.q[k]])]++] = k;
     for (int t = 0; t < nt; ++t)
       std::stable_sort(c.in.begin() + c.in_start[std::size_t(t)],
                        c.in.begin() + c.in_start[std::size_t(t) + 1],
                        [&](std::uint32_t a, std::uint32_t b) { return pj[c.q[a]] < pj[c.q[b]]; });
   }
   c.out.resize(c.q.size());
-  for (std::size_t k = 0; k < c.q.size(); ++k) c.out[k].i = pairs_.i[c.q[k]];
+  for (std::size_t k = 0; k < c.q.size(); ++k)
+    c.out[k].i = pairs_.i[c.q[k]];
 }
 
 System::PairInputs System::pair_inputs() const {
-  return {balls.x.data(), balls.v.data(), balls.w.data(), balls.r.data(), pairs_.j.data(),
-          pairs_.image.data(), shifts_.s.data()};
+  return {balls.x.data(),  balls.v.data(),      balls.w.data(),  balls.r.data(),
+          pairs_.j.data(), pairs_.image.data(), shifts_.s.data()};
 }
 
 // Cross pairs [a, b) of the plan with the scalar kernel (the pass with energy terms).
@@ -548,7 +565,8 @@ template <class L, bool V, bool T> void System::cross_pairs_batch(std::size_t a,
 void System::start_sums(std::size_t lo, std::size_t hi, int tid) {
   Vec3* f = balls.f.data();
   Vec3* t = balls.t.data();
-  for (std::size_t b = lo; b < hi; ++b) f[b] = Vec3{}, t[b] = Vec3{};
+  for (std::size_t b = lo; b < hi; ++b)
+    f[b] = Vec3{}, t[b] = Vec3{};
   const std::uint32_t* pj = pairs_.j.data();
   for (std::uint32_t e = cross_.in_start[std::size_t(tid)];
        e < cross_.in_start[std::size_t(tid) + 1]; ++e) {
@@ -635,7 +653,8 @@ template <class L, bool V, bool T, bool E> void System::force_pass() {
         if constexpr (T) shear[q] = touch ? shear[q] : Vec3{};
         touching[nt_] = q;
         nt_ += touch ? 1u : 0u;
-        if (nt_ == 64) [[unlikely]] nt_ = 63; // cannot happen for spheres; keeps the buffer safe
+        if (nt_ == 64) [[unlikely]]
+          nt_ = 63; // cannot happen for spheres; keeps the buffer safe
       }
       Vec3 fi = f[i], ti = t[i];
       for (std::uint32_t k = 0; k < nt_; ++k) {
@@ -706,7 +725,8 @@ template <class L, bool V, bool T> void System::contact_pass() {
 #pragma omp parallel if (par)
   {
     std::size_t lo, hi, ce;
-    std::size_t ck = open_range<L, V, T, false>(plan_ok, plan_nt, lo, hi, ce); // next kept cross force
+    std::size_t ck =
+        open_range<L, V, T, false>(plan_ok, plan_nt, lo, hi, ce); // next kept cross force
     const CrossContact* cross = cross_.out.data();
     const double t_own = omp_get_wtime();
     ContactBatch b;
@@ -813,7 +833,8 @@ template <class L, bool V, bool T> void System::contact_pass() {
           m = 0;
         }
         const std::size_t k0 = ck;
-        while (ck < ce && cross[ck].i == i) ++ck;
+        while (ck < ce && cross[ck].i == i)
+          ++ck;
         pend[npend++] = {std::uint32_t(i), std::uint32_t(k0), std::uint32_t(ck)};
       }
     }
@@ -843,11 +864,15 @@ void System::forces() {
       [this](const auto& law) {
         using L = std::decay_t<decltype(law)>;
         if (fx_.energy)
-          dispatch([this](auto V, auto T) { force_pass<L, decltype(V)::value, decltype(T)::value, true>(); },
-                   fx_.viscous, fx_.tangential);
+          dispatch(
+              [this](auto V, auto T) {
+                force_pass<L, decltype(V)::value, decltype(T)::value, true>();
+              },
+              fx_.viscous, fx_.tangential);
         else
-          dispatch([this](auto V, auto T) { contact_pass<L, decltype(V)::value, decltype(T)::value>(); },
-                   fx_.viscous, fx_.tangential);
+          dispatch(
+              [this](auto V, auto T) { contact_pass<L, decltype(V)::value, decltype(T)::value>(); },
+              fx_.viscous, fx_.tangential);
       },
       law_);
   lap(times_.contacts);
@@ -908,8 +933,10 @@ template <bool G, bool D, bool E, bool B> void System::finish_pass(double kick) 
         // alpha |F_k| against the sign of the matching velocity component.
         if constexpr (E) ddamp[b] = 0;
         for (int k = 0; k < 3; ++k) {
-          const double fd = -alpha * std::abs(fb[k]) * (v[b][k] > 0 ? 1.0 : (v[b][k] < 0 ? -1.0 : 0.0));
-          const double td = -alpha * std::abs(tb[k]) * (w[b][k] > 0 ? 1.0 : (w[b][k] < 0 ? -1.0 : 0.0));
+          const double fd =
+              -alpha * std::abs(fb[k]) * (v[b][k] > 0 ? 1.0 : (v[b][k] < 0 ? -1.0 : 0.0));
+          const double td =
+              -alpha * std::abs(tb[k]) * (w[b][k] > 0 ? 1.0 : (w[b][k] < 0 ? -1.0 : 0.0));
           if constexpr (E) ddamp[b] -= (fd * v[b][k] + td * w[b][k]) * dt;
           fb[k] += fd;
           tb[k] += td;
@@ -938,9 +965,12 @@ template <bool G, bool D, bool E, bool B> void System::finish_pass(double kick) 
 }
 
 void System::finish(double kick) {
-  dispatch([this, kick](auto G, auto D, auto E, auto B) { finish_pass<decltype(G)::value, decltype(D)::value, decltype(E)::value,
-                                 decltype(B)::value>(kick); },
-           fx_.gravity, fx_.local_damping, fx_.energy, fx_.bonds);
+  dispatch(
+      [this, kick](auto G, auto D, auto E, auto B) {
+        finish_pass<decltype(G)::value, decltype(D)::value, decltype(E)::value, decltype(B)::value>(
+            kick);
+      },
+      fx_.gravity, fx_.local_damping, fx_.energy, fx_.bonds);
 }
 
 void System::step() {
@@ -1026,10 +1056,10 @@ bool System::runaway() const {
 #pragma omp parallel for simd reduction(| : bad) if (n >= min_parallel_)
   for (std::size_t b = 0; b < n; ++b) {
     const Vec3 xb = x[b], vb = v[b], wb = w[b];
-    bad |= int(!(xb.x >= elo.x && xb.x <= ehi.x && xb.y >= elo.y && xb.y <= ehi.y &&
-                 xb.z >= elo.z && xb.z <= ehi.z &&
-                 std::abs(vb.x) + std::abs(vb.y) + std::abs(vb.z) <= big &&
-                 std::abs(wb.x) + std::abs(wb.y) + std::abs(wb.z) <= big));
+    bad |=
+        int(!(xb.x >= elo.x && xb.x <= ehi.x && xb.y >= elo.y && xb.y <= ehi.y && xb.z >= elo.z &&
+              xb.z <= ehi.z && std::abs(vb.x) + std::abs(vb.y) + std::abs(vb.z) <= big &&
+              std::abs(wb.x) + std::abs(wb.y) + std::abs(wb.z) <= big));
   }
   return bad != 0;
 }
@@ -1043,8 +1073,10 @@ void System::check_runaway() const {
   // The first ball in ball order with a non-finite quantity; then the first one out of bounds.
   for (std::size_t b = 0; b < balls.size(); ++b) {
     std::string what;
-    const std::pair<const char*, Vec3> q[] = {{"force", balls.f[b]}, {"torque", balls.t[b]},
-                                              {"velocity", balls.v[b]}, {"spin", balls.w[b]},
+    const std::pair<const char*, Vec3> q[] = {{"force", balls.f[b]},
+                                              {"torque", balls.t[b]},
+                                              {"velocity", balls.v[b]},
+                                              {"spin", balls.w[b]},
                                               {"position", balls.x[b]}};
     for (const auto& [name, val] : q)
       if (!finite(val)) what += fmt::format("{}{} {}", what.empty() ? "" : ", ", name, vec(val));
@@ -1064,8 +1096,8 @@ void System::check_runaway() const {
           "ball {} (index {}) left the domain in step {} (t = {:.6g} s): position {}, velocity "
           "{} m/s; along {} it must stay in [{:.6g}, {:.6g}] m (the box and its escape margin); "
           "a wall missing, too soft, or a time step too large",
-          balls.id[b], b, step, time_, vec(balls.x[b]), vec(balls.v[b]), "xyz"[a],
-          escape_lo_[a], escape_hi_[a]));
+          balls.id[b], b, step, time_, vec(balls.x[b]), vec(balls.v[b]), "xyz"[a], escape_lo_[a],
+          escape_hi_[a]));
     }
   // Nothing to name: every quantity finite and inside the bounds (a displacement beyond 1e154 m
   // overflowed its square); the rebuild that such a step triggers checks again.
@@ -1083,7 +1115,8 @@ void System::set_cell_stress_control(int axis, double target, double max_rate, d
 // intact bonds: a uniform strain rate eps_a changes the normal force of an interaction along d
 // by k_n d_a^2 eps_a / |d|, hence V sigma_aa by k_n d_a^4 / |d|^2 eps_a.
 void System::cell_virial(double vs[3], double k[3]) const {
-  for (int a = 0; a < 3; ++a) vs[a] = k[a] = 0;
+  for (int a = 0; a < 3; ++a)
+    vs[a] = k[a] = 0;
   for (std::size_t q = 0; q < pairs_.size(); ++q) {
     const Vec3 fq = -slot_[q].f;
     if (fq == Vec3{}) continue;
@@ -1091,7 +1124,9 @@ void System::cell_virial(double vs[3], double k[3]) const {
     const double d2 = dot(d, d);
     const double ri = balls.r[pairs_.i[q]], rj = balls.r[pairs_.j[q]];
     const double kn = std::visit(
-        [&](const auto& l) { return l.normal_stiffness(ri + rj - std::sqrt(d2), ri * rj / (ri + rj)); },
+        [&](const auto& l) {
+          return l.normal_stiffness(ri + rj - std::sqrt(d2), ri * rj / (ri + rj));
+        },
         law_);
     for (int a = 0; a < 3; ++a) {
       vs[a] += d[a] * fq[a];
@@ -1130,7 +1165,8 @@ void System::cell_servo(const double vs[3], const double k[3]) {
 
 void System::deform() {
   bool servo = false;
-  for (const auto& c : cell_servo_) servo = servo || c.on;
+  for (const auto& c : cell_servo_)
+    servo = servo || c.on;
   double vs[3] = {0, 0, 0}, kc[3] = {0, 0, 0};
   if (servo || (fx_.energy && !(box_velocity_ == Vec3{}))) cell_virial(vs, kc);
   if (servo) cell_servo(vs, kc);
@@ -1142,7 +1178,8 @@ void System::deform() {
     if (box_velocity_[k] == 0) continue;
     if (!box.periodic[k])
       throw NumericalError(fmt::format("box velocity on open axis {}: only a periodic axis "
-                                       "deforms with the cell", "xyz"[k]));
+                                       "deforms with the cell",
+                                       "xyz"[k]));
     if (!(l1[k] > 0)) throw NumericalError("periodic box collapsed to zero length");
     s[k] = l1[k] / l0[k];
   }
@@ -1150,7 +1187,8 @@ void System::deform() {
     // Work done on the sample by the deforming cell: -V sigma_kk d eps_kk with compression
     // positive stress and d eps_kk = -(dL/L): W = sum_k sigma_kk V (-dL_k / L_k), where
     // V sigma_kk = sum of d_k F_k over contacts and bonds (Love-Weber; kinetic part neglected).
-    for (int a = 0; a < 3; ++a) ledger_.boundary_work += vs[a] * (-(l1[a] - l0[a]) / l0[a]);
+    for (int a = 0; a < 3; ++a)
+      ledger_.boundary_work += vs[a] * (-(l1[a] - l0[a]) / l0[a]);
   }
   const std::size_t n = balls.size();
   Vec3* x = balls.x.data();
@@ -1160,7 +1198,8 @@ void System::deform() {
   {
     std::size_t b0, b1;
     ball_range(omp_get_num_threads(), omp_get_thread_num(), b0, b1);
-    for (std::size_t b = b0; b < b1; ++b) x[b] = lo + hadamard(x[b] - lo, s);
+    for (std::size_t b = b0; b < b1; ++b)
+      x[b] = lo + hadamard(x[b] - lo, s);
   }
   box.hi = box.lo + l1;
   shifts_.update(l1);

@@ -26,45 +26,48 @@ void System::stiffness(std::vector<Vec3>& kt, std::vector<Vec3>& kr) const {
       kr[b][a] += k_t * balls.r[b] * balls.r[b] * (1 - na2);
     }
   };
-  std::visit([&](const auto& law) {
-  for (std::size_t q = 0; q < pairs_.size(); ++q) {
-    const Vec3 d = pair_separation(q);
-    const double ri = balls.r[pairs_.i[q]], rj = balls.r[pairs_.j[q]];
-    const double rs = ri + rj;
-    if (dot(d, d) >= rs * rs) continue;
-    const Vec3 u = d * (1.0 / norm(d));
-    const double delta = rs - norm(d), rstar = ri * rj / rs;
-    const double kn = law.normal_stiffness(delta, rstar);
-    const double ktc = fx_.tangential ? law.tangential_stiffness(delta, rstar) : 0.0;
-    add(pairs_.i[q], u, kn, ktc);
-    add(pairs_.j[q], u, kn, ktc);
-  }
-  for (std::size_t k = 0; k < bonds.size(); ++k) {
-    if (!bonds.alive[k]) continue;
-    // Nearest image, as the bond pass takes it (a bond across the periodic boundary).
-    Vec3 d = balls.x[bonds.i[k]] - balls.x[bonds.j[k]];
-    for (int a = 0; a < 3; ++a)
-      if (box.periodic[a]) d[a] -= box.length()[a] * std::nearbyint(d[a] / box.length()[a]);
-    const Vec3 u = d * (1.0 / norm(d));
-    add(bonds.i[k], u, bonds.kn[k], bonds.ks[k]);
-    add(bonds.j[k], u, bonds.kn[k], bonds.ks[k]);
-  }
-  for (std::size_t w = 0; w < walls.size() && w < wall_cand_.size(); ++w) {
-    const auto wlaw = law.wall(walls[w]);
-    for (std::uint32_t b : wall_cand_[w]) {
-      const double delta = balls.r[b] - dot(balls.x[b] - walls[w].point, walls[w].normal);
-      if (delta > 0)
-        add(b, walls[w].normal, wlaw.normal_stiffness(delta, balls.r[b]),
-            walls[w].mu > 0 ? wlaw.tangential_stiffness(delta, balls.r[b]) : 0.0);
-    }
-  }
-  // A ball without contacts: one contact of the law's free stiffness (linear: kn; it will
-  // collide).
-  for (std::size_t b = 0; b < n; ++b) {
-    const double kf = law.free_stiffness(balls.r[b]);
-    for (int a = 0; a < 3; ++a) kt[b][a] = std::max(kt[b][a], kf);
-  }
-  }, law_);
+  std::visit(
+      [&](const auto& law) {
+        for (std::size_t q = 0; q < pairs_.size(); ++q) {
+          const Vec3 d = pair_separation(q);
+          const double ri = balls.r[pairs_.i[q]], rj = balls.r[pairs_.j[q]];
+          const double rs = ri + rj;
+          if (dot(d, d) >= rs * rs) continue;
+          const Vec3 u = d * (1.0 / norm(d));
+          const double delta = rs - norm(d), rstar = ri * rj / rs;
+          const double kn = law.normal_stiffness(delta, rstar);
+          const double ktc = fx_.tangential ? law.tangential_stiffness(delta, rstar) : 0.0;
+          add(pairs_.i[q], u, kn, ktc);
+          add(pairs_.j[q], u, kn, ktc);
+        }
+        for (std::size_t k = 0; k < bonds.size(); ++k) {
+          if (!bonds.alive[k]) continue;
+          // Nearest image, as the bond pass takes it (a bond across the periodic boundary).
+          Vec3 d = balls.x[bonds.i[k]] - balls.x[bonds.j[k]];
+          for (int a = 0; a < 3; ++a)
+            if (box.periodic[a]) d[a] -= box.length()[a] * std::nearbyint(d[a] / box.length()[a]);
+          const Vec3 u = d * (1.0 / norm(d));
+          add(bonds.i[k], u, bonds.kn[k], bonds.ks[k]);
+          add(bonds.j[k], u, bonds.kn[k], bonds.ks[k]);
+        }
+        for (std::size_t w = 0; w < walls.size() && w < wall_cand_.size(); ++w) {
+          const auto wlaw = law.wall(walls[w]);
+          for (std::uint32_t b : wall_cand_[w]) {
+            const double delta = balls.r[b] - dot(balls.x[b] - walls[w].point, walls[w].normal);
+            if (delta > 0)
+              add(b, walls[w].normal, wlaw.normal_stiffness(delta, balls.r[b]),
+                  walls[w].mu > 0 ? wlaw.tangential_stiffness(delta, balls.r[b]) : 0.0);
+          }
+        }
+        // A ball without contacts: one contact of the law's free stiffness (linear: kn; it will
+        // collide).
+        for (std::size_t b = 0; b < n; ++b) {
+          const double kf = law.free_stiffness(balls.r[b]);
+          for (int a = 0; a < 3; ++a)
+            kt[b][a] = std::max(kt[b][a], kf);
+        }
+      },
+      law_);
 }
 
 double System::critical_time_step() const {
@@ -131,13 +134,16 @@ void System::validate() const {
   for (int a = 0; a < 3; ++a) {
     if (fx_.gravity && box.periodic[a] && gravity_[a] != 0)
       throw NumericalError(fmt::format("gravity and the periodic cell are incompatible along {}: "
-                                       "nothing supports the weight", "xyz"[a]));
+                                       "nothing supports the weight",
+                                       "xyz"[a]));
     if (cell_servo_[a].on && !box.periodic[a])
       throw NumericalError(fmt::format("cell stress control along open axis {}: only a periodic "
-                                       "axis deforms with the cell", "xyz"[a]));
+                                       "axis deforms with the cell",
+                                       "xyz"[a]));
     if (box_velocity_[a] != 0 && !box.periodic[a])
       throw NumericalError(fmt::format("box deformation along open axis {}: only a periodic "
-                                       "axis deforms with the cell", "xyz"[a]));
+                                       "axis deforms with the cell",
+                                       "xyz"[a]));
   }
   for (std::size_t w = 0; w < walls.size(); ++w) {
     const Wall& wl = walls[w];
@@ -146,15 +152,18 @@ void System::validate() const {
     for (int a = 0; a < 3; ++a)
       if (box.periodic[a] && wl.normal[a] != 0)
         throw NumericalError(fmt::format("wall {} and the periodic cell are incompatible: its "
-                                         "normal has a component along periodic axis {}", w, "xyz"[a]));
+                                         "normal has a component along periodic axis {}",
+                                         w, "xyz"[a]));
     if (!(wl.kn > 0)) throw NumericalError(fmt::format("wall {}: kn must be > 0", w));
     if (wl.servo) {
       if (wl.target < 0)
         throw NumericalError(fmt::format("wall {}: servo target {:g} Pa is tensile; a wall "
-                                         "cannot pull (targets must be >= 0)", w, wl.target));
+                                         "cannot pull (targets must be >= 0)",
+                                         w, wl.target));
       if (!(wl.v_max > 0) || !(wl.area > 0) || !(wl.alpha > 0 && wl.alpha <= 1))
         throw NumericalError(fmt::format("wall {}: servo needs v_max > 0, area > 0 and "
-                                         "0 < alpha <= 1", w));
+                                         "0 < alpha <= 1",
+                                         w));
     }
   }
 }

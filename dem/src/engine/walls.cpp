@@ -29,7 +29,8 @@ void System::wall_candidates() {
     if (k < old_cand.size()) {
       std::size_t o = 0;
       for (std::size_t c = 0; c < wall_cand_[k].size(); ++c) {
-        while (o < old_cand[k].size() && old_cand[k][o] < wall_cand_[k][c]) ++o;
+        while (o < old_cand[k].size() && old_cand[k][o] < wall_cand_[k][c])
+          ++o;
         if (o < old_cand[k].size() && old_cand[k][o] == wall_cand_[k][c])
           wall_shear_[k][c] = old_shear[k][o];
       }
@@ -67,9 +68,8 @@ template <class L> void System::wall_pass_law(const L& law) {
         continue;
       }
       const Vec3 n = wl.normal;
-      const WallContactForce wf = wlaw.wall_contact(delta, n, rb, 1.0 / balls.inv_m[b],
-                                                    balls.v[b] - wl.velocity, balls.w[b], dt,
-                                                    shear[c]);
+      const WallContactForce wf = wlaw.wall_contact(
+          delta, n, rb, 1.0 / balls.inv_m[b], balls.v[b] - wl.velocity, balls.w[b], dt, shear[c]);
       if (tangential) balls.t[b] -= rb * cross(n, wf.ft);
       balls.f[b] += wf.f;
       wall_force_[c] = wf.f;
@@ -89,30 +89,33 @@ template <class L> void System::wall_pass_law(const L& law) {
 
 std::array<double, 6> System::wall_virial() const {
   std::array<double, 6> out{};
-  std::visit([&](const auto& law) {
-  for (std::size_t k = 0; k < walls.size() && k < wall_cand_.size(); ++k) {
-    const Wall& wl = walls[k];
-    const auto& cand = wall_cand_[k];
-    for (std::size_t c = 0; c < cand.size(); ++c) {
-      const std::uint32_t b = cand[c];
-      const double dist = dot(balls.x[b] - wl.point, wl.normal);
-      const double delta = balls.r[b] - dist;
-      if (delta <= 0) continue;
-      // The elastic force of wall_pass (linear: kn delta n plus the tangential spring), whose
-      // stored history is already limited to mu F_n.
-      const Vec3 f = law.wall(wl).elastic_force(delta, balls.r[b], wl.normal, wall_shear_[k][c]);
-      // Compression positive, as the pair term d (x) F with d = x_i - x_j: each contact of a
-      // ball adds -(x_c - x_b) (x) F, here (dist n) (x) F.
-      const Vec3 d = dist * wl.normal;
-      out[0] += d.x * f.x;
-      out[1] += d.y * f.y;
-      out[2] += d.z * f.z;
-      out[3] += 0.5 * (d.y * f.z + d.z * f.y);
-      out[4] += 0.5 * (d.x * f.z + d.z * f.x);
-      out[5] += 0.5 * (d.x * f.y + d.y * f.x);
-    }
-  }
-  }, law_);
+  std::visit(
+      [&](const auto& law) {
+        for (std::size_t k = 0; k < walls.size() && k < wall_cand_.size(); ++k) {
+          const Wall& wl = walls[k];
+          const auto& cand = wall_cand_[k];
+          for (std::size_t c = 0; c < cand.size(); ++c) {
+            const std::uint32_t b = cand[c];
+            const double dist = dot(balls.x[b] - wl.point, wl.normal);
+            const double delta = balls.r[b] - dist;
+            if (delta <= 0) continue;
+            // The elastic force of wall_pass (linear: kn delta n plus the tangential spring), whose
+            // stored history is already limited to mu F_n.
+            const Vec3 f =
+                law.wall(wl).elastic_force(delta, balls.r[b], wl.normal, wall_shear_[k][c]);
+            // Compression positive, as the pair term d (x) F with d = x_i - x_j: each contact of a
+            // ball adds -(x_c - x_b) (x) F, here (dist n) (x) F.
+            const Vec3 d = dist * wl.normal;
+            out[0] += d.x * f.x;
+            out[1] += d.y * f.y;
+            out[2] += d.z * f.z;
+            out[3] += 0.5 * (d.y * f.z + d.z * f.y);
+            out[4] += 0.5 * (d.x * f.z + d.z * f.x);
+            out[5] += 0.5 * (d.x * f.y + d.y * f.x);
+          }
+        }
+      },
+      law_);
   return out;
 }
 

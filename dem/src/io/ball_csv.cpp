@@ -19,14 +19,16 @@ std::vector<std::string> split(const std::string& s, char sep) {
   std::vector<std::string> out;
   std::string cur;
   std::istringstream in(s);
-  while (std::getline(in, cur, sep)) out.push_back(cur);
+  while (std::getline(in, cur, sep))
+    out.push_back(cur);
   return out;
 }
 } // namespace
 
 BallFile read_ball_csv(const std::string& path) {
   std::ifstream in(path);
-  if (!in) throw InputError({path, 0, 0}, "", "", "cannot open the ball file", "a readable CSV file");
+  if (!in)
+    throw InputError({path, 0, 0}, "", "", "cannot open the ball file", "a readable CSV file");
   BallFile out;
   std::string line;
   int ln = 0;

@@ -18,7 +18,9 @@ namespace clastic::dem {
 
 namespace {
 
-bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+bool same_bits(double a, double b) {
+  return std::memcmp(&a, &b, sizeof a) == 0;
+}
 
 // The decimal of `v` with `digits` significant digits, as (significand, exponent); false where
 // it does not read back as `v` bitwise.
@@ -74,7 +76,8 @@ void encode(const std::vector<double>& values, std::vector<std::int64_t>& s,
   e.assign(values.size(), 0);
   for (int digits = 1; digits <= 17; ++digits) {
     bool ok = true;
-    for (std::size_t k = 0; k < values.size() && ok; ++k) ok = to_decimal(values[k], digits, s[k], e[k]);
+    for (std::size_t k = 0; k < values.size() && ok; ++k)
+      ok = to_decimal(values[k], digits, s[k], e[k]);
     if (ok) return;
   }
   throw IoError(fmt::format("ball record: a value of {} has no decimal that reads back bitwise "
@@ -103,7 +106,8 @@ std::vector<double> read_decimal(const RecordReader& r, const std::string& group
     throw InputError({path, 0, 0}, group, fmt::format("{} and {} numbers", s.size(), e.size()),
                      "wrong length", fmt::format("{} numbers each", n));
   std::vector<double> out(n);
-  for (std::size_t k = 0; k < n; ++k) out[k] = from_decimal(s[k], e[k], path, group.c_str());
+  for (std::size_t k = 0; k < n; ++k)
+    out[k] = from_decimal(s[k], e[k], path, group.c_str());
   return out;
 }
 
@@ -112,7 +116,8 @@ std::vector<double> columns(const std::vector<Vec3>& a) {
   const std::size_t n = a.size();
   std::vector<double> out(3 * n);
   for (std::size_t b = 0; b < n; ++b)
-    for (int k = 0; k < 3; ++k) out[std::size_t(k) * n + b] = a[b][k];
+    for (int k = 0; k < 3; ++k)
+      out[std::size_t(k) * n + b] = a[b][k];
   return out;
 }
 
@@ -144,7 +149,8 @@ void write_ball_record(const std::string& path, const BallFile& state, const std
   const auto& bx = state.box;
   w.write("box/box_lo", std::vector<double>{bx.lo.x, bx.lo.y, bx.lo.z});
   w.write("box/box_hi", std::vector<double>{bx.hi.x, bx.hi.y, bx.hi.z});
-  w.write("box/periodic", std::vector<std::int64_t>{bx.periodic[0], bx.periodic[1], bx.periodic[2]});
+  w.write("box/periodic",
+          std::vector<std::int64_t>{bx.periodic[0], bx.periodic[1], bx.periodic[2]});
   w.write("balls/ball_id", std::vector<std::int64_t>(p.id.begin(), p.id.end()));
   if (state.density.size() != n)
     throw IoError(fmt::format("{}: {} densities for {} balls", path, state.density.size(), n));

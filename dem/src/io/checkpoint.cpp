@@ -12,26 +12,30 @@ namespace clastic::dem {
 
 namespace {
 constexpr char kMagic[] = "clastic-dem-checkpoint";
-constexpr std::uint32_t kVersion = 4; // 2: wall stress beside Love-Weber in the series; 3: checksum;
-                                     // 4: the contact law (index, parameters)
+constexpr std::uint32_t kVersion = 4; // 2: wall stress beside Love-Weber in the series; 3:
+                                      // checksum; 4: the contact law (index, parameters)
 
 void put_series(StateWriter& o, const RunState& st) {
-  for (const auto& c : st.series.col) o.put(c);
+  for (const auto& c : st.series.col)
+    o.put(c);
   o.put(st.series.sigma), o.put(st.series.sigma_wall), o.put(std::uint64_t(st.series.n_walls));
   o.put(st.series.sigma_wall_lw), o.put(st.series.sigma_wall_difference);
   o.put(std::uint64_t(st.snapshots.size()));
-  for (const auto& e : st.snapshots) o.put(e.time), o.put(e.file);
+  for (const auto& e : st.snapshots)
+    o.put(e.time), o.put(e.file);
 }
 
 void get_series(StateReader& in, RunState& st) {
-  for (auto& c : st.series.col) in.get(c);
+  for (auto& c : st.series.col)
+    in.get(c);
   std::uint64_t nw = 0, ns = 0;
   in.get(st.series.sigma), in.get(st.series.sigma_wall), in.get(nw);
   st.series.n_walls = nw;
   in.get(st.series.sigma_wall_lw), in.get(st.series.sigma_wall_difference);
   in.get(ns);
   st.snapshots.resize(ns);
-  for (auto& e : st.snapshots) in.get(e.time), in.get(e.file);
+  for (auto& e : st.snapshots)
+    in.get(e.time), in.get(e.file);
 }
 } // namespace
 
@@ -61,8 +65,8 @@ void read_checkpoint(const std::string& path, Scene& sc, RunState& state) {
   in.get(magic);
   in.get(version);
   if (version != kVersion)
-    throw IoError(fmt::format("{}: checkpoint version {} (this build reads {})", path, version,
-                              kVersion));
+    throw IoError(
+        fmt::format("{}: checkpoint version {} (this build reads {})", path, version, kVersion));
   in.get(text);
   if (text != sc.text)
     throw InputError(SourceLocation{sc.name, 1}, "--resume", path,

@@ -1,8 +1,8 @@
 #include "clastic/dem/io/run.hpp"
 
 #include "clastic/core/files.hpp"
-#include "clastic/dem/io/checkpoint.hpp"
 #include "clastic/dem/engine/measures.hpp"
+#include "clastic/dem/io/checkpoint.hpp"
 
 #include <fmt/format.h>
 
@@ -18,35 +18,55 @@ void measure_row(const System& s, RunSeries& out) {
   const Measures m = measure(s, s.walls.empty() ? 0.0 : walled_volume(s));
   const std::array<double, 6> sig = m.stress;
   long n_intact = 0;
-  for (std::size_t k = 0; k < s.bonds.size(); ++k) n_intact += s.bonds.alive[k] ? 1 : 0;
+  for (std::size_t k = 0; k < s.bonds.size(); ++k)
+    n_intact += s.bonds.alive[k] ? 1 : 0;
   const double e_bond = m.bond_energy;
   const double p = (sig[0] + sig[1] + sig[2]) / 3.0;
   // q = sqrt(3 J2), J2 = ((sxx-syy)^2 + (syy-szz)^2 + (szz-sxx)^2) / 6 + syz^2 + sxz^2 + sxy^2.
   const double j2 = ((sig[0] - sig[1]) * (sig[0] - sig[1]) + (sig[1] - sig[2]) * (sig[1] - sig[2]) +
-                     (sig[2] - sig[0]) * (sig[2] - sig[0])) / 6.0 +
+                     (sig[2] - sig[0]) * (sig[2] - sig[0])) /
+                        6.0 +
                     sig[3] * sig[3] + sig[4] * sig[4] + sig[5] * sig[5];
   const EnergyLedger& e = s.energy();
   double wall_work = 0;
-  for (const auto& ws : s.wall_states()) wall_work += ws.work;
-  const double row[kSeriesNames.size()] = {
-      double(s.step_count()), s.time(), s.dt(), p, std::sqrt(3 * j2), double(m.n_contacts),
-      m.coordination, m.porosity, m.unbalanced, m.kinetic_energy, m.strain_energy + e_bond,
-      e.boundary_work + wall_work, e.friction, e.local_damping, e.viscous, e.body_work,
-      double(n_intact), double(s.bonds.size() - std::size_t(n_intact)), double(s.n_rebuilds())};
-  for (std::size_t c = 0; c < kSeriesNames.size(); ++c) out.col[c].push_back(row[c]);
+  for (const auto& ws : s.wall_states())
+    wall_work += ws.work;
+  const double row[kSeriesNames.size()] = {double(s.step_count()),
+                                           s.time(),
+                                           s.dt(),
+                                           p,
+                                           std::sqrt(3 * j2),
+                                           double(m.n_contacts),
+                                           m.coordination,
+                                           m.porosity,
+                                           m.unbalanced,
+                                           m.kinetic_energy,
+                                           m.strain_energy + e_bond,
+                                           e.boundary_work + wall_work,
+                                           e.friction,
+                                           e.local_damping,
+                                           e.viscous,
+                                           e.body_work,
+                                           double(n_intact),
+                                           double(s.bonds.size() - std::size_t(n_intact)),
+                                           double(s.n_rebuilds())};
+  for (std::size_t c = 0; c < kSeriesNames.size(); ++c)
+    out.col[c].push_back(row[c]);
   out.sigma.insert(out.sigma.end(), sig.begin(), sig.end());
   out.n_walls = s.walls.size();
   // Each wall's stress beside the Love-Weber stress along its normal, the wall contacts
-  // included, both on the wall's area: in static equilibrium the two are equal (the average stress of a body is the
-  // sum of x (x) F over its boundary forces, Love 1927), so their difference measures how far
-  // the sample is from equilibrium.
+  // included, both on the wall's area: in static equilibrium the two are equal (the average stress
+  // of a body is the sum of x (x) F over its boundary forces, Love 1927), so their difference
+  // measures how far the sample is from equilibrium.
   std::array<double, 6> full = sig;
-  for (int c = 0; c < 6; ++c) full[std::size_t(c)] += m.stress_walls[std::size_t(c)];
+  for (int c = 0; c < 6; ++c)
+    full[std::size_t(c)] += m.stress_walls[std::size_t(c)];
   for (std::size_t w = 0; w < s.walls.size(); ++w) {
     const double sw = w < s.wall_states().size() ? s.wall_states()[w].stress : 0.0;
     // On the wall's own area (sigma_wall = F_n / area): the Love-Weber normal force of the
     // face, sigma_nn x face area, over that area.
-    const double lw = normal_stress(full, s.walls[w].normal) * wall_face_area(s, w) / s.walls[w].area;
+    const double lw =
+        normal_stress(full, s.walls[w].normal) * wall_face_area(s, w) / s.walls[w].area;
     out.sigma_wall.push_back(sw);
     out.sigma_wall_lw.push_back(lw);
     out.sigma_wall_difference.push_back(lw != 0 ? (sw - lw) / std::abs(lw) : 0.0);
@@ -93,9 +113,9 @@ bool run_scene(Scene& sc, RunState& st, const RunOutput& out, const Log& log) {
     if (snapshots && (k % ctl.snapshot_every == 0 || k == ctl.n_steps)) snapshot(s, st, out);
     if (!out.checkpoint.empty()) {
       const bool by_step = ctl.checkpoint_every > 0 && k % ctl.checkpoint_every == 0;
-      const bool by_time =
-          ctl.checkpoint_minutes > 0 &&
-          std::chrono::duration<double>(Clock::now() - last_ckpt).count() >= 60 * ctl.checkpoint_minutes;
+      const bool by_time = ctl.checkpoint_minutes > 0 &&
+                           std::chrono::duration<double>(Clock::now() - last_ckpt).count() >=
+                               60 * ctl.checkpoint_minutes;
       if ((by_step || by_time) && k < ctl.n_steps) {
         write_checkpoint(out.checkpoint, sc, st);
         last_ckpt = Clock::now();

@@ -32,7 +32,8 @@ void write_break_events(RecordWriter& w, const std::string& group,
 
 void write_run_record(RecordWriter& w, const Scene& sc, const RunState& st) {
   const System& s = sc.system;
-  for (const auto& v : sc.values) w.parameters(v);
+  for (const auto& v : sc.values)
+    w.parameters(v);
   const RunSeries& r = st.series;
   for (std::size_t c = 0; c < kSeriesNames.size(); ++c)
     w.write(std::string("series/") + kSeriesNames[c], r.col[c]);

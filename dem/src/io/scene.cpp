@@ -23,7 +23,8 @@ Vec3 vec3_at(const Section& s, const std::string& key) {
 
 [[noreturn]] void incompatible(const Section& at, const std::string& a, const std::string& b,
                                const std::string& why) {
-  throw InputError(at.where(), a, "<section>", fmt::format("incompatible with section '{}': {}", b, why),
+  throw InputError(at.where(), a, "<section>",
+                   fmt::format("incompatible with section '{}': {}", b, why),
                    fmt::format("'{}' or '{}', not both", a, b));
 }
 
@@ -55,13 +56,15 @@ void read_particles(const Section& root, const Section& sec, Scene& sc) {
       for (const char* key : {"lo", "hi"}) {
         const double c = key[0] == 'l' ? s.box.lo[a] : s.box.hi[a];
         if (std::abs(c) > kMaxCoordinate)
-          sec.fail(key, fmt::format("{:g}", c), fmt::format("box corner too far from the origin "
-                                                           "along {}", "xyz"[a]),
+          sec.fail(key, fmt::format("{:g}", c),
+                   fmt::format("box corner too far from the origin "
+                               "along {}",
+                               "xyz"[a]),
                    fmt::format("|coordinate| <= {:g} m", kMaxCoordinate));
       }
       if (!(s.box.hi[a] > s.box.lo[a]))
-        sec.fail("hi", fmt::format("{:g}", s.box.hi[a]), fmt::format("not above lo along {}", "xyz"[a]),
-                 "hi > lo on every axis");
+        sec.fail("hi", fmt::format("{:g}", s.box.hi[a]),
+                 fmt::format("not above lo along {}", "xyz"[a]), "hi > lo on every axis");
     }
     if (sec.has("balls")) {
       const Section list = sec.child("balls");
@@ -75,14 +78,17 @@ void read_particles(const Section& root, const Section& sec, Scene& sc) {
         }
         if ((b.size() != 4 && b.size() != 7) || !(b[3] > 0))
           throw InputError(it.where(), list.path() + fmt::format("[{}]", id), "<item>",
-                           "not a ball", "[x, y, z, radius] or [x, y, z, radius, vx, vy, vz] "
-                                         "with radius > 0 (SI units)");
+                           "not a ball",
+                           "[x, y, z, radius] or [x, y, z, radius, vx, vy, vz] "
+                           "with radius > 0 (SI units)");
         for (std::size_t k = 0; k < b.size(); ++k)
           if (!std::isfinite(b[k]))
             throw InputError(it.where(it.node()[k]), list.path() + fmt::format("[{}][{}]", id, k),
                              it.node()[k].Scalar(),
                              fmt::format("{} of ball {} is not a finite number",
-                                         k < 3 ? "centre coordinate" : k == 3 ? "radius" : "velocity",
+                                         k < 3    ? "centre coordinate"
+                                         : k == 3 ? "radius"
+                                                  : "velocity",
                                          id),
                              "finite numbers (no .nan, .inf)");
         const Vec3 vel = b.size() == 7 ? Vec3{b[4], b[5], b[6]} : Vec3{};
@@ -94,7 +100,8 @@ void read_particles(const Section& root, const Section& sec, Scene& sc) {
   const bool periodic = root.has("periodic");
   for (int a = 0; a < 3; ++a) {
     if (!file.empty() && s.box.periodic[a] != periodic)
-      sec.fail("file", file, fmt::format("the CSV box is {}periodic along {}", periodic ? "not " : "", "xyz"[a]),
+      sec.fail("file", file,
+               fmt::format("the CSV box is {}periodic along {}", periodic ? "not " : "", "xyz"[a]),
                periodic ? "a fully periodic CSV box with a periodic section"
                         : "an open CSV box without a periodic section");
     s.box.periodic[a] = periodic;
@@ -105,8 +112,11 @@ void read_particles(const Section& root, const Section& sec, Scene& sc) {
     sc.values.push_back(gv);
     gv.require(gv.real("radius_max") >= gv.real("radius_min"), "radius_max", "below radius_min",
                ">= radius_min");
-    GenerateSpec spec{std::size_t(gv.integer("n")), gv.real("radius_min"), gv.real("radius_max"),
-                      pv.real("density"), std::uint64_t(gv.integer("seed")),
+    GenerateSpec spec{std::size_t(gv.integer("n")),
+                      gv.real("radius_min"),
+                      gv.real("radius_max"),
+                      pv.real("density"),
+                      std::uint64_t(gv.integer("seed")),
                       gv.integer("max_attempts")};
     try {
       generate_balls(spec, s.box, s.balls);
@@ -159,7 +169,8 @@ void read_walls(const Section& sec, Scene& sc) {
     w.kn = wv.real("kn");
     w.ks = wv.real("ks");
     w.mu = wv.real("mu");
-    wv.require(!(w.mu > 0) || w.ks > 0 || !std::holds_alternative<LinearContact>(sc.system.contact_law()),
+    wv.require(!(w.mu > 0) || w.ks > 0 ||
+                   !std::holds_alternative<LinearContact>(sc.system.contact_law()),
                "mu", "friction needs a tangential stiffness", "ks > 0");
     w.servo = wv.boolean("servo");
     wv.require(!(w.servo && wv.given("speed")), "speed", "a servo wall has no imposed speed",
@@ -185,7 +196,8 @@ void read_periodic(const Section& sec, Scene& sc) {
                  "stress_" + ax + " only");
       s.set_cell_stress_control(a, cv.real("stress_" + ax), cv.real("max_rate"), cv.real("alpha"));
     } else {
-      cv.require(!cv.given("stress_" + ax), "stress_" + ax, "stress given on a rate-controlled axis",
+      cv.require(!cv.given("stress_" + ax), "stress_" + ax,
+                 "stress given on a rate-controlled axis",
                  "rate_" + ax + " only, or control_" + ax + ": stress");
       vel[a] = cv.real("rate_" + ax) * s.box.length()[a];
     }
@@ -207,15 +219,17 @@ void init_scene(Scene& sc) {
   if (sc.fixed_dt.dt > crit)
     throw InputError(sc.fixed_dt.where, sc.fixed_dt.key, fmt::format("{:g}", sc.fixed_dt.dt),
                      fmt::format("above the critical time step {:.4g} s of the initial state "
-                                 "(the run may diverge)", crit),
+                                 "(the run may diverge)",
+                                 crit),
                      fmt::format("dt <= {:.4g} s, dt: 0 (automatic), density_scaling: true, or "
-                                 "allow_unstable_dt: true (stated in the record)", crit));
+                                 "allow_unstable_dt: true (stated in the record)",
+                                 crit));
 }
 
 Scene read_scene(const InputFile& input) {
   const Section root = input.root();
-  root.only_keys({"particles", "contact", "bonds", "walls", "periodic", "damping", "gravity",
-                  "time", "run"});
+  root.only_keys(
+      {"particles", "contact", "bonds", "walls", "periodic", "damping", "gravity", "time", "run"});
   Scene sc;
   sc.name = input.name();
   sc.text = input.text();
@@ -256,7 +270,8 @@ Scene read_scene(const InputFile& input) {
   if (tv.boolean("density_scaling")) {
     tv.require(dt > 0, "density_scaling",
                "incompatible with the automatic time step (time.dt = 0): density scaling fixes dt "
-               "and scales masses", "time.dt > 0 with density scaling");
+               "and scales masses",
+               "time.dt > 0 with density scaling");
     s.set_time_step(dt);
     s.set_density_scaling(tv.real("dt_safety"));
   } else if (dt > 0) {

@@ -57,10 +57,12 @@ public:
     for (int k = from[2]; k <= to[2]; ++k)
       for (int j = from[1]; j <= to[1]; ++j)
         for (int i = from[0]; i <= to[0]; ++i) {
-          const std::size_t cell = std::size_t(wrap(0, i)) +
-                                   std::size_t(nc_[0]) * (std::size_t(wrap(1, j)) +
-                                                          std::size_t(nc_[1]) * std::size_t(wrap(2, k)));
-          for (const std::uint32_t b : cells_[cell]) f(b);
+          const std::size_t cell =
+              std::size_t(wrap(0, i)) +
+              std::size_t(nc_[0]) *
+                  (std::size_t(wrap(1, j)) + std::size_t(nc_[1]) * std::size_t(wrap(2, k)));
+          for (const std::uint32_t b : cells_[cell])
+            f(b);
         }
   }
 
@@ -78,7 +80,8 @@ private:
   }
   std::size_t index(const Vec3& x) const {
     return std::size_t(coord(0, x.x)) +
-           std::size_t(nc_[0]) * (std::size_t(coord(1, x.y)) + std::size_t(nc_[1]) * std::size_t(coord(2, x.z)));
+           std::size_t(nc_[0]) *
+               (std::size_t(coord(1, x.y)) + std::size_t(nc_[1]) * std::size_t(coord(2, x.z)));
   }
 };
 
@@ -95,7 +98,8 @@ BallGrid grid_of(const Particles& p, const Box& box, double reach) {
     if (p.size() == 0) lo[a] = hi[a] = 0;
   }
   BallGrid g(box, lo, hi, reach, p.size());
-  for (std::size_t b = 0; b < p.size(); ++b) g.insert(std::uint32_t(b), p.x[b]);
+  for (std::size_t b = 0; b < p.size(); ++b)
+    g.insert(std::uint32_t(b), p.x[b]);
   return g;
 }
 
@@ -113,7 +117,8 @@ void partners(const BallGrid& g, const Particles& p, const Box& box, std::size_t
 
 double largest_radius(const Particles& p) {
   double r = 0;
-  for (double x : p.r) r = std::max(r, x);
+  for (double x : p.r)
+    r = std::max(r, x);
   return r;
 }
 
@@ -133,9 +138,11 @@ void generate_balls(const GenerateSpec& spec, const Box& box, Particles& out) {
   Vec3 glo = box.lo, ghi = box.hi;
   for (int a = 0; a < 3; ++a)
     for (std::size_t b = 0; b < out.size(); ++b)
-      if (!box.periodic[a]) glo[a] = std::min(glo[a], out.x[b][a]), ghi[a] = std::max(ghi[a], out.x[b][a]);
+      if (!box.periodic[a])
+        glo[a] = std::min(glo[a], out.x[b][a]), ghi[a] = std::max(ghi[a], out.x[b][a]);
   BallGrid grid(box, glo, ghi, reach, out.size() + spec.n);
-  for (std::size_t b = 0; b < out.size(); ++b) grid.insert(std::uint32_t(b), out.x[b]);
+  for (std::size_t b = 0; b < out.size(); ++b)
+    grid.insert(std::uint32_t(b), out.x[b]);
   for (std::size_t k = 0; k < spec.n; ++k) {
     bool placed = false;
     for (long attempt = 0; attempt < spec.max_attempts && !placed; ++attempt) {
@@ -162,7 +169,8 @@ void generate_balls(const GenerateSpec& spec, const Box& box, Particles& out) {
                                        "fraction so far {:.3f})",
                                        k + 1, spec.n, spec.max_attempts, [&] {
                                          double v = 0;
-                                         for (double r : out.r) v += 4.18879020478639 * r * r * r;
+                                         for (double r : out.r)
+                                           v += 4.18879020478639 * r * r * r;
                                          return v / box.volume();
                                        }()));
   }
@@ -174,11 +182,15 @@ std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs_within_gap(const Part
   const BallGrid g = grid_of(p, box, 2 * largest_radius(p) + std::max(gap, 0.0));
   std::vector<std::uint32_t> js;
   for (std::size_t i = 0; i < p.size(); ++i) {
-    partners(g, p, box, i, [&](std::uint32_t j, const Vec3& d) {
-      const double reach = p.r[i] + p.r[j] + gap;
-      return dot(d, d) <= reach * reach;
-    }, js);
-    for (const std::uint32_t j : js) out.emplace_back(std::uint32_t(i), j);
+    partners(
+        g, p, box, i,
+        [&](std::uint32_t j, const Vec3& d) {
+          const double reach = p.r[i] + p.r[j] + gap;
+          return dot(d, d) <= reach * reach;
+        },
+        js);
+    for (const std::uint32_t j : js)
+      out.emplace_back(std::uint32_t(i), j);
   }
   return out;
 }
@@ -234,10 +246,13 @@ void check_overlaps(const Particles& p, const Box& box, double max_overlap, cons
   const BallGrid g = grid_of(p, box, 2 * largest_radius(p));
   std::vector<std::uint32_t> js;
   for (std::size_t i = 0; i < p.size(); ++i) {
-    partners(g, p, box, i, [&](std::uint32_t j, const Vec3& d) {
-      const double rs = p.r[i] + p.r[j];
-      return dot(d, d) < rs * rs;
-    }, js);
+    partners(
+        g, p, box, i,
+        [&](std::uint32_t j, const Vec3& d) {
+          const double rs = p.r[i] + p.r[j];
+          return dot(d, d) < rs * rs;
+        },
+        js);
     for (const std::uint32_t j : js) {
       const double rs = p.r[i] + p.r[j];
       const Vec3 d = nearest_separation(box, p.x[i], p.x[j]);
@@ -246,8 +261,7 @@ void check_overlaps(const Particles& p, const Box& box, double max_overlap, cons
       throw InputError(sec.where(), sec.path(), fmt::format("balls {} and {}", p.id[i], p.id[j]),
                        fmt::format("impossible geometry: balls {} and {} overlap by {:.4g} m "
                                    "({:.3g} of the smaller radius)",
-                                   p.id[i], p.id[j], overlap,
-                                   overlap / std::min(p.r[i], p.r[j])),
+                                   p.id[i], p.id[j], overlap, overlap / std::min(p.r[i], p.r[j])),
                        fmt::format("overlap <= particles.max_overlap = {:g} of the smaller radius",
                                    max_overlap));
     }

@@ -11,7 +11,8 @@ const ParamTable& scene_particles_param_table() {
       "particles",
       "Balls of the scene: `file` (a ball file, docs/dem-scenes.md: a CSV with a `# box` line, "
       "then id,x,y,z,radius,density,vx,vy,vz, or a ball record such as "
-      "examples/bench/granular20k_initial.h5), or `balls` (inline list of [x, y, z, radius] or [x, y, z, radius, vx, vy, vz]) with "
+      "examples/bench/granular20k_initial.h5), or `balls` (inline list of [x, y, z, radius] or [x, "
+      "y, z, radius, vx, vy, vz]) with "
       "`lo`/`hi` box corners, or a `generate` sub-section with `lo`/`hi`.",
       {
           text("file", std::string(), "ball file (CSV or ball record), relative to the scene file"),
@@ -72,31 +73,36 @@ const ParamTable& scene_bonds_param_table() {
 }
 
 const ParamTable& scene_wall_param_table() {
-  static const ParamTable t = ParamTable(
-      "walls[]", "One planar wall: `point` and unit `normal` (into the sample) as lists of 3; "
+  static const ParamTable t =
+      ParamTable("walls[]",
+                 "One planar wall: `point` and unit `normal` (into the sample) as lists of 3; "
                  "velocity-controlled (speed along the normal) or a stress servo. With "
                  "contact.law hertz_mindlin the wall is of the balls' material (its kn, ks give "
                  "only the servo's gain), its friction mu.",
-      {
-          positive("kn", "N/m", std::nullopt, "wall normal stiffness"),
-          real("ks", "N/m", 0.0, 0.0, 1e30, "wall shear (tangential) stiffness"),
-          real("mu", "-", 0.0, 0.0, 100.0, "wall friction coefficient"),
-          real("speed", "m/s", 0.0, -1e30, 1e30, "velocity along the normal (into the sample "
-                                                 "positive), velocity control"),
-          boolean("servo", false, "stress control along the normal"),
-          real("target", "Pa", 0.0, 0.0, 1e30, "servo target normal stress (>= 0: a wall cannot pull)"),
-          positive("area", "m^2", 1.0, "area the wall stress refers to"),
-          real("alpha", "-", 0.5, 0.0, 1.0, "servo relaxation factor", true, false),
-          real("v_max", "m/s", 1.0, 0.0, 1e30, "servo velocity cap", true, false),
-      }).renamed("kt", "ks");
+                 {
+                     positive("kn", "N/m", std::nullopt, "wall normal stiffness"),
+                     real("ks", "N/m", 0.0, 0.0, 1e30, "wall shear (tangential) stiffness"),
+                     real("mu", "-", 0.0, 0.0, 100.0, "wall friction coefficient"),
+                     real("speed", "m/s", 0.0, -1e30, 1e30,
+                          "velocity along the normal (into the sample "
+                          "positive), velocity control"),
+                     boolean("servo", false, "stress control along the normal"),
+                     real("target", "Pa", 0.0, 0.0, 1e30,
+                          "servo target normal stress (>= 0: a wall cannot pull)"),
+                     positive("area", "m^2", 1.0, "area the wall stress refers to"),
+                     real("alpha", "-", 0.5, 0.0, 1.0, "servo relaxation factor", true, false),
+                     real("v_max", "m/s", 1.0, 0.0, 1e30, "servo velocity cap", true, false),
+                 })
+          .renamed("kt", "ks");
   return t;
 }
 
 const ParamTable& scene_periodic_param_table() {
   static const ParamTable t(
-      "periodic", "Fully periodic cell on the particles' box; per axis a constant strain rate "
-                  "(edge velocity = rate x initial edge, extension positive) or a stress servo "
-                  "on the Love-Weber stress (compression positive).",
+      "periodic",
+      "Fully periodic cell on the particles' box; per axis a constant strain rate "
+      "(edge velocity = rate x initial edge, extension positive) or a stress servo "
+      "on the Love-Weber stress (compression positive).",
       {
           choice("control_x", {"rate", "stress"}, std::string("rate"), "control along x"),
           choice("control_y", {"rate", "stress"}, std::string("rate"), "control along y"),
@@ -114,9 +120,9 @@ const ParamTable& scene_periodic_param_table() {
 }
 
 const ParamTable& scene_damping_param_table() {
-  static const ParamTable t("damping", "PFC local damping F (1 - alpha sgn(F v)) per component.",
-                            {real("alpha", "-", 0.7, 0.0, 1.0, "local damping coefficient", true,
-                                  true)});
+  static const ParamTable t(
+      "damping", "PFC local damping F (1 - alpha sgn(F v)) per component.",
+      {real("alpha", "-", 0.7, 0.0, 1.0, "local damping coefficient", true, true)});
   return t;
 }
 
@@ -132,11 +138,13 @@ const ParamTable& scene_time_param_table() {
   static const ParamTable t(
       "time", "Time step and neighbour search.",
       {
-          real("dt", "s", 0.0, 0.0, 1e30,
-               "fixed time step; 0: automatic, dt_safety x critical step, re-evaluated at rebuilds"),
+          real(
+              "dt", "s", 0.0, 0.0, 1e30,
+              "fixed time step; 0: automatic, dt_safety x critical step, re-evaluated at rebuilds"),
           real("dt_safety", "-", 0.8, 0.0, 1.0, "time step / critical time step", true, false),
-          boolean("density_scaling", false,
-                  "scale inertial masses so that the fixed dt is dt_safety x critical (quasi-static)"),
+          boolean(
+              "density_scaling", false,
+              "scale inertial masses so that the fixed dt is dt_safety x critical (quasi-static)"),
           positive("skin_factor", "-", 0.1, "Verlet skin / largest ball diameter"),
           boolean("allow_unstable_dt", false,
                   "accept a fixed dt above the critical step of the initial state (refused "
@@ -151,7 +159,8 @@ const ParamTable& scene_run_param_table() {
       {
           integer("steps", std::nullopt, 1, 1000000000000L, "time steps to run"),
           integer("measure_every", 100, 1, 1000000000000L, "steps between rows of the time series"),
-          integer("snapshot_every", 0, 0, 1000000000000L, "steps between ParaView snapshots (0: none)"),
+          integer("snapshot_every", 0, 0, 1000000000000L,
+                  "steps between ParaView snapshots (0: none)"),
           integer("checkpoint_every", 0, 0, 1000000000000L, "steps between checkpoints (0: none)"),
           real("checkpoint_minutes", "min", 0.0, 0.0, 1e9,
                "wall-clock minutes between checkpoints (0: none)"),

@@ -24,16 +24,19 @@ constexpr std::uint8_t kRun = 0, kProbe = 1;
 static_assert(std::is_trivially_copyable_v<StageCursor>);
 
 void put_series(StateWriter& o, const LabSeries& s) {
-  for (const auto& c : s.col) o.put(c);
+  for (const auto& c : s.col)
+    o.put(c);
   o.put(s.sigma), o.put(s.sigma_wall);
 }
 void get_series(StateReader& in, LabSeries& s) {
-  for (auto& c : s.col) in.get(c);
+  for (auto& c : s.col)
+    in.get(c);
   in.get(s.sigma), in.get(s.sigma_wall);
 }
 void put_entries(StateWriter& o, const std::vector<PvdEntry>& e) {
   o.put(std::uint64_t(e.size()));
-  for (const auto& x : e) o.put(x.time), o.put(x.file);
+  for (const auto& x : e)
+    o.put(x.time), o.put(x.file);
 }
 void get_entries(StateReader& in, std::vector<PvdEntry>& e) {
   std::uint64_t n = 0;
@@ -64,8 +67,8 @@ struct SampleId {
   std::uint64_t seed, n_balls, n_bonds;
 };
 SampleId sample_id(const Sample& s) {
-  return {s.n_grains, s.grain_diameter, s.ball_diameter, s.seed, s.system.balls.size(),
-          s.system.bonds.size()};
+  return {s.n_grains, s.grain_diameter,      s.ball_diameter,
+          s.seed,     s.system.balls.size(), s.system.bonds.size()};
 }
 
 void put_header(StateWriter& o, std::uint8_t kind, const LabCheckpoints& ck, const Sample& s) {
@@ -119,12 +122,13 @@ void get_header(StateReader& in, const std::string& bytes, const std::string& pa
   std::uint8_t k = 0;
   in.get(magic), in.get(version);
   if (version != kVersion)
-    throw IoError(fmt::format("{}: lab checkpoint version {} (this build reads {})", path,
-                              version, kVersion));
+    throw IoError(fmt::format("{}: lab checkpoint version {} (this build reads {})", path, version,
+                              kVersion));
   in.get(k);
   if (k != kind)
     throw IoError(fmt::format("{}: a {} checkpoint where the {} one was expected", path,
-                              k == kProbe ? "probe's" : "run's", kind == kProbe ? "probe's" : "run's"));
+                              k == kProbe ? "probe's" : "run's",
+                              kind == kProbe ? "probe's" : "run's"));
   in.get(text);
   if (text != ck.input_text) {
     int line = 1;
@@ -167,7 +171,8 @@ void write_lab_checkpoint(const LabCheckpoints& ck, const Sample& sample, const 
   o.put(p.length0), o.put(p.max_p);
   put_series(o, p.series);
   o.put(std::uint64_t(p.stages.size()));
-  for (const auto& r : p.stages) put_stage(o, r);
+  for (const auto& r : p.stages)
+    put_stage(o, r);
   put_entries(o, p.snapshots);
   sample.system.save_state(o);
   write_text_atomic(ck.path, o.sealed_bytes());
@@ -187,7 +192,8 @@ void read_lab_checkpoint(const std::string& path, const LabCheckpoints& ck, Samp
   in.get(n);
   if (n > stage) throw IoError(fmt::format("{}: checkpoint corrupt (stage counts)", path));
   p.stages.assign(n, {});
-  for (auto& r : p.stages) get_stage(in, r);
+  for (auto& r : p.stages)
+    get_stage(in, r);
   get_entries(in, p.snapshots);
   sample.system.load_state(in);
   if (!in.done()) throw IoError(fmt::format("{}: trailing bytes after the checkpoint", path));

@@ -5,9 +5,9 @@
 // same for any thread and rank count.
 #include "clastic/core/error.hpp"
 #include "clastic/core/mpi.hpp"
+#include "clastic/dem/io/vtk.hpp"
 #include "clastic/dem/lab/lab.hpp"
 #include "clastic/dem/lab/lab_checkpoint.hpp"
-#include "clastic/dem/io/vtk.hpp"
 
 #include <fmt/format.h>
 #include <omp.h>
@@ -15,8 +15,8 @@
 #include <chrono>
 #include <cstring>
 #include <filesystem>
-#include <memory>
 #include <limits>
+#include <memory>
 #include <type_traits>
 
 namespace clastic::dem {
@@ -91,7 +91,8 @@ std::string to_bytes(const ProbeResult& r) {
   b.put(std::uint64_t(r.stage.last_row));
   b.put(r.stage.steps);
   b.put(r.stage.wall_seconds);
-  for (const auto& c : r.series.col) b.put_vector(c);
+  for (const auto& c : r.series.col)
+    b.put_vector(c);
   b.put_vector(r.series.sigma);
   b.put_vector(r.series.sigma_wall);
   b.put_vector(r.breaks);
@@ -107,7 +108,8 @@ ProbeResult probe_from_bytes(const std::string& bytes) {
   r.stage.last_row = in.get<std::uint64_t>();
   r.stage.steps = in.get<long>();
   r.stage.wall_seconds = in.get<double>();
-  for (auto& c : r.series.col) c = in.get_vector<double>();
+  for (auto& c : r.series.col)
+    c = in.get_vector<double>();
   r.series.sigma = in.get_vector<double>();
   r.series.sigma_wall = in.get_vector<double>();
   r.breaks = in.get_vector<BreakEvent>();
@@ -124,14 +126,15 @@ namespace {
 /// One probe from the branch point `start` (or from its checkpoint beside `resume`, the run's
 /// checkpoint a resumed run read): its result as
 /// bytes, '\0' + to_bytes(result), or '\2' when ck.stop_at_step ended it (a test's kill).
-std::string run_probe(const Sample& start, const Stage& probe, std::size_t k,
-                      const LabControl& ctl, const LabReference& ref, const LabCheckpoints* ck,
-                      const std::string& resume, const Log* log) {
+std::string run_probe(const Sample& start, const Stage& probe, std::size_t k, const LabControl& ctl,
+                      const LabReference& ref, const LabCheckpoints* ck, const std::string& resume,
+                      const Log* log) {
   const std::size_t n_events0 = start.system.break_events().size();
   const long branch_step = start.system.step_count();
   const bool keep = ck && ck->writes();
   const std::string path = ck ? probe_checkpoint_path(ck->path, probe.name) : std::string();
-  const std::string from = resume.empty() ? std::string() : probe_checkpoint_path(resume, probe.name);
+  const std::string from =
+      resume.empty() ? std::string() : probe_checkpoint_path(resume, probe.name);
   Sample sm = start; // the branch: a copy of the complete state
   ProbeProgress pp;
   pp.branch_step = branch_step;
@@ -180,9 +183,10 @@ std::string run_probe(const Sample& start, const Stage& probe, std::size_t k,
     hooks.after_step = [&](const StageCursor& c) {
       const long step = sm.system.step_count();
       const bool by_step = ck->every > 0 && step % ck->every == 0;
-      const bool by_time = ck->minutes > 0 && std::chrono::duration<double>(
-                                                  std::chrono::steady_clock::now() - last_write)
-                                                      .count() >= 60 * ck->minutes;
+      const bool by_time =
+          ck->minutes > 0 &&
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - last_write).count() >=
+              60 * ck->minutes;
       if (keep && (by_step || by_time)) {
         ProbeProgress now;
         now.branch_step = branch_step;
@@ -246,12 +250,14 @@ FanOutcome run_fan(const Sample& start, const std::vector<Stage>& probes, const 
   for (std::size_t k = 0; k < n; ++k) {
     const std::string& b = all[k];
     if (b.empty() || b[0] == '\1')
-      throw NumericalError("probe '" + probes[k].name + "' failed: " + (b.empty() ? "no result" : b.substr(1)));
+      throw NumericalError("probe '" + probes[k].name +
+                           "' failed: " + (b.empty() ? "no result" : b.substr(1)));
     if (b[0] == '\2') out.complete = false;
   }
   if (!out.complete) return out;
   out.probes.reserve(n);
-  for (std::size_t k = 0; k < n; ++k) out.probes.push_back(probe_from_bytes(all[k].substr(1)));
+  for (std::size_t k = 0; k < n; ++k)
+    out.probes.push_back(probe_from_bytes(all[k].substr(1)));
   return out;
 }
 

@@ -27,13 +27,15 @@ Sample grid_sample(const GridSampleSpec& spec, const LabWalls& lw) {
     const int i = g % spec.n[0], j = (g / spec.n[0]) % spec.n[1], k = g / (spec.n[0] * spec.n[1]);
     const Vec3 c{(i + 0.5) * a, (j + 0.5) * a, (k + 0.5) * a};
     const auto base = static_cast<std::uint32_t>(s.balls.size());
-    for (const Vec3& x : gr.centres) s.balls.add(id++, c + x, gr.radius, mat.density, {}, g);
-    const BondStrengths bs = draw_bond_strengths(
-        spec.bonds, gr.bonds.size(), population_seed(spec.seed, std::size_t(g)));
+    for (const Vec3& x : gr.centres)
+      s.balls.add(id++, c + x, gr.radius, mat.density, {}, g);
+    const BondStrengths bs = draw_bond_strengths(spec.bonds, gr.bonds.size(),
+                                                 population_seed(spec.seed, std::size_t(g)));
     // Bonds at zero force in the built state: reference distance d, as in crush_grain().
     for (std::size_t b = 0; b < gr.bonds.size(); ++b)
       s.bonds.add(base + std::uint32_t(gr.bonds[b][0]), base + std::uint32_t(gr.bonds[b][1]),
-                  gr.ball_diameter(), mat.bond_kn, mat.bond_ks, bs.normal_strength[b], bs.shear_strength[b], g);
+                  gr.ball_diameter(), mat.bond_kn, mat.bond_ks, bs.normal_strength[b],
+                  bs.shear_strength[b], g);
   }
   const Vec3 L{spec.n[0] * a, spec.n[1] * a, spec.n[2] * a};
   // Walls in BoxWall order, normals inward, on the faces of the grid's box.

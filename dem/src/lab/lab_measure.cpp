@@ -80,7 +80,8 @@ void lab_measure(const Sample& sample, const LabReference& ref, int stage, LabSe
   double rate = 0;
   if (s.walls.size() == 6)
     for (int a = 0; a < 3; ++a) {
-      const double v = s.walls[std::size_t(2 * a + 1)].velocity[a] - s.walls[std::size_t(2 * a)].velocity[a];
+      const double v =
+          s.walls[std::size_t(2 * a + 1)].velocity[a] - s.walls[std::size_t(2 * a)].velocity[a];
       rate = std::max(rate, std::abs(v) / L[a]);
     }
   const double rho = solid > 0 ? mass / solid : 0.0;
@@ -90,41 +91,43 @@ void lab_measure(const Sample& sample, const LabReference& ref, int stage, LabSe
   const double n_bonds = double(s.bonds.size());
   const double broken = n_bonds - double(s.bonds.n_intact());
   double work = 0;
-  for (const auto& w : ws) work += w.work;
+  for (const auto& w : ws)
+    work += w.work;
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  const double row[kLabColumns.size()] = {
-      double(s.step_count()),
-      s.time(),
-      s.dt(),
-      double(stage),
-      p,
-      q,
-      sz,
-      x_major ? sx : sy,
-      x_major ? sy : sx,
-      sz,
-      0.5 * (sx + sy),
-      sz != 0 ? 0.5 * (sx + sy) / sz : nan,
-      ez,
-      x_major ? ex : ey,
-      x_major ? ey : ex,
-      ex + ey + ez,
-      2.0 / 3.0 * (ez - 0.5 * (ex + ey)),
-      macro_void_ratio(sample),
-      V / solid - 1.0,
-      n_bonds > 0 ? broken / n_bonds : 0.0,
-      broken,
-      m.coordination,
-      double(m.n_contacts),
-      m.unbalanced,
-      m.kinetic_energy,
-      inertial,
-      (lw[0] + lw[1] + lw[2]) / 3.0,
-      lw[2] - 0.5 * (lw[0] + lw[1]),
-      work};
-  for (std::size_t c = 0; c < kLabColumns.size(); ++c) out.col[c].push_back(row[c]);
+  const double row[kLabColumns.size()] = {double(s.step_count()),
+                                          s.time(),
+                                          s.dt(),
+                                          double(stage),
+                                          p,
+                                          q,
+                                          sz,
+                                          x_major ? sx : sy,
+                                          x_major ? sy : sx,
+                                          sz,
+                                          0.5 * (sx + sy),
+                                          sz != 0 ? 0.5 * (sx + sy) / sz : nan,
+                                          ez,
+                                          x_major ? ex : ey,
+                                          x_major ? ey : ex,
+                                          ex + ey + ez,
+                                          2.0 / 3.0 * (ez - 0.5 * (ex + ey)),
+                                          macro_void_ratio(sample),
+                                          V / solid - 1.0,
+                                          n_bonds > 0 ? broken / n_bonds : 0.0,
+                                          broken,
+                                          m.coordination,
+                                          double(m.n_contacts),
+                                          m.unbalanced,
+                                          m.kinetic_energy,
+                                          inertial,
+                                          (lw[0] + lw[1] + lw[2]) / 3.0,
+                                          lw[2] - 0.5 * (lw[0] + lw[1]),
+                                          work};
+  for (std::size_t c = 0; c < kLabColumns.size(); ++c)
+    out.col[c].push_back(row[c]);
   out.sigma.insert(out.sigma.end(), lw.begin(), lw.end());
-  for (int k = 0; k < 6; ++k) out.sigma_wall.push_back(wall(k));
+  for (int k = 0; k < 6; ++k)
+    out.sigma_wall.push_back(wall(k));
 }
 
 } // namespace clastic::dem

@@ -21,8 +21,9 @@ const ParamTable& sample_table() {
       "grains on an nx x ny x nz grid inside the six walls, apart (spacing > 1), packed by the "
       "first isotropic stage (a quick start for tests; not the paper's preparation).",
       {
-          text("file", "", "prepared sample file; empty: a grid sample from `grain` and "
-                           "`bond_strength`"),
+          text("file", "",
+               "prepared sample file; empty: a grid sample from `grain` and "
+               "`bond_strength`"),
           integer("nx", 3, 1, 100, "grid sample: grains along x"),
           integer("ny", 3, 1, 100, "grid sample: grains along y"),
           integer("nz", 3, 1, 100, "grid sample: grains along z"),
@@ -31,35 +32,38 @@ const ParamTable& sample_table() {
                "local damping alpha (PFC); with `file`: replaces the sample's if given", false,
                true),
           real("dt_safety", "-", 0.8, 0.0, 1.0,
-               "time step / critical time step; with `file`: replaces the sample's if given",
-               true, false),
+               "time step / critical time step; with `file`: replaces the sample's if given", true,
+               false),
       });
   return t;
 }
 
 const ParamTable& lab_table() {
-  static const ParamTable t = ParamTable(
-      "lab",
-      "Walls of the box (z axial, x and y lateral), servo v = -G (sigma - target), "
-      "G = alpha A / (kn N_c dt) (walls.hpp), record cadence, threads of a probe fan.",
-      {
-          positive("wall_kn", "N/m", 4e7, "wall normal stiffness"),
-          real("wall_ks", "N/m", 0.0, 0.0, 1e30, "wall shear stiffness"),
-          real("wall_mu", "-", 0.0, 0.0, 10.0,
-               "wall friction (0: smooth walls; the Love-Weber wall term then is exact)"),
-          real("servo_alpha", "-", 0.5, 0.0, 1.0, "servo relaxation factor", true, false),
-          positive("servo_v_max", "m/s", 1.0, "servo velocity cap"),
-          integer("measure_every", 50, 1, 100000000,
-                  "time steps between rows of the record (stop criteria are checked there)"),
-          integer("threads", 0, 0, 4096, "OpenMP threads over the probes of a fan (0: default)"),
-          integer("snapshot_every", 0, 0, 100000000,
-                  "rows between ParaView snapshots (0: none); folder: clastic lab --snapshots"),
-          integer("checkpoint_every", 0, 0, 1000000000000L,
-                  "checkpoint at time steps that are multiples of this (0: off); file: clastic "
-                  "lab --checkpoint, default <record>.ckpt; continue with --resume"),
-          real("checkpoint_minutes", "min", 0.0, 0.0, 1e6,
-               "checkpoint after this many wall-clock minutes since the last one (0: off)"),
-      }).renamed("wall_kt", "wall_ks");
+  static const ParamTable t =
+      ParamTable(
+          "lab",
+          "Walls of the box (z axial, x and y lateral), servo v = -G (sigma - target), "
+          "G = alpha A / (kn N_c dt) (walls.hpp), record cadence, threads of a probe fan.",
+          {
+              positive("wall_kn", "N/m", 4e7, "wall normal stiffness"),
+              real("wall_ks", "N/m", 0.0, 0.0, 1e30, "wall shear stiffness"),
+              real("wall_mu", "-", 0.0, 0.0, 10.0,
+                   "wall friction (0: smooth walls; the Love-Weber wall term then is exact)"),
+              real("servo_alpha", "-", 0.5, 0.0, 1.0, "servo relaxation factor", true, false),
+              positive("servo_v_max", "m/s", 1.0, "servo velocity cap"),
+              integer("measure_every", 50, 1, 100000000,
+                      "time steps between rows of the record (stop criteria are checked there)"),
+              integer("threads", 0, 0, 4096,
+                      "OpenMP threads over the probes of a fan (0: default)"),
+              integer("snapshot_every", 0, 0, 100000000,
+                      "rows between ParaView snapshots (0: none); folder: clastic lab --snapshots"),
+              integer("checkpoint_every", 0, 0, 1000000000000L,
+                      "checkpoint at time steps that are multiples of this (0: off); file: clastic "
+                      "lab --checkpoint, default <record>.ckpt; continue with --resume"),
+              real("checkpoint_minutes", "min", 0.0, 0.0, 1e6,
+                   "checkpoint after this many wall-clock minutes since the last one (0: off)"),
+          })
+          .renamed("wall_kt", "wall_ks");
   return t;
 }
 
@@ -70,7 +74,8 @@ const ParamTable& stop_table() {
       "Stop criteria of a stage, first met wins (strains and breakage counted from the stage's "
       "start; stresses from the walls). Checked at every row of the record.",
       {
-          real("axial_strain", "-", inf, 0.0, inf, "absolute change of eps_1 (natural strain)", true),
+          real("axial_strain", "-", inf, 0.0, inf, "absolute change of eps_1 (natural strain)",
+               true),
           real("volumetric_strain", "-", inf, 0.0, inf, "absolute change of eps_v", true),
           real("shear_strain", "-", inf, 0.0, inf, "absolute change of eps_q", true),
           real("sigma_1", "Pa", inf, 0.0, inf, "axial wall stress reaches", true),
@@ -111,7 +116,8 @@ const ParamTable& isotropic_table() {
        positive("pressure", "Pa", 0.0, "target pressure (or give ocr)"),
        real("ocr", "-", 0.0, 1.0, 1e6, "target = largest p so far / ocr (unloading)"),
        positive("rate", "Pa/s", 1e10, "ramp rate of the targets"),
-       real("tolerance", "-", 0.01, 0.0, 1.0, "hold: relative error of every axis stress below", true),
+       real("tolerance", "-", 0.01, 0.0, 1.0, "hold: relative error of every axis stress below",
+            true),
        real("unbalanced", "-", 0.01, 0.0, 1e3, "hold: unbalanced force ratio below", true)});
   return t;
 }
@@ -219,8 +225,8 @@ std::string stage_label(const ParamValues& v, std::size_t index) {
 } // namespace
 
 std::vector<const ParamTable*> lab_param_tables() {
-  return {&sample_table(),   &lab_table(),   &stop_table(),      &oedometer_table(),
-          &isotropic_table(), &probe_table(), &fan_table(),       &fan_probe_table()};
+  return {&sample_table(),    &lab_table(),   &stop_table(), &oedometer_table(),
+          &isotropic_table(), &probe_table(), &fan_table(),  &fan_probe_table()};
 }
 
 LabSetup read_lab_setup(const InputFile& input) {
@@ -274,8 +280,7 @@ LabSetup read_lab_setup(const InputFile& input) {
   w.kn = lv.real("wall_kn");
   w.ks = lv.real("wall_ks");
   w.mu = lv.real("wall_mu");
-  lv.require(!(w.mu > 0) || w.ks > 0, "wall_mu", "friction needs a shear stiffness",
-             "wall_ks > 0");
+  lv.require(!(w.mu > 0) || w.ks > 0, "wall_mu", "friction needs a shear stiffness", "wall_ks > 0");
   w.alpha = lv.real("servo_alpha");
   w.v_max = lv.real("servo_v_max");
   out.control.measure_every = lv.integer("measure_every");
@@ -290,9 +295,9 @@ LabSetup read_lab_setup(const InputFile& input) {
   if (items.empty()) list.fail("stages", "[]", "no stages", "at least one stage");
   for (std::size_t i = 0; i < items.size(); ++i) {
     const Section& it = items[i];
-    if (!it.is_map()) it.fail("type", it.scalar(), "a stage is not a mapping", "type: ... and keys");
-    if (!it.has("type"))
-      it.fail("type", "", "missing", "one of: oedometer, isotropic, probe, fan");
+    if (!it.is_map())
+      it.fail("type", it.scalar(), "a stage is not a mapping", "type: ... and keys");
+    if (!it.has("type")) it.fail("type", "", "missing", "one of: oedometer, isotropic, probe, fan");
     const std::string type = it.child("type").scalar();
     Stage st;
     if (type == "oedometer") {
@@ -318,8 +323,9 @@ LabSetup read_lab_setup(const InputFile& input) {
       st.stop = read_stop(it, out.values, false);
     } else if (type == "probe" || type == "fan") {
       const bool fan = type == "fan";
-      const auto v = it.read(fan ? fan_table() : probe_table(), fan ? std::vector<std::string>{"stop", "probes"}
-                                                                    : std::vector<std::string>{"stop"});
+      const auto v = it.read(fan ? fan_table() : probe_table(),
+                             fan ? std::vector<std::string>{"stop", "probes"}
+                                 : std::vector<std::string>{"stop"});
       out.values.push_back(v);
       st.kind = StageKind::Probe;
       st.name = stage_label(v, i);

@@ -3,10 +3,10 @@
 #include "clastic/core/error.hpp"
 #include "clastic/core/mpi.hpp"
 #include "clastic/dem/crush/crush.hpp"
-#include "clastic/dem/lab/lab_checkpoint.hpp"
-#include "clastic/dem/lab/lab_input.hpp"
 #include "clastic/dem/io/run.hpp"
 #include "clastic/dem/io/vtk.hpp"
+#include "clastic/dem/lab/lab_checkpoint.hpp"
+#include "clastic/dem/lab/lab_input.hpp"
 
 #include <fmt/format.h>
 
@@ -191,8 +191,9 @@ LabRun run_lab(const LabSetup& setup, Sample& sample, const Log* log, const LabC
     const bool at_branch = !resume.empty() && at.stage == setup.stages.size();
     if (keep && !at_branch) {
       write_lab_checkpoint(*ck, sample, progress_of(setup.stages.size()));
-      if (log) log->info(fmt::format("  checkpoint at the fan's branch point (step {}): {}",
-                                     sample.system.step_count(), ck->path));
+      if (log)
+        log->info(fmt::format("  checkpoint at the fan's branch point (step {}): {}",
+                              sample.system.step_count(), ck->path));
     }
     const auto t0 = std::chrono::steady_clock::now();
     ref.snapshots = nullptr; // each probe writes its own series
@@ -235,7 +236,8 @@ void write_series(RecordWriter& w, const std::string& group, const LabSeries& s)
 
 void write_lab_record(RecordWriter& w, const LabSetup& setup, const Sample& sample,
                       const LabRun& run) {
-  for (const auto& v : setup.values) w.parameters(v);
+  for (const auto& v : setup.values)
+    w.parameters(v);
   const System& s = sample.system;
   write_series(w, "series", run.series);
   std::vector<std::string> type, name, reason;
@@ -268,8 +270,8 @@ void write_lab_record(RecordWriter& w, const LabSetup& setup, const Sample& samp
     w.attribute("/" + g, "dp", st.dp);
     w.attribute("/" + g, "dq", st.dq);
     const double a1 = st.dp + 2.0 / 3.0 * st.dq;
-    const bool strain = st.control == ProbeControl::Strain ||
-                        (st.control == ProbeControl::Auto && a1 > 0);
+    const bool strain =
+        st.control == ProbeControl::Strain || (st.control == ProbeControl::Auto && a1 > 0);
     w.attribute("/" + g, "control", strain ? "strain" : "stress");
     w.attribute("/" + g, "stop_reason", pr.stage.stop_reason);
     w.attribute("/" + g, "steps", std::int64_t(pr.stage.steps));

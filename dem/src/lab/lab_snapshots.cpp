@@ -13,7 +13,8 @@ namespace clastic::dem {
 LabSnapshots::LabSnapshots(std::string dir, std::string stem, std::vector<PvdEntry> before)
     : dir_(std::move(dir)), stem_(std::move(stem)), entries_(std::move(before)) {
   if (stem_.empty() || stem_.find('/') != std::string::npos)
-    throw IoError(fmt::format("snapshot name '{}': must be a non-empty file name without '/'", stem_));
+    throw IoError(
+        fmt::format("snapshot name '{}': must be a non-empty file name without '/'", stem_));
   std::error_code ec;
   std::filesystem::create_directories(dir_, ec);
   if (ec || !std::filesystem::is_directory(dir_))

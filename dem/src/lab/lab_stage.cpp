@@ -15,9 +15,12 @@ namespace clastic::dem {
 
 const char* stage_kind_name(StageKind k) {
   switch (k) {
-  case StageKind::Oedometer: return "oedometer";
-  case StageKind::Isotropic: return "isotropic";
-  case StageKind::Probe: return "probe";
+  case StageKind::Oedometer:
+    return "oedometer";
+  case StageKind::Isotropic:
+    return "isotropic";
+  case StageKind::Probe:
+    return "probe";
   }
   return "?";
 }
@@ -80,7 +83,6 @@ std::string check_stop(const Stop& st, const LabSeries& r, const Start& s0, cons
   return "";
 }
 
-
 /// How far the stage has come towards each of its stop criteria, the largest (for the ETA):
 /// changes over their limits, the isotropic ramp as (p - p0) / (P - p0), steps over max_steps.
 double stage_fraction(const Stage& st, const LabSeries& r, const Start& s0, long k, double P,
@@ -101,8 +103,8 @@ double stage_fraction(const Stage& st, const LabSeries& r, const Start& s0, long
   if (sp.p_min < p0) rise(p, p0, sp.p_min);
   rise(std::abs(at(lab_col("q"), i)), std::abs(at(lab_col("q"), s0.row)), sp.q_max);
   if (std::isfinite(sp.breakage_increment) && n_bonds > 0) {
-    const double base = sp.breakage_count == BreakageCount::Points ? double(n_bonds)
-                                                                   : double(n_bonds) - s0.broken;
+    const double base =
+        sp.breakage_count == BreakageCount::Points ? double(n_bonds) : double(n_bonds) - s0.broken;
     if (base > 0)
       rise((at(lab_col("bonds_broken"), i) - s0.broken) / base, 0, sp.breakage_increment);
   }
@@ -126,7 +128,8 @@ bool run_stage(Sample& sample, const Stage& st, int stage_index, const LabContro
   System& s = sample.system;
   if (s.walls.size() != 6)
     throw NumericalError(fmt::format("laboratory stage '{}': the sample has {} walls, not the six "
-                                     "of the box (sample.hpp)", st.name, s.walls.size()));
+                                     "of the box (sample.hpp)",
+                                     st.name, s.walls.size()));
   const double t0 = now_seconds(), seconds_before = cur.seconds;
   auto last = [&](const char* name) { return out[name].back(); };
 
@@ -136,10 +139,12 @@ bool run_stage(Sample& sample, const Stage& st, int stage_index, const LabContro
   const double a1 = dp + 2.0 / 3.0 * dq, a3 = dp - 1.0 / 3.0 * dq;
   bool strain_driven = st.kind == StageKind::Oedometer;
   if (st.kind == StageKind::Probe)
-    strain_driven = st.control == ProbeControl::Strain || (st.control == ProbeControl::Auto && a1 > 0);
+    strain_driven =
+        st.control == ProbeControl::Strain || (st.control == ProbeControl::Auto && a1 > 0);
   if (st.kind == StageKind::Probe && strain_driven && !(a1 > 0))
     throw NumericalError(fmt::format("probe '{}': strain control needs sigma_1 to rise along the "
-                                     "path (dp + 2/3 dq > 0)", st.name));
+                                     "path (dp + 2/3 dq > 0)",
+                                     st.name));
 
   if (!cur.begun) {
     // The start of the stage: its reference state and the wall set-up of its protocol. A
@@ -164,15 +169,16 @@ bool run_stage(Sample& sample, const Stage& st, int stage_index, const LabContro
     cur.target = {cur.sx0, cur.sy0, cur.sz0};
     const Vec3 L0 = cur.length0;
     if (st.kind == StageKind::Oedometer) {
-      for (int k = 0; k < 6; ++k) fixed(s.walls[std::size_t(k)], 0.0);
+      for (int k = 0; k < 6; ++k)
+        fixed(s.walls[std::size_t(k)], 0.0);
       fixed(s.walls[ZHi], st.strain_rate * L0.z);
     } else if (strain_driven) {
       fixed(s.walls[ZLo], 0.5 * st.strain_rate * L0.z);
       fixed(s.walls[ZHi], 0.5 * st.strain_rate * L0.z);
     }
   }
-  const Start s0{cur.sx0, cur.sy0, cur.sz0, cur.ez0, cur.ev0, cur.eq0, cur.broken0,
-                 std::size_t(cur.row0)};
+  const Start s0{cur.sx0, cur.sy0, cur.sz0,     cur.ez0,
+                 cur.ev0, cur.eq0, cur.broken0, std::size_t(cur.row0)};
   const double sx0 = cur.sx0, sy0 = cur.sy0, sz0 = cur.sz0, P = cur.target_p;
   const double time0 = cur.time0;
   std::array<double, 3>& target = cur.target;
@@ -185,8 +191,10 @@ bool run_stage(Sample& sample, const Stage& st, int stage_index, const LabContro
     follow_box(s);
     const double dt = s.dt();
     if (st.kind == StageKind::Isotropic) {
-      for (int a = 0; a < 3; ++a) target[std::size_t(a)] = ramp(target[std::size_t(a)], P, st.rate * dt);
-      for (int w = 0; w < 6; ++w) servo(s.walls[std::size_t(w)], target[std::size_t(w / 2)]);
+      for (int a = 0; a < 3; ++a)
+        target[std::size_t(a)] = ramp(target[std::size_t(a)], P, st.rate * dt);
+      for (int w = 0; w < 6; ++w)
+        servo(s.walls[std::size_t(w)], target[std::size_t(w / 2)]);
     } else if (st.kind == StageKind::Probe) {
       if (strain_driven) {
         // Lateral target from the measured axial stress, so that the path holds:
@@ -194,7 +202,8 @@ bool run_stage(Sample& sample, const Stage& st, int stage_index, const LabContro
         const auto& ws = s.wall_states();
         const double s1 = 0.5 * (ws[ZLo].stress + ws[ZHi].stress);
         const double d3 = (s1 - sz0) * a3 / a1;
-        for (int w = XLo; w <= YHi; ++w) servo(s.walls[std::size_t(w)], (w < YLo ? sx0 : sy0) + d3);
+        for (int w = XLo; w <= YHi; ++w)
+          servo(s.walls[std::size_t(w)], (w < YLo ? sx0 : sy0) + d3);
       } else {
         const double t = st.rate * (s.time() - time0 + dt);
         for (int w = 0; w < 6; ++w) {

@@ -67,7 +67,8 @@ BondedLattice build_bonded_lattice(const BondedLatticeSpec& spec, System& s) {
       const auto j = base + std::uint32_t(grain.bonds[k][1]);
       // Reference distance = the built distance (d up to rounding): zero force at rest.
       const double d0 = norm(s.balls.x[i] - s.balls.x[j]);
-      s.bonds.add(i, j, d0, spec.bond_kn, spec.bond_ks, st.normal_strength[k], st.shear_strength[k], std::int32_t(g));
+      s.bonds.add(i, j, d0, spec.bond_kn, spec.bond_ks, st.normal_strength[k], st.shear_strength[k],
+                  std::int32_t(g));
       out.n_flawed += st.flawed[k];
     }
   }

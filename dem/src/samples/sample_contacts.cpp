@@ -15,10 +15,13 @@ SampleContacts count_contacts(const System& s) {
     const Vec3 d = s.pair_separation(q);
     const double rs = p.r[pairs.i[q]] + p.r[pairs.j[q]];
     if (dot(d, d) >= rs * rs) continue;
-    if (p.grain[pairs.i[q]] == p.grain[pairs.j[q]]) ++c.within_grain;
-    else ++c.grain_grain;
+    if (p.grain[pairs.i[q]] == p.grain[pairs.j[q]])
+      ++c.within_grain;
+    else
+      ++c.grain_grain;
   }
-  for (const auto& w : s.wall_states()) c.wall += w.n_contacts;
+  for (const auto& w : s.wall_states())
+    c.wall += w.n_contacts;
   return c;
 }
 

@@ -24,7 +24,8 @@ constexpr std::uint32_t kVersion = 3; // 2: checksum at the end; 3: contact law 
 
 double ball_void_ratio(const System& s) {
   double solid = 0;
-  for (double r : s.balls.r) solid += 4.0 / 3.0 * std::numbers::pi * r * r * r;
+  for (double r : s.balls.r)
+    solid += 4.0 / 3.0 * std::numbers::pi * r * r * r;
   const Vec3 L = box_size(s);
   return L.x * L.y * L.z / solid - 1.0;
 }
@@ -59,8 +60,8 @@ Sample read_sample(const std::string& path) {
   in.get(magic);
   in.get(version);
   if (version != kVersion)
-    throw IoError(fmt::format("{}: sample file version {} (this build reads {})", path, version,
-                              kVersion));
+    throw IoError(
+        fmt::format("{}: sample file version {} (this build reads {})", path, version, kVersion));
   Sample s;
   in.get(s.n_grains), in.get(s.grain_diameter), in.get(s.ball_diameter), in.get(s.seed);
   in.get(s.input);

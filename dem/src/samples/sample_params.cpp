@@ -118,8 +118,8 @@ SampleSpec sample_spec_from(const ParamValues& v) {
   s.wall_friction = v.real("wall_friction");
   s.servo_alpha = v.real("servo_alpha");
   s.servo_velocity = v.real("servo_velocity");
-  s.e_control = v.text("e_control") == "none" ? SampleSpec::EControl::None
-                                              : SampleSpec::EControl::Friction;
+  s.e_control =
+      v.text("e_control") == "none" ? SampleSpec::EControl::None : SampleSpec::EControl::Friction;
   s.e_tolerance = v.real("e_tolerance");
   s.compaction_dilation = v.real("compaction_dilation");
   s.compaction_friction_max = v.real("compaction_friction_max");

@@ -23,8 +23,8 @@ std::vector<Vec3> place_spheres(std::int32_t n, double diameter, double edge, st
   const double r = 0.5 * diameter;
   const double span = edge - diameter; // centres in [r, edge - r]
   if (!(span > 0))
-    throw NumericalError(fmt::format("placement: spheres of {:g} m do not fit in a box of {:g} m",
-                                     diameter, edge));
+    throw NumericalError(
+        fmt::format("placement: spheres of {:g} m do not fit in a box of {:g} m", diameter, edge));
   // Cells at least one diameter wide: a sphere can only overlap spheres of its own cell and of
   // the 26 around it.
   const int nc = std::max(1, int(std::floor(edge / diameter)));
@@ -61,8 +61,8 @@ std::vector<Vec3> place_spheres(std::int32_t n, double diameter, double edge, st
           "placement: sphere {} of {} (diameter {:g} m, box {:g} m, solid fraction {:.3f}) found "
           "no free place in {} random tries: lower sample.placement_fraction (random sequential "
           "addition jams near 0.38) or raise sample.placement_attempts",
-          k + 1, n, diameter, edge,
-          n * std::numbers::pi * d2 * diameter / 6.0 / std::pow(edge, 3), attempts));
+          k + 1, n, diameter, edge, n * std::numbers::pi * d2 * diameter / 6.0 / std::pow(edge, 3),
+          attempts));
   }
   return out;
 }

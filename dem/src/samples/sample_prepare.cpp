@@ -50,7 +50,8 @@ std::vector<Wall> cube_walls(double edge, double kn, double ks, double mu) {
 void update_wall_areas(System& s) {
   const Vec3 L = box_size(s);
   const double area[3] = {L.y * L.z, L.x * L.z, L.x * L.y};
-  for (int k = 0; k < 6; ++k) s.walls[std::size_t(k)].area = area[k / 2];
+  for (int k = 0; k < 6; ++k)
+    s.walls[std::size_t(k)].area = area[k / 2];
 }
 
 double box_volume(const System& s) {
@@ -63,7 +64,8 @@ double box_volume(const System& s) {
 double nominal_grain_diameter(const GrainSpec& spec) {
   const auto sites = lattice_sphere(spec.lattice, spec.ball_diameter, spec.cutoff_ratio);
   double rmax = 0;
-  for (const auto& x : sites) rmax = std::max(rmax, norm(x));
+  for (const auto& x : sites)
+    rmax = std::max(rmax, norm(x));
   return 2.0 * rmax + spec.ball_diameter;
 }
 
@@ -71,7 +73,8 @@ double nominal_grain_diameter(const GrainSpec& spec) {
 
 double kinetic_energy_limit(const System& s, double d, double kinetic_tolerance) {
   double mass = 0;
-  for (double m : s.balls.m) mass += m;
+  for (double m : s.balls.m)
+    mass += m;
   const double v_ref = kinetic_tolerance * d / s.dt();
   return 0.5 * mass * v_ref * v_ref;
 }
@@ -159,7 +162,8 @@ public:
     h.e_macro.push_back(void_ratio(s));
     h.pressure.push_back(m.pressure);
     h.kinetic_energy.push_back(m.kinetic_energy);
-    for (std::size_t k = 0; k < 6; ++k) h.sigma_wall.push_back(s.wall_states()[k].stress);
+    for (std::size_t k = 0; k < 6; ++k)
+      h.sigma_wall.push_back(s.wall_states()[k].stress);
     h.bonds_broken.push_back(double(s.bonds.size() - s.bonds.n_intact() + broken_before));
     if (progress_) progress_(h);
     return m;
@@ -182,7 +186,8 @@ public:
   /// unbalanced ratio where the contacts carry more than an overlap of kinetic_tolerance d would.
   double residual(const System& s, const Measures& m, double kn, double d) const {
     double fb = 0;
-    for (const Vec3& f : s.balls.f) fb += norm(f);
+    for (const Vec3& f : s.balls.f)
+      fb += norm(f);
     fb /= double(std::max<std::size_t>(1, s.balls.size()));
     const double fc = m.unbalanced > 0 ? fb / m.unbalanced : 0.0; // mean contact force
     return fb / std::max(fc, kn * sp_.kinetic_tolerance * d);
@@ -237,8 +242,9 @@ public:
     // 1. Placement, at a diameter whose solid fraction random addition can reach.
     auto t0 = Clock::now();
     const double phi_exo = n * std::numbers::pi * std::pow(dexo, 3) / 6.0 / std::pow(edge, 3);
-    double dplace =
-        phi_exo > sp_.placement_fraction ? dexo * std::cbrt(sp_.placement_fraction / phi_exo) : dexo;
+    double dplace = phi_exo > sp_.placement_fraction
+                        ? dexo * std::cbrt(sp_.placement_fraction / phi_exo)
+                        : dexo;
     // In a small box the walls keep the centres out of a layer d/2 thick, and random addition
     // jams earlier than in bulk: where it does, the spheres are placed smaller still (diameter
     // x 0.9 per retry, 20 retries at most, each from its own seed stream) and expanded further.
@@ -289,7 +295,8 @@ public:
       for (long k = 1; k <= grow; ++k) {
         if (k % regrow == 0 || k == grow) {
           const double r = 0.5 * (dplace + (dexo - dplace) * double(k) / double(grow));
-          for (auto& x : s.balls.r) x = r;
+          for (auto& x : s.balls.r)
+            x = r;
           s.init();
         }
         s.step();
@@ -322,7 +329,8 @@ public:
       for (std::size_t b = 0; b < gr.bonds.size(); ++b) {
         g.bonds.add(base + std::uint32_t(gr.bonds[b][0]), base + std::uint32_t(gr.bonds[b][1]),
                     gr.ball_diameter(), mat.bond_kn, mat.bond_ks,
-                    bs.normal_strength[b] * sp_.bond_factor, bs.shear_strength[b] * sp_.bond_factor, i);
+                    bs.normal_strength[b] * sp_.bond_factor, bs.shear_strength[b] * sp_.bond_factor,
+                    i);
         out_.normal_strength.push_back(bs.normal_strength[b]);
         out_.shear_strength.push_back(bs.shear_strength[b]);
       }
@@ -353,7 +361,8 @@ public:
         LinearContact law = relax_law;
         law.kn *= f;
         g.set_contact_law(law);
-        for (auto& w : g.walls) w.kn = f * mat.kn;
+        for (auto& w : g.walls)
+          w.kn = f * mat.kn;
         g.init();
       }
       g.step();
@@ -361,10 +370,12 @@ public:
       if ((k + 1) % sp_.check_every == 0) check(g, kStrongBonds, strong.steps, 0);
     }
     g.set_contact_law(relax_law);
-    for (auto& w : g.walls) w.kn = mat.kn;
+    for (auto& w : g.walls)
+      w.kn = mat.kn;
     g.init();
     const double d = gs.ball_diameter;
-    cycle(g, kStrongBonds, d, mat.kn, strong, [&](const Measures& m) { return at_rest(m, strong); });
+    cycle(g, kStrongBonds, d, mat.kn, strong,
+          [&](const Measures& m) { return at_rest(m, strong); });
     strong.bonds_broken = long(g.bonds.size() - g.bonds.n_intact());
     strong.seconds = seconds_since(t0);
     out_.stages.push_back(strong);
@@ -424,16 +435,17 @@ private:
 
   void cycle_at_stress(System& g, StageReport& rep) {
     const bool servo = sp_.initial_stress > 0;
-    cycle(g, kInitialStress, su_.grain.ball_diameter, su_.grain.material.kn, rep, [&](const Measures& m) {
-      if (servo) {
-        for (const auto& ws : g.wall_states())
-          if (std::abs(ws.stress - sp_.initial_stress) >
-              sp_.stress_tolerance * sp_.initial_stress)
-            return false;
-        if (m.n_contacts == 0) return false;
-      }
-      return at_rest(m, rep);
-    });
+    cycle(g, kInitialStress, su_.grain.ball_diameter, su_.grain.material.kn, rep,
+          [&](const Measures& m) {
+            if (servo) {
+              for (const auto& ws : g.wall_states())
+                if (std::abs(ws.stress - sp_.initial_stress) >
+                    sp_.stress_tolerance * sp_.initial_stress)
+                  return false;
+              if (m.n_contacts == 0) return false;
+            }
+            return at_rest(m, rep);
+          });
   }
 
   /// The grains' own friction back on a sample compacted at another: the contact law changed in
@@ -461,16 +473,19 @@ private:
     System out = g;
     Vec3 c;
     for (int a = 0; a < 3; ++a)
-      c[a] = 0.5 * (g.walls[std::size_t(2 * a)].point[a] + g.walls[std::size_t(2 * a + 1)].point[a]);
+      c[a] =
+          0.5 * (g.walls[std::size_t(2 * a)].point[a] + g.walls[std::size_t(2 * a + 1)].point[a]);
     std::size_t n_grains = 0;
-    for (std::int32_t k : g.balls.grain) n_grains = std::max(n_grains, std::size_t(k) + 1);
+    for (std::int32_t k : g.balls.grain)
+      n_grains = std::max(n_grains, std::size_t(k) + 1);
     std::vector<Vec3> centroid(n_grains, Vec3{});
     std::vector<double> count(n_grains, 0.0);
     for (std::size_t b = 0; b < g.balls.size(); ++b) {
       centroid[std::size_t(g.balls.grain[b])] += g.balls.x[b];
       count[std::size_t(g.balls.grain[b])] += 1;
     }
-    for (std::size_t k = 0; k < n_grains; ++k) centroid[k] = centroid[k] * (1.0 / count[k]);
+    for (std::size_t k = 0; k < n_grains; ++k)
+      centroid[k] = centroid[k] * (1.0 / count[k]);
     for (std::size_t b = 0; b < out.balls.size(); ++b) {
       out.balls.x[b] += (centroid[std::size_t(g.balls.grain[b])] - c) * (s - 1.0);
       out.balls.v[b] = {};
@@ -535,9 +550,8 @@ private:
       if (on_evaluation_) on_evaluation_(ev);
       return ev;
     };
-    CompactionSearch search =
-        search_compaction_friction(sp_.e0, sp_.e_tolerance, sp_.compaction_friction_max,
-                                   sp_.compaction_evaluations, evaluate);
+    CompactionSearch search = search_compaction_friction(
+        sp_.e0, sp_.e_tolerance, sp_.compaction_friction_max, sp_.compaction_evaluations, evaluate);
     if (!search.reachable) unreachable(search);
     g = std::move(kept);
     out_.history = std::move(kept_history);
@@ -556,9 +570,8 @@ private:
         "start box of e = {:.4f} (compaction_dilation {:g}), the sample ends at e = {:.4f} with "
         "friction 0 and e = {:.4f} with compaction_friction_max = {:g} (after the grains' "
         "friction {:g} is restored; e_tolerance {:g})",
-        sp_.initial_stress, (1.0 + sp_.e0) * sp_.compaction_dilation - 1.0,
-        sp_.compaction_dilation, e_lo, e_hi, sp_.compaction_friction_max,
-        su_.grain.material.friction, sp_.e_tolerance);
+        sp_.initial_stress, (1.0 + sp_.e0) * sp_.compaction_dilation - 1.0, sp_.compaction_dilation,
+        e_lo, e_hi, sp_.compaction_friction_max, su_.grain.material.friction, sp_.e_tolerance);
     const CompactionEvaluation& top = search.evaluations.at(0);
     const std::string change =
         loose ? fmt::format("e0 <= {:.4f} here. A looser sample at this stress needs grains that "
@@ -567,8 +580,8 @@ private:
                             "packing that compacts when the friction is restored (here at "
                             "compaction friction {:g}: e {:.4f} compacted, {:.4f} restored); "
                             "initial_stress 0 keeps the e0 box (e = e0 exactly)",
-                            std::max(e_hi, e_lo) + sp_.e_tolerance, top.friction,
-                            top.e_compaction, top.e)
+                            std::max(e_hi, e_lo) + sp_.e_tolerance, top.friction, top.e_compaction,
+                            top.e)
               : fmt::format("e0 >= {:.4f} here: frictionless compaction is the densest this "
                             "control makes; initial_stress 0 keeps the e0 box (e = e0 exactly) "
                             "and a laboratory stage can load it",

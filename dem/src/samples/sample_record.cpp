@@ -26,20 +26,23 @@ namespace {
 std::vector<double> xyz(const std::vector<Vec3>& v) {
   std::vector<double> out;
   out.reserve(3 * v.size());
-  for (const auto& x : v) out.insert(out.end(), {x.x, x.y, x.z});
+  for (const auto& x : v)
+    out.insert(out.end(), {x.x, x.y, x.z});
   return out;
 }
 } // namespace
 
 void write_prepare_record(RecordWriter& w, const PrepareSetup& setup, const PreparedSample& p) {
-  for (const auto& v : setup.values) w.parameters(v);
+  for (const auto& v : setup.values)
+    w.parameters(v);
   const System& s = p.sample.system;
   const Vec3 L = box_size(s);
   const Measures m = measure(s, L.x * L.y * L.z);
   w.write("summary/e_macro", std::vector<double>{macro_void_ratio(p.sample)});
   w.write("summary/e_ball", std::vector<double>{ball_void_ratio(s)});
   std::vector<double> sw;
-  for (const auto& ws : s.wall_states()) sw.push_back(ws.stress);
+  for (const auto& ws : s.wall_states())
+    sw.push_back(ws.stress);
   w.write("summary/sigma_wall", sw);
   w.write("summary/p", std::vector<double>{m.pressure});
   w.write("summary/unbalanced", std::vector<double>{m.unbalanced});

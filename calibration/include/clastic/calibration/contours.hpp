@@ -1,9 +1,9 @@
 // Yield surfaces from breakage contours (issue 15, item 7; docs/calibration-contours.md): the
 // points where each probe of a fan first reaches a level of further breakage, and Cam Clay
 // ellipses q^2 = M^2 p (pc - p) fitted to them by the residual along each probe's ray from its
-// branch point, with the algebraic least squares (clastic-plot's fit_algebraic) reported beside; levels
-// fitted jointly with one shared M (one pc per level) against one M per level, compared by AIC
-// and a likelihood-ratio test.
+// branch point, with the algebraic least squares (clastic-plot's fit_algebraic) reported beside;
+// levels fitted jointly with one shared M (one pc per level) against one M per level, compared by
+// AIC and a likelihood-ratio test.
 #pragma once
 
 #include "clastic/calibration/observations.hpp"
@@ -64,8 +64,8 @@ struct EllipseFit {
   int iterations = 0;            ///< of the start that won
 };
 
-/// The algebraic least squares (tools/plot yield_surface.fit_algebraic): q^2 = a p - b p^2 linear in (a, b) = (M^2 pc,
-/// M^2); `valid` is false where a or b is not positive (no ellipse).
+/// The algebraic least squares (tools/plot yield_surface.fit_algebraic): q^2 = a p - b p^2 linear
+/// in (a, b) = (M^2 pc, M^2); `valid` is false where a or b is not positive (no ellipse).
 struct AlgebraicFit {
   double M = 0, pc = 0;
   bool valid = false;

@@ -91,8 +91,8 @@ struct FitResult {
   std::vector<StartResult> starts;
   std::size_t starts_at_optimum = 0; ///< starts within 1e-6 (relative) of the best objective
   std::vector<PathFit> paths;
-  std::vector<Profile> profiles;     ///< one per free parameter (empty if not asked)
-  std::vector<std::string> warnings; ///< identifiability in words
+  std::vector<Profile> profiles;        ///< one per free parameter (empty if not asked)
+  std::vector<std::string> warnings;    ///< identifiability in words
   std::map<std::string, double> values; ///< every real value of the fitted material
 };
 

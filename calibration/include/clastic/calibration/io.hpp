@@ -33,7 +33,8 @@ struct CalibrationInput {
   std::vector<ParamValues> values; ///< every section read, for the record's /parameters
   std::vector<std::string> given;  ///< material keys the file gave (the emitted block keeps them)
   StagedEstimate staged;           ///< the classical constructions (start where none is given)
-  std::vector<double> contour_levels; ///< `contours: {levels}`: breakage levels to fit (empty: none)
+  std::vector<double>
+      contour_levels; ///< `contours: {levels}`: breakage levels to fit (empty: none)
   BreakageBasis contour_basis = BreakageBasis::Intact;
 };
 
@@ -51,16 +52,16 @@ CalibrationInput read_calibration(const InputFile& input, const RunRecords& runs
 /// /model (every path replayed at the optimum), per-path residuals as attributes.
 void write_calibration_record(RecordWriter& w, const CalibrationInput& in, const FitResult& r);
 
-/// The yield surfaces from the breakage contours of the input's probes (docs/calibration-contours.md)
-/// and, for a model with a breakage law, the fitted model's yield surfaces at the same levels:
-/// pc where B_ncl(pc) reaches the level's breakage, and its M_yield. Written under /contours.
+/// The yield surfaces from the breakage contours of the input's probes
+/// (docs/calibration-contours.md) and, for a model with a breakage law, the fitted model's yield
+/// surfaces at the same levels: pc where B_ncl(pc) reaches the level's breakage, and its M_yield.
+/// Written under /contours.
 void write_contours(RecordWriter& w, const CalibrationInput& in, const FitResult& r,
                     const ContourComparison& c);
 /// The fitted model's (M_yield, pc) at each level of `c` (NaN where the model has no breakage
 /// law or never reaches the level).
-std::vector<std::pair<double, double>> model_yield_at_levels(const CalibrationInput& in,
-                                                             const FitResult& r,
-                                                             const ContourComparison& c);
+std::vector<std::pair<double, double>>
+model_yield_at_levels(const CalibrationInput& in, const FitResult& r, const ContourComparison& c);
 
 /// The fitted material: `material: {model: ..., ...}` with the file's values and the fitted ones.
 std::string fitted_material_yaml(const CalibrationInput& in, const FitResult& r);

@@ -20,8 +20,8 @@ namespace clastic::calibration {
 
 /// How a path was driven: the forward model drives the material point the same way.
 enum class Control {
-  Isotropic,  ///< p ramped, q = 0 (loading or unloading); matched on p
-  Oedometric, ///< axial strain, lateral strains zero; matched on eps_a
+  Isotropic,   ///< p ramped, q = 0 (loading or unloading); matched on p
+  Oedometric,  ///< axial strain, lateral strains zero; matched on eps_a
   ProbeStress, ///< straight stress path (dp, dq) under stress control; matched on the path length
   ProbeStrain, ///< straight stress path (dp, dq) driven by axial strain; matched on eps_a
 };
@@ -50,7 +50,8 @@ struct Selection {
   std::vector<std::string> stages; ///< main-series stages by stage_name; empty: none
   std::vector<std::string> probes; ///< fan probes by name; empty: none
   double p_min = 0;                ///< rows with p below are left out (start row kept)
-  double breakage_stop = 0;        ///< probes: rows after this much further breakage (of all bonds) are left out; 0: all
+  double breakage_stop =
+      0; ///< probes: rows after this much further breakage (of all bonds) are left out; 0: all
 };
 
 /// Paths of a DEM laboratory record (kind `lab`). Throws InputError (`where` names the input

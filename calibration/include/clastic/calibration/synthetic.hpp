@@ -27,10 +27,10 @@ struct Probe {
 /// Probes a..h of the seed paper's fan (directions in p-q; stress control where they do not
 /// load axially, strain control elsewhere), from the 20 MPa state after 40 MPa.
 inline std::vector<Probe> paper_probes() {
-  return {{"a", 1, 0.5, Control::ProbeStrain, 0.04},  {"b", 1, 1, Control::ProbeStrain, 0.04},
-          {"c", 1, 1.5, Control::ProbeStrain, 0.05},  {"d", 1, 2.5, Control::ProbeStrain, 0.06},
-          {"e", 1, 3, Control::ProbeStrain, 0.08},    {"f", 0.5, 3, Control::ProbeStrain, 0.08},
-          {"g", 0, 1, Control::ProbeStrain, 0.08},    {"h", -1, 1, Control::ProbeStress, 12e6}};
+  return {{"a", 1, 0.5, Control::ProbeStrain, 0.04}, {"b", 1, 1, Control::ProbeStrain, 0.04},
+          {"c", 1, 1.5, Control::ProbeStrain, 0.05}, {"d", 1, 2.5, Control::ProbeStrain, 0.06},
+          {"e", 1, 3, Control::ProbeStrain, 0.08},   {"f", 0.5, 3, Control::ProbeStrain, 0.08},
+          {"g", 0, 1, Control::ProbeStrain, 0.08},   {"h", -1, 1, Control::ProbeStress, 12e6}};
 }
 
 /// A path template: its control and the control values of its rows (n rows after the start).
@@ -48,8 +48,9 @@ inline Path template_path(const std::string& name, Control c, double dp, double 
   t.p_max_before = p_max;
   for (int i = 0; i <= n; ++i) {
     const double f = double(i) / n;
-    t.rows.p.push_back(c == Control::Isotropic ? p0 + f * (c_end - p0)
-                                               : c == Control::ProbeStress ? p0 + f * c_end * t.dp : p0);
+    t.rows.p.push_back(c == Control::Isotropic     ? p0 + f * (c_end - p0)
+                       : c == Control::ProbeStress ? p0 + f * c_end * t.dp
+                                                   : p0);
     t.rows.q.push_back(c == Control::ProbeStress ? f * c_end * t.dq : 0.0);
     t.rows.eps_a.push_back(c == Control::ProbeStrain || c == Control::Oedometric ? f * c_end : 0.0);
     t.rows.eps_v.push_back(0);
@@ -76,7 +77,8 @@ inline Path observed(const constitutive::Material& m, Path t, const ForwardOptio
 inline void add_noise(Path& p, double noise, std::mt19937& rng) {
   std::normal_distribution<double> n(0, 1);
   const auto mul = [&](std::vector<double>& v) {
-    for (std::size_t i = 1; i < v.size(); ++i) v[i] *= 1 + noise * n(rng);
+    for (std::size_t i = 1; i < v.size(); ++i)
+      v[i] *= 1 + noise * n(rng);
   };
   mul(p.rows.e);
   mul(p.rows.eps_v);

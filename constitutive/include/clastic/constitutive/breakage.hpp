@@ -22,12 +22,16 @@ namespace clastic::constitutive {
 
 /// Slot of B in MaterialState::internal (pc is slot kPcSlot).
 inline constexpr int kBreakageSlot = 1;
-inline double& breakage_of(MaterialState& s) { return s.internal[kBreakageSlot]; }
-inline double breakage_of(const MaterialState& s) { return s.internal[kBreakageSlot]; }
+inline double& breakage_of(MaterialState& s) {
+  return s.internal[kBreakageSlot];
+}
+inline double breakage_of(const MaterialState& s) {
+  return s.internal[kBreakageSlot];
+}
 
 struct BreakageLaw {
-  bool on = true;   ///< false: B keeps its initial value B0
-  double B0 = 0.0;  ///< breakage at pc -> 0 (e.g. bonds broken by the preparation) [-]
+  bool on = true;     ///< false: B keeps its initial value B0
+  double B0 = 0.0;    ///< breakage at pc -> 0 (e.g. bonds broken by the preparation) [-]
   double p_B = 1.8e8; ///< Weibull scale pressure [Pa]
   double n_B = 0.7;   ///< Weibull modulus of breakage against pc [-]
 };

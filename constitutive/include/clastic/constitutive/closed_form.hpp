@@ -52,7 +52,7 @@ public:
   [[nodiscard]] double su() const { return 0.5 * q_failure(); } ///< undrained strength
   [[nodiscard]] double eta_yield() const { return eta_y_; }
   [[nodiscard]] double q_yield() const { return eta_y_ * p0_; }
-  [[nodiscard]] double eps_q_yield() const; ///< shear strain at first yield
+  [[nodiscard]] double eps_q_yield() const;                       ///< shear strain at first yield
   [[nodiscard]] bool dry_side() const { return eta_y_ > par_.M; } ///< OCR > 2
 
   /// The state where the stress ratio is eta, eta between eta_yield and M (M excluded).
@@ -83,8 +83,8 @@ private:
 /// Valid until |eta| reaches M (t_critical): a stress-controlled path cannot pass it.
 class DrainedStressPath {
 public:
-  DrainedStressPath(const MccParameters& par, double p0, double q0, double pc0, double v0,
-                    double a, double b);
+  DrainedStressPath(const MccParameters& par, double p0, double q0, double pc0, double v0, double a,
+                    double b);
 
   [[nodiscard]] double t_yield() const { return t_y_; }
   /// Path parameter where |eta| = M (infinity if the path never reaches it).
@@ -116,7 +116,7 @@ K0Solution k0_normal_compression(const MccParameters& par);
 
 /// Adaptive Gauss-Kronrod (7-15) quadrature of f on [a, b] to relative tolerance rel_tol
 /// (absolute floor abs_tol); throws NumericalError if it cannot reach it.
-double integrate(const std::function<double(double)>& f, double a, double b,
-                 double rel_tol = 1e-13, double abs_tol = 0.0);
+double integrate(const std::function<double(double)>& f, double a, double b, double rel_tol = 1e-13,
+                 double abs_tol = 0.0);
 
 } // namespace clastic::constitutive::closed_form

@@ -63,17 +63,17 @@ enum class StageKind {
 
 struct Stage {
   StageKind kind = StageKind::Mixed;
-  std::string name;  ///< input name of the kind, e.g. "drained_triaxial"
-  std::string goal;  ///< what it drives to, for messages, e.g. "eps_a change 0.1"
+  std::string name; ///< input name of the kind, e.g. "drained_triaxial"
+  std::string goal; ///< what it drives to, for messages, e.g. "eps_a change 0.1"
   std::array<Condition, 6> conditions;
-  int steps = 100;   ///< nominal increments (more where the driver cuts)
+  int steps = 100;        ///< nominal increments (more where the driver cuts)
   bool undrained = false; ///< track the excess pore pressure u (constant total lateral stress)
 };
 
 /// Stages on principal axes (shear strains held at zero). `until` must be one the kind allows
 /// (docs/element-test.md); std::invalid_argument otherwise.
-Stage isotropic_stage(Target until, double value, int steps);   ///< p or eps_v
-Stage oedometric_stage(Target until, double value, int steps);  ///< eps_a, p, q, sigma_a
+Stage isotropic_stage(Target until, double value, int steps);          ///< p or eps_v
+Stage oedometric_stage(Target until, double value, int steps);         ///< eps_a, p, q, sigma_a
 Stage drained_triaxial_stage(Target until, double value, int steps);   ///< constant cell stress
 Stage undrained_triaxial_stage(Target until, double value, int steps); ///< eps_v = 0
 Stage constant_p_stage(Target until, double value, int steps);
@@ -100,7 +100,7 @@ struct DriverOptions {
 struct ElementStep {
   int stage = -1; ///< stage index, -1 for the initial state
   Vec6 sigma = Vec6::Zero();
-  Vec6 eps = Vec6::Zero(); ///< total strain since the start of the test
+  Vec6 eps = Vec6::Zero();                     ///< total strain since the start of the test
   std::array<double, kMaxInternal> internal{}; ///< the material's internal variables (pc, ...)
   double v = 0;
   double u = 0; ///< excess pore pressure generated in an undrained stage (0 when drained)

@@ -49,13 +49,13 @@ enum class StepStatus {
 
 struct StepResult {
   StepStatus status = StepStatus::Ok;
-  double cut_factor = 1;          ///< for Cut: suggested scale of the increment, in (0, 1)
-  const char* reason = "";        ///< static text for Cut / Failed (no allocation)
-  MaterialState state;            ///< new state (valid only when Ok)
-  Mat6 tangent = Mat6::Zero();    ///< consistent tangent d sigma / d eps (valid only when Ok)
-  bool plastic = false;           ///< the step ended on the yield surface
-  int iterations = 0;             ///< local Newton iterations (implicit)
-  int substeps = 0;               ///< substeps (explicit), including rejected ones
+  double cut_factor = 1;       ///< for Cut: suggested scale of the increment, in (0, 1)
+  const char* reason = "";     ///< static text for Cut / Failed (no allocation)
+  MaterialState state;         ///< new state (valid only when Ok)
+  Mat6 tangent = Mat6::Zero(); ///< consistent tangent d sigma / d eps (valid only when Ok)
+  bool plastic = false;        ///< the step ended on the yield surface
+  int iterations = 0;          ///< local Newton iterations (implicit)
+  int substeps = 0;            ///< substeps (explicit), including rejected ones
 };
 
 /// Invariants of a Voigt stress or strain.

@@ -43,39 +43,47 @@ inline constexpr double M = 1.25, lambda = 0.2, kappa = 0.02, lambda_e = 0.15, k
 } // namespace mcc_default
 
 struct MccParameters {
-  double M = mcc_default::M; ///< critical state stress ratio [-] (the plastic potential's)
+  double M = mcc_default::M;     ///< critical state stress ratio [-] (the plastic potential's)
   std::optional<double> M_yield; ///< aspect ratio of the yield ellipse; empty: M (associated)
   Compression compression = Compression::VLnP;
-  double lambda = mcc_default::lambda; ///< slope of the NCL in v - ln p [-]
-  double kappa = mcc_default::kappa;   ///< slope of unload-reload lines in v - ln p [-]
+  double lambda = mcc_default::lambda;     ///< slope of the NCL in v - ln p [-]
+  double kappa = mcc_default::kappa;       ///< slope of unload-reload lines in v - ln p [-]
   double lambda_e = mcc_default::lambda_e; ///< slope of the NCL in ln e - ln p [-] (LnELnP)
   double kappa_e = mcc_default::kappa_e;   ///< slope of unload-reload in ln e - ln p [-] (LnELnP)
   Elasticity elasticity = Elasticity::ConstantPoisson;
-  double nu = mcc_default::nu;           ///< Poisson ratio (ConstantPoisson) [-]
-  double G = mcc_default::G;             ///< shear modulus (ConstantShear) [Pa]
-  double g_ratio = mcc_default::g_ratio; ///< Houlsby: G = g_ratio p_bar, p_bar = p_ref exp(eps_v^e / kappa*)
+  double nu = mcc_default::nu; ///< Poisson ratio (ConstantPoisson) [-]
+  double G = mcc_default::G;   ///< shear modulus (ConstantShear) [Pa]
+  double g_ratio =
+      mcc_default::g_ratio; ///< Houlsby: G = g_ratio p_bar, p_bar = p_ref exp(eps_v^e / kappa*)
   double kappa_star = mcc_default::kappa_star; ///< Houlsby: d eps_v^e / d ln p at q = 0, i.e. the
-                            ///< unload-reload slope in ln v - ln p (Butterfield 1979), ~ kappa / v
-  double p_ref = 1e3;    ///< Houlsby: p_bar at zero elastic volumetric strain [Pa]. A gauge
-                         ///< only: mcc_isotropic_state / mcc_state_from_stress set eps_e from it,
-                         ///< and stresses do not depend on its value
-  double p_floor = mcc_default::p_floor;   ///< tension/apex policy: smallest mean stress carried [Pa]
+                                               ///< unload-reload slope in ln v - ln p (Butterfield
+                                               ///< 1979), ~ kappa / v
+  double p_ref = 1e3; ///< Houlsby: p_bar at zero elastic volumetric strain [Pa]. A gauge
+                      ///< only: mcc_isotropic_state / mcc_state_from_stress set eps_e from it,
+                      ///< and stresses do not depend on its value
+  double p_floor = mcc_default::p_floor; ///< tension/apex policy: smallest mean stress carried [Pa]
   double pc_floor = mcc_default::pc_floor; ///< softening floor on pc [Pa]; must exceed p_floor
 };
 
 /// The yield ellipse's aspect ratio: M_yield if given, else M.
-inline double yield_ratio(const MccParameters& p) { return p.M_yield ? *p.M_yield : p.M; }
+inline double yield_ratio(const MccParameters& p) {
+  return p.M_yield ? *p.M_yield : p.M;
+}
 
 /// Slot of pc in MaterialState::internal (the Cam Clay models' first internal variable).
 inline constexpr int kPcSlot = 0;
-inline double& pc_of(MaterialState& s) { return s.internal[kPcSlot]; }
-inline double pc_of(const MaterialState& s) { return s.internal[kPcSlot]; }
+inline double& pc_of(MaterialState& s) {
+  return s.internal[kPcSlot];
+}
+inline double pc_of(const MaterialState& s) {
+  return s.internal[kPcSlot];
+}
 
 struct StepOptions {
   Integrator integrator = Integrator::Implicit;
-  double tolerance = 1e-8;   ///< explicit: relative local error STOL; implicit: residual tol
-  int max_iterations = 25;   ///< implicit: local Newton iterations
-  int max_substeps = 100000; ///< explicit: substeps before giving up
+  double tolerance = 1e-8;       ///< explicit: relative local error STOL; implicit: residual tol
+  int max_iterations = 25;       ///< implicit: local Newton iterations
+  int max_substeps = 100000;     ///< explicit: substeps before giving up
   double drift_tolerance = 1e-9; ///< explicit: |f| / (M^2 pc^2) accepted after correction
 };
 

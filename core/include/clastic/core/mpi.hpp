@@ -58,7 +58,8 @@ template <class T> void combine(std::vector<T>& items) {
     if (mine(k)) local.append(reinterpret_cast<const char*>(&items[k]), sizeof(T));
   const std::string all = allgather_round_robin(local, items.size(), sizeof(T));
   // No items: data() may be null, and memcpy from or to null is undefined even for 0 bytes
-  // (C17 7.24.1; UndefinedBehaviorSanitizer reported it on Mpi.CombineGivesEveryRankEveryItemInOrder).
+  // (C17 7.24.1; UndefinedBehaviorSanitizer reported it on
+  // Mpi.CombineGivesEveryRankEveryItemInOrder).
   if (!all.empty()) std::memcpy(static_cast<void*>(items.data()), all.data(), all.size());
 }
 

@@ -37,22 +37,19 @@ struct ParamSpec {
   /// M_yield of M. Its bounds still apply to a given value.
   std::string same_as;
 
-  [[nodiscard]] bool required() const {
-    return !default_value && !default_text && same_as.empty();
-  }
+  [[nodiscard]] bool required() const { return !default_value && !default_text && same_as.empty(); }
   [[nodiscard]] std::string allowed() const; ///< e.g. "(0, inf)" or "one of: a, b"
   [[nodiscard]] std::string default_str() const;
 };
 
 /// Builder helpers for compact declarations.
-ParamSpec real(std::string name, std::string unit, std::optional<double> def, double lo,
-               double hi, std::string doc, bool lo_open = false, bool hi_open = false);
-ParamSpec positive(std::string name, std::string unit, std::optional<double> def,
-                   std::string doc);
+ParamSpec real(std::string name, std::string unit, std::optional<double> def, double lo, double hi,
+               std::string doc, bool lo_open = false, bool hi_open = false);
+ParamSpec positive(std::string name, std::string unit, std::optional<double> def, std::string doc);
 ParamSpec integer(std::string name, std::optional<long> def, long lo, long hi, std::string doc);
 ParamSpec boolean(std::string name, bool def, std::string doc);
-ParamSpec choice(std::string name, std::vector<std::string> choices,
-                 std::optional<std::string> def, std::string doc);
+ParamSpec choice(std::string name, std::vector<std::string> choices, std::optional<std::string> def,
+                 std::string doc);
 ParamSpec text(std::string name, std::optional<std::string> def, std::string doc);
 
 class Section;

@@ -37,14 +37,14 @@ struct Stage {
   /// The stage input as text (line-preserving extract of the study file, docs/study.md);
   /// empty for inputs generated when the upstream stages are done (specimens).
   std::string text;
-  std::string canonical;           ///< the input's canonical YAML (what the key hashes)
-  std::vector<std::size_t> deps;   ///< upstream stages (indices)
-  int threads = 1;                 ///< slots it takes (a fan's probes run on threads)
-  int body_indent = 0;             ///< column of the body's keys (injected lines use it)
-  bool own_sample = false;         ///< lab: the run names its own sample file
-  std::string fit;                 ///< specimen, fem: the calibration it uses
-  std::string run, path;           ///< specimen: the DEM path it replays
-  std::string key;                 ///< hex key (set by run_study)
+  std::string canonical;         ///< the input's canonical YAML (what the key hashes)
+  std::vector<std::size_t> deps; ///< upstream stages (indices)
+  int threads = 1;               ///< slots it takes (a fan's probes run on threads)
+  int body_indent = 0;           ///< column of the body's keys (injected lines use it)
+  bool own_sample = false;       ///< lab: the run names its own sample file
+  std::string fit;               ///< specimen, fem: the calibration it uses
+  std::string run, path;         ///< specimen: the DEM path it replays
+  std::string key;               ///< hex key (set by run_study)
   [[nodiscard]] std::string id() const { return std::string(kind_name(kind)) + ":" + name; }
 };
 
@@ -58,16 +58,16 @@ struct SpecimenSpec {
 struct StudySpec {
   std::string file; ///< the study input (absolute)
   std::string name;
-  int jobs = 0;                   ///< concurrent slots (0: the machine's cores)
-  double checkpoint_minutes = 2;  ///< DEM stages' checkpoints
-  long checkpoint_every = 0;      ///< and/or every so many time steps (testing)
-  std::string sample_file;        ///< an existing sample (no prepare stage)
+  int jobs = 0;                  ///< concurrent slots (0: the machine's cores)
+  double checkpoint_minutes = 2; ///< DEM stages' checkpoints
+  long checkpoint_every = 0;     ///< and/or every so many time steps (testing)
+  std::string sample_file;       ///< an existing sample (no prepare stage)
   std::vector<Stage> stages;
   std::vector<std::string> lab_runs, fits;
   /// Laboratory runs given as records (`lab: {NAME: {record: FILE}}`): no stage runs them.
   std::map<std::string, std::string> run_records;
-  int increments = 200;           ///< element-test replay increments
-  double p_min = 1e5;             ///< paths are compared from their first row at this p
+  int increments = 200; ///< element-test replay increments
+  double p_min = 1e5;   ///< paths are compared from their first row at this p
   SpecimenSpec specimen;
 };
 
@@ -76,10 +76,10 @@ struct StudySpec {
 StudySpec read_study(const InputFile& input);
 
 struct StudyOptions {
-  std::string out_dir;    ///< the study folder
-  std::string exe;        ///< the `clastic` executable the stages run
-  std::string plot_tool;  ///< `clastic-plot` (empty: no report)
-  int jobs = 0;           ///< override study.jobs
+  std::string out_dir;   ///< the study folder
+  std::string exe;       ///< the `clastic` executable the stages run
+  std::string plot_tool; ///< `clastic-plot` (empty: no report)
+  int jobs = 0;          ///< override study.jobs
   bool quiet = false;
   /// Testing: stop the study (as if killed, no record) once this stage has run this many
   /// seconds; "" none.

@@ -26,16 +26,17 @@ enum class Shape {
 
 struct MeshConfig {
   int dim = 3;
-  int degree = 1;       ///< Q1 or Q2 (Lagrange, on a mapping of the same degree)
+  int degree = 1; ///< Q1 or Q2 (Lagrange, on a mapping of the same degree)
   Shape shape = Shape::Box;
-  std::array<double, 3> size{1, 1, 1};  ///< Box / Footing extents [m]
-  std::array<int, 3> cells{1, 1, 1};    ///< Box / Footing initial subdivisions
+  std::array<double, 3> size{1, 1, 1};           ///< Box / Footing extents [m]
+  std::array<int, 3> cells{1, 1, 1};             ///< Box / Footing initial subdivisions
   double inner_radius = 0.1, outer_radius = 0.2; ///< QuarterRing [m]
-  int ring_cells = 0;   ///< QuarterRing: initial cells around (0: deal.II's choice)
-  int refinements = 0;  ///< global refinements of the initial mesh
+  int ring_cells = 0;    ///< QuarterRing: initial cells around (0: deal.II's choice)
+  int refinements = 0;   ///< global refinements of the initial mesh
   double distortion = 0; ///< interior vertices moved at random by this fraction of the cell size
-  unsigned seed = 1;    ///< for the distortion
-  double footing_half_width = 0.5; ///< Footing: half width B/2 [m] (the mesh has a symmetry plane x0)
+  unsigned seed = 1;     ///< for the distortion
+  double footing_half_width =
+      0.5; ///< Footing: half width B/2 [m] (the mesh has a symmetry plane x0)
   /// dim 2 only: axisymmetric about the y axis (x = r >= 0). The hoop strain u_r / r enters
   /// the strain and every volume and face integral carries 2 pi r: forces are totals over the
   /// full circle [N]. Box: a solid cylinder (x0 the axis); Footing: a circular footing of
@@ -52,9 +53,9 @@ enum class BcKind {
 struct BoundaryCondition {
   std::string face;
   BcKind kind = BcKind::Displacement;
-  int component = 0;   ///< 0 x, 1 y, 2 z (Displacement, Traction)
-  double value = 0;    ///< value at t = 0 [m or Pa]
-  double rate = 0;     ///< change per unit of pseudo-time [m or Pa]
+  int component = 0; ///< 0 x, 1 y, 2 z (Displacement, Traction)
+  double value = 0;  ///< value at t = 0 [m or Pa]
+  double rate = 0;   ///< change per unit of pseudo-time [m or Pa]
   /// Optional piecewise-linear history (t, value) pairs, replacing value + rate t.
   std::vector<std::array<double, 2>> table;
   SourceLocation where; ///< the entry in the input file, for messages
@@ -72,11 +73,11 @@ enum class ControlHold { P, Q, EpsV, Path };
 struct ControlConfig {
   std::vector<std::string> faces;
   ControlHold hold = ControlHold::P;
-  int axial = 0;         ///< axis of q (Voigt index 0, 1, 2)
-  double slope = 0;      ///< Path: dq/dp
-  double pressure0 = 0;  ///< the pressure at t = 0 [Pa], compression positive
-  double value = 0;      ///< change of the held quantity at t = 0 [Pa or -]
-  double rate = 0;       ///< its change per unit pseudo-time
+  int axial = 0;        ///< axis of q (Voigt index 0, 1, 2)
+  double slope = 0;     ///< Path: dq/dp
+  double pressure0 = 0; ///< the pressure at t = 0 [Pa], compression positive
+  double value = 0;     ///< change of the held quantity at t = 0 [Pa or -]
+  double rate = 0;      ///< its change per unit pseudo-time
   SourceLocation where;
 };
 
@@ -99,13 +100,13 @@ struct MaterialConfig {
 
 struct LoadingConfig {
   double t_end = 1;
-  double dt = 0.1;          ///< first step
-  double dt_min = 1e-6;     ///< smallest step before the run gives up
+  double dt = 0.1;      ///< first step
+  double dt_min = 1e-6; ///< smallest step before the run gives up
   double dt_max = 0.1;
-  double growth = 1.5;      ///< dt factor after an easy step
-  int easy_iterations = 4;  ///< a step with at most this many Newton iterations is easy
-  long max_steps = 100000;  ///< load-step attempts before the run stops as failed
-  double cut = 0.5;         ///< dt factor after Newton failure (a point's own factor if smaller)
+  double growth = 1.5;     ///< dt factor after an easy step
+  int easy_iterations = 4; ///< a step with at most this many Newton iterations is easy
+  long max_steps = 100000; ///< load-step attempts before the run stops as failed
+  double cut = 0.5;        ///< dt factor after Newton failure (a point's own factor if smaller)
 };
 
 enum class LinearSolver { GmresAmg, Direct };
@@ -125,7 +126,7 @@ struct SolverConfig {
   double abs_tolerance = 1e-14; ///< absolute floor on ||R|| [N]
   int max_iterations = 15;
   bool line_search = true;
-  int max_line_search = 6;      ///< halvings of the Newton step
+  int max_line_search = 6; ///< halvings of the Newton step
   LinearSolver linear = LinearSolver::GmresAmg;
   double linear_tolerance = 1e-12; ///< relative to the right-hand side
   int linear_max_iterations = 2000;
@@ -135,12 +136,12 @@ struct SolverConfig {
 
 struct OutputConfig {
   std::string directory = "."; ///< VTU/PVTU and the record go here
-  std::string stem = "fem";   ///< file stem (input key: basename)
+  std::string stem = "fem";    ///< file stem (input key: basename)
   int vtu_every = 0;           ///< write VTU every n steps (0: only at the end)
   bool vtu = true;
-  bool record = true;          ///< HDF5 record <stem>.h5 (rank 0)
-  std::string monitor_face;    ///< face whose resultant force and mean displacement are the curve
-  int monitor_component = -1;  ///< component of load/settlement (-1: the face's outward normal)
+  bool record = true;         ///< HDF5 record <stem>.h5 (rank 0)
+  std::string monitor_face;   ///< face whose resultant force and mean displacement are the curve
+  int monitor_component = -1; ///< component of load/settlement (-1: the face's outward normal)
 };
 
 struct FemConfig {

@@ -32,20 +32,20 @@ struct BreakEvent {
   std::int64_t ball_i = 0, ball_j = 0; ///< user ids
   std::int32_t grain = -1;
   BreakMode mode = BreakMode::Tensile;
-  Vec3 position;   ///< contact point [m]
-  double fn = 0;   ///< normal force at break, positive in compression [N]
-  double fs = 0;   ///< shear force magnitude at break [N]
+  Vec3 position; ///< contact point [m]
+  double fn = 0; ///< normal force at break, positive in compression [N]
+  double fs = 0; ///< shear force magnitude at break [N]
 };
 
 struct BondList {
-  std::vector<std::uint32_t> i, j;  ///< ball indices, i < j
-  std::vector<double> d0;           ///< reference centre distance (zero force) [m]
-  std::vector<double> kn, ks;       ///< stiffness [N/m]
+  std::vector<std::uint32_t> i, j;     ///< ball indices, i < j
+  std::vector<double> d0;              ///< reference centre distance (zero force) [m]
+  std::vector<double> kn, ks;          ///< stiffness [N/m]
   std::vector<double> normal_strength; ///< normal (tensile) strength [N]
   std::vector<double> shear_strength;  ///< shear strength [N]
-  std::vector<Vec3> us;             ///< shear displacement history [m]
+  std::vector<Vec3> us;                ///< shear displacement history [m]
   std::vector<std::uint8_t> alive;
-  std::vector<std::int32_t> grain;  ///< grain the bond belongs to (-1 none)
+  std::vector<std::int32_t> grain; ///< grain the bond belongs to (-1 none)
 
   [[nodiscard]] std::size_t size() const { return i.size(); }
   void add(std::uint32_t a, std::uint32_t b, double ref_distance, double k_n, double k_s,
@@ -55,18 +55,19 @@ struct BondList {
 
 /// Result of one bond evaluation.
 struct BondForce {
-  Vec3 f;        ///< force on i [N]
-  Vec3 nxft;     ///< n x F_s (torque on i is -r_i nxft, on j -r_j nxft)
-  double fn = 0; ///< normal force, positive in compression [N]
-  double fs = 0; ///< |F_s| [N]
+  Vec3 f;          ///< force on i [N]
+  Vec3 nxft;       ///< n x F_s (torque on i is -r_i nxft, on j -r_j nxft)
+  double fn = 0;   ///< normal force, positive in compression [N]
+  double fs = 0;   ///< |F_s| [N]
   int broken = -1; ///< -1 intact, else BreakMode
 };
 
 /// The contact-bond law for separation d = x_i - x_j. Shear is incremental as in the linear
 /// contact (rotated into the contact plane), never limited by friction while intact.
-inline BondForce contact_bond(double kn, double ks, double d0, double normal_strength, double shear_strength,
-                              const Vec3& d, double ri, double rj, const Vec3& vi, const Vec3& vj,
-                              const Vec3& wi, const Vec3& wj, double dt, Vec3& us) {
+inline BondForce contact_bond(double kn, double ks, double d0, double normal_strength,
+                              double shear_strength, const Vec3& d, double ri, double rj,
+                              const Vec3& vi, const Vec3& vj, const Vec3& wi, const Vec3& wj,
+                              double dt, Vec3& us) {
   BondForce out;
   const double r = norm(d);
   const Vec3 n = d * (1.0 / r);

@@ -10,7 +10,7 @@
 namespace clastic::dem {
 
 struct Box {
-  Vec3 lo, hi;                                  ///< corners [m] (used on periodic axes)
+  Vec3 lo, hi; ///< corners [m] (used on periodic axes)
   std::array<bool, 3> periodic{false, false, false};
 
   [[nodiscard]] Vec3 length() const { return hi - lo; }
@@ -25,7 +25,9 @@ struct Box {
 /// Periodic image offsets: pair displacement d = x_i - x_j + image_shift(k, L), where k encodes
 /// (sx, sy, sz) in {-1, 0, 1}^3 as (sx+1) + 3 (sy+1) + 9 (sz+1). Storing the integer code (not
 /// the vector) keeps pairs valid while the box deforms between neighbour-list builds.
-constexpr int image_code(int sx, int sy, int sz) { return (sx + 1) + 3 * (sy + 1) + 9 * (sz + 1); }
+constexpr int image_code(int sx, int sy, int sz) {
+  return (sx + 1) + 3 * (sy + 1) + 9 * (sz + 1);
+}
 constexpr int kNoImage = image_code(0, 0, 0);
 
 struct ImageShifts {

@@ -37,7 +37,8 @@ inline std::string sealed(const std::string& content) {
   out.reserve(content.size() + 8);
   out = content;
   const std::uint64_t h = fnv1a64(content);
-  for (int k = 0; k < 8; ++k) out.push_back(char((h >> (8 * k)) & 0xffu));
+  for (int k = 0; k < 8; ++k)
+    out.push_back(char((h >> (8 * k)) & 0xffu));
   return out;
 }
 
@@ -70,7 +71,8 @@ inline std::string version_hint(const std::string& bytes, std::size_t magic_len,
   std::memcpy(&v, bytes.data() + at, sizeof v);
   if (v == current) return "";
   return fmt::format("; its version field reads {}, this build reads {} (a file of another "
-                     "build?)", v, current);
+                     "build?)",
+                     v, current);
 }
 
 class StateWriter {
@@ -91,7 +93,8 @@ public:
   }
   template <class T> void put(const std::vector<std::vector<T>>& v) {
     put(std::uint64_t(v.size()));
-    for (const auto& e : v) put(e);
+    for (const auto& e : v)
+      put(e);
   }
   [[nodiscard]] const std::string& bytes() const { return buf_; }
   /// The bytes with their checksum, as written to disk.
@@ -125,7 +128,8 @@ public:
   template <class T> void get(std::vector<std::vector<T>>& v) {
     const std::uint64_t n = count(sizeof(std::uint64_t));
     v.resize(n);
-    for (auto& e : v) get(e);
+    for (auto& e : v)
+      get(e);
   }
   [[nodiscard]] bool done() const { return pos_ == buf_.size(); }
   [[nodiscard]] const std::string& name() const { return name_; }

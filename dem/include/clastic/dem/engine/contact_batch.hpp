@@ -9,11 +9,11 @@ namespace clastic::dem {
 
 /// What one contact evaluation returns besides the updated shear history.
 struct ContactForce {
-  Vec3 f;       ///< force on i [N]
-  Vec3 nxft;    ///< n x F_t (torque on i is -r_i nxft, on j -r_j nxft) [N]
-  double fn = 0;       ///< signed normal force, positive in compression [N]
-  double slip_work = 0;  ///< energy dissipated by sliding this step [J] (Energy only)
-  double visc_work = 0;  ///< energy dissipated by the dashpots this step [J] (Energy only)
+  Vec3 f;               ///< force on i [N]
+  Vec3 nxft;            ///< n x F_t (torque on i is -r_i nxft, on j -r_j nxft) [N]
+  double fn = 0;        ///< signed normal force, positive in compression [N]
+  double slip_work = 0; ///< energy dissipated by sliding this step [J] (Energy only)
+  double visc_work = 0; ///< energy dissipated by the dashpots this step [J] (Energy only)
 };
 
 /// The force of a wall on a ball and its tangential part (torque on the ball -r_b n x F_t).

@@ -68,7 +68,8 @@ struct HertzMindlinContact {
   [[nodiscard]] double elastic_normal(double delta, double rstar) const {
     return kh * std::sqrt(rstar * delta) * delta;
   }
-  [[nodiscard]] Vec3 elastic_force(double delta, double rstar, const Vec3& n, const Vec3& shear) const {
+  [[nodiscard]] Vec3 elastic_force(double delta, double rstar, const Vec3& n,
+                                   const Vec3& shear) const {
     Vec3 f = elastic_normal(delta, rstar) * n;
     if (tangential()) f += shear;
     return f;
@@ -77,7 +78,8 @@ struct HertzMindlinContact {
   void add_strain_energy(double& acc, double delta, double rstar, const Vec3& shear,
                          bool with_tangential) const {
     acc += 0.4 * elastic_normal(delta, rstar) * delta;
-    if (with_tangential && delta > 0) acc += dot(shear, shear) / (2 * tangential_stiffness(delta, rstar));
+    if (with_tangential && delta > 0)
+      acc += dot(shear, shear) / (2 * tangential_stiffness(delta, rstar));
   }
   [[nodiscard]] double normal_stiffness(double delta, double rstar) const {
     return 1.5 * kh * std::sqrt(rstar * std::max(delta, 0.0));
@@ -104,9 +106,8 @@ inline HertzMindlinContact HertzMindlinContact::make(double young, double poisso
   const double gstar = young / (4 * (2 - poisson) * (1 + poisson));
   l.kh = 4.0 / 3.0 * estar;
   l.kg = 8 * gstar;
-  l.cd = restitution > 0 && restitution < 1
-             ? damping_for_restitution(restitution) * std::sqrt(l.kh)
-             : 0.0;
+  l.cd = restitution > 0 && restitution < 1 ? damping_for_restitution(restitution) * std::sqrt(l.kh)
+                                            : 0.0;
   return l;
 }
 
@@ -131,7 +132,8 @@ inline HertzMindlinContact HertzMindlinContact::from_params(const ParamValues& v
 
 inline std::string HertzMindlinContact::problem() const {
   if (!(young > 0)) return "hertz_mindlin contact: young_modulus must be > 0";
-  if (!(poisson >= 0 && poisson < 0.5)) return "hertz_mindlin contact: poisson_ratio must be in [0, 0.5)";
+  if (!(poisson >= 0 && poisson < 0.5))
+    return "hertz_mindlin contact: poisson_ratio must be in [0, 0.5)";
   if (!(restitution > 0 && restitution <= 1))
     return "hertz_mindlin contact: restitution must be in (0, 1]";
   if (!(mu >= 0)) return "hertz_mindlin contact: mu must be >= 0";
@@ -166,7 +168,8 @@ inline double HertzMindlinContact::damping_for_restitution(double e) {
     return 0.0;
   };
   double lo = 0, hi = 1;
-  while (restitution_of(hi) > e) hi *= 2;
+  while (restitution_of(hi) > e)
+    hi *= 2;
   for (int it = 0; it < 60; ++it) {
     const double mid = 0.5 * (lo + hi);
     (restitution_of(mid) > e ? lo : hi) = mid;
@@ -265,9 +268,8 @@ inline void HertzMindlinContact::batch(double dt, int m, ContactBatch& b) const 
 }
 
 inline WallContactForce HertzMindlinContact::wall_contact(double delta, const Vec3& n, double rb,
-                                                          double mb, const Vec3& vr,
-                                                          const Vec3& wb, double dt,
-                                                          Vec3& shear) const {
+                                                          double mb, const Vec3& vr, const Vec3& wb,
+                                                          double dt, Vec3& shear) const {
   // The pair kernel with the wall as a ball of infinite radius and mass: R* = r_b, m* = m_b,
   // r_j w_j = 0.
   const double a = std::sqrt(rb * delta);

@@ -31,7 +31,8 @@ using ContactLaw = std::variant<LinearContact, HertzMindlinContact>;
   std::vector<std::string> out;
   [&]<std::size_t... I>(std::index_sequence<I...>) {
     (out.emplace_back(std::variant_alternative_t<I, ContactLaw>::kName), ...);
-  }(std::make_index_sequence<std::variant_size_v<ContactLaw>>{});
+  }
+  (std::make_index_sequence<std::variant_size_v<ContactLaw>>{});
   return out;
 }
 /// The default-constructed law of alternative `index` (checkpoints store the index, then the
@@ -40,7 +41,8 @@ using ContactLaw = std::variant<LinearContact, HertzMindlinContact>;
   ContactLaw out;
   [&]<std::size_t... I>(std::index_sequence<I...>) {
     ((index == I ? (void)out.emplace<I>() : (void)0), ...);
-  }(std::make_index_sequence<std::variant_size_v<ContactLaw>>{});
+  }
+  (std::make_index_sequence<std::variant_size_v<ContactLaw>>{});
   return out;
 }
 

@@ -248,9 +248,9 @@ inline void LinearContact::batch(double dt, int m, ContactBatch& b) const {
 
 // The wall pass's order of operations, kept so that walled results stay bitwise those before
 // the contact-law slot: the spin term is r_b (n x w_b), the Coulomb test on |F_t|.
-inline WallContactForce LinearContact::wall_contact(double delta, const Vec3& n, double rb,
-                                                    double, const Vec3& vr, const Vec3& wb,
-                                                    double dt, Vec3& shear) const {
+inline WallContactForce LinearContact::wall_contact(double delta, const Vec3& n, double rb, double,
+                                                    const Vec3& vr, const Vec3& wb, double dt,
+                                                    Vec3& shear) const {
   const double fn = kn * delta;
   WallContactForce out;
   out.f = fn * n;

@@ -8,7 +8,9 @@
 
 namespace clastic::dem {
 
-template <class F> void dispatch(F&& f) { f(); }
+template <class F> void dispatch(F&& f) {
+  f();
+}
 
 template <class F, class... Bs> void dispatch(F&& f, bool b, Bs... rest) {
   if (b)

@@ -23,11 +23,12 @@ struct Measures {
   long n_contacts = 0;       ///< touching pairs
   double coordination = 0;   ///< 2 n_contacts / n_balls
   double kinetic_energy = 0; ///< translational + rotational [J]
-  double strain_energy = 0;  ///< in contact springs: kn delta^2 / 2 + ks |u_s|^2 / 2 (linear law) [J]
-  double bond_energy = 0;    ///< in intact bonds: kn (d0 - |d|)^2 / 2 + ks |u_s|^2 / 2 [J]
-  double porosity = 0;       ///< 1 - solid volume / box volume (periodic box)
-  double unbalanced = 0;     ///< mean |F_ball| / mean |F_contact|
-  double volume = 0;         ///< volume the stress refers to [m^3]
+  double strain_energy =
+      0;                  ///< in contact springs: kn delta^2 / 2 + ks |u_s|^2 / 2 (linear law) [J]
+  double bond_energy = 0; ///< in intact bonds: kn (d0 - |d|)^2 / 2 + ks |u_s|^2 / 2 [J]
+  double porosity = 0;    ///< 1 - solid volume / box volume (periodic box)
+  double unbalanced = 0;  ///< mean |F_ball| / mean |F_contact|
+  double volume = 0;      ///< volume the stress refers to [m^3]
 };
 
 /// `volume`: the reference volume (0: the periodic box's).

@@ -24,8 +24,8 @@ class StateReader;
 
 struct PairList {
   std::vector<std::uint32_t> i, j;
-  std::vector<std::uint8_t> image; ///< image_code of the pair (kNoImage if none)
-  std::vector<std::uint32_t> first;             ///< size n + 1
+  std::vector<std::uint8_t> image;  ///< image_code of the pair (kNoImage if none)
+  std::vector<std::uint32_t> first; ///< size n + 1
   [[nodiscard]] std::size_t size() const { return i.size(); }
 };
 
@@ -37,11 +37,10 @@ template <class V> void reserve_growing(V& v, std::size_t n) {
   if (n > v.capacity()) v.reserve(n + n / 2);
 }
 
-
 /// A pair to add to a list between builds (a bond that broke: from then on a contact candidate).
 struct AddedPair {
-  std::uint32_t i, j;  ///< i < j
-  std::uint8_t image;  ///< image code
+  std::uint32_t i, j; ///< i < j
+  std::uint8_t image; ///< image code
 };
 
 /// Merge `add` (sorted by (i, j), none of them listed) into `p` (sorted by (i, j)) for n balls,

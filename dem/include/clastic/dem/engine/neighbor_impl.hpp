@@ -71,7 +71,8 @@ void NeighborSearch::build(Particles& p, const Box& box, PairList& out, Exclude&
   out.first.assign(n + 1, 0);
 #pragma omp parallel if (par)
   {
-    const std::size_t nt = std::size_t(omp_get_num_threads()), t = std::size_t(omp_get_thread_num());
+    const std::size_t nt = std::size_t(omp_get_num_threads()),
+                      t = std::size_t(omp_get_thread_num());
     const std::size_t i0 = n * t / nt, i1 = n * (t + 1) / nt;
     Found& mine = found_[t];
     mine.j.clear();
@@ -102,7 +103,8 @@ void NeighborSearch::build(Particles& p, const Box& box, PairList& out, Exclude&
 #pragma omp barrier
 #pragma omp single
     {
-      for (std::size_t i = 0; i < n; ++i) out.first[i + 1] = out.first[i] + count_[i];
+      for (std::size_t i = 0; i < n; ++i)
+        out.first[i + 1] = out.first[i] + count_[i];
       const std::size_t np = out.first[n];
       reserve_growing(out.i, np), reserve_growing(out.j, np), reserve_growing(out.image, np);
       out.i.resize(np);

@@ -10,16 +10,16 @@
 namespace clastic::dem {
 
 struct Particles {
-  std::vector<Vec3> x; ///< position [m]
-  std::vector<Vec3> v; ///< velocity [m/s]
-  std::vector<Vec3> w; ///< spin (angular velocity) [rad/s]
-  std::vector<Vec3> f; ///< force [N] (after the force pass: total, damped where enabled)
-  std::vector<Vec3> t; ///< torque [N m]
-  std::vector<double> r;      ///< radius [m]
-  std::vector<double> m;      ///< mass [kg] (scaled where density scaling is on)
-  std::vector<double> inv_m;  ///< 1 / m
-  std::vector<double> inv_i;  ///< 1 / I, I = 2/5 m r^2
-  std::vector<std::int64_t> id;    ///< user identifier (stable across runs)
+  std::vector<Vec3> x;          ///< position [m]
+  std::vector<Vec3> v;          ///< velocity [m/s]
+  std::vector<Vec3> w;          ///< spin (angular velocity) [rad/s]
+  std::vector<Vec3> f;          ///< force [N] (after the force pass: total, damped where enabled)
+  std::vector<Vec3> t;          ///< torque [N m]
+  std::vector<double> r;        ///< radius [m]
+  std::vector<double> m;        ///< mass [kg] (scaled where density scaling is on)
+  std::vector<double> inv_m;    ///< 1 / m
+  std::vector<double> inv_i;    ///< 1 / I, I = 2/5 m r^2
+  std::vector<std::int64_t> id; ///< user identifier (stable across runs)
   std::vector<std::int32_t> grain; ///< grain (agglomerate) id, -1 for a free ball
 
   [[nodiscard]] std::size_t size() const { return x.size(); }

@@ -34,15 +34,15 @@ class StateReader;
 
 /// Which effects run. A disabled effect costs nothing in the step loop.
 struct Effects {
-  bool contact = true;        ///< contact law (contact_law.hpp; the law is System::contact_law())
-  bool viscous = false;       ///< the law's dashpots (linear gamma_n, gamma_t; Hertz restitution < 1)
-  bool tangential = false;    ///< tangential spring with Coulomb friction (mu > 0)
-  bool gravity = false;       ///< body force m g
-  bool local_damping = false; ///< PFC local damping F (1 - alpha sgn(F v)) per component
-  bool energy = false;        ///< accumulate friction and damping dissipation every step
-  bool bonds = false;         ///< PFC contact bonds (set when the bond list is not empty)
-  bool walls = false;         ///< planar walls (set when there are walls)
-  bool auto_dt = false;       ///< time step = safety x critical, re-evaluated at rebuilds
+  bool contact = true;     ///< contact law (contact_law.hpp; the law is System::contact_law())
+  bool viscous = false;    ///< the law's dashpots (linear gamma_n, gamma_t; Hertz restitution < 1)
+  bool tangential = false; ///< tangential spring with Coulomb friction (mu > 0)
+  bool gravity = false;    ///< body force m g
+  bool local_damping = false;   ///< PFC local damping F (1 - alpha sgn(F v)) per component
+  bool energy = false;          ///< accumulate friction and damping dissipation every step
+  bool bonds = false;           ///< PFC contact bonds (set when the bond list is not empty)
+  bool walls = false;           ///< planar walls (set when there are walls)
+  bool auto_dt = false;         ///< time step = safety x critical, re-evaluated at rebuilds
   bool density_scaling = false; ///< inertial masses scaled so that the critical step is dt
 };
 
@@ -59,7 +59,7 @@ class System {
 public:
   Particles balls;
   Box box;
-  BondList bonds; ///< set before init(); sorted by (i, j) there
+  BondList bonds;          ///< set before init(); sorted by (i, j) there
   std::vector<Wall> walls; ///< set before init(); their positions and velocities evolve
 
   /// The contact law of every ball pair (contact_law.hpp); walls take its wall form.
@@ -123,9 +123,9 @@ public:
   [[nodiscard]] double critical_time_step() const;
   [[nodiscard]] const std::vector<WallState>& wall_states() const { return wall_state_; }
   /// Love-Weber sum of the wall contacts, Voigt xx yy zz yz xz xy [N m], compression positive:
-  /// over touching (wall, ball) pairs of -(x_c - x_b) (x) F, F the wall's force on the ball (its last pass) and x_c
-  /// the contact point on the wall plane. With it the Love-Weber sum over every contact of a
-  /// walled sample equals the boundary's sum x_c (x) F in static equilibrium.
+  /// over touching (wall, ball) pairs of -(x_c - x_b) (x) F, F the wall's force on the ball (its
+  /// last pass) and x_c the contact point on the wall plane. With it the Love-Weber sum over every
+  /// contact of a walled sample equals the boundary's sum x_c (x) F in static equilibrium.
   [[nodiscard]] std::array<double, 6> wall_virial() const;
 
   /// Every bond's normal and shear strength [N], indexed in the order the bonds were added to
@@ -139,7 +139,8 @@ public:
   void init();
   void step();
   void run(long n_steps) {
-    for (long s = 0; s < n_steps; ++s) step();
+    for (long s = 0; s < n_steps; ++s)
+      step();
   }
   /// Checkpoint: every member that the next step reads, bitwise (checkpoint_state.cpp); a
   /// System restored with load_state() continues exactly as the saved one would have.
@@ -153,9 +154,9 @@ public:
   [[nodiscard]] double time() const { return time_; }
   [[nodiscard]] long n_rebuilds() const { return ns_.n_builds(); }
   /// Wall-clock seconds of each pass of step(), summed while pass timing is on (off by
-  /// default; `clastic bench dem` and `dem-bonded` print them per contact and per bond, docs/dem.md,
-  /// "Cost per contact and per bond"). Each pass is timed on the calling thread around its
-  /// parallel region (omp_get_wtime), so a pass's figure includes its barrier. `pair_steps` and
+  /// default; `clastic bench dem` and `dem-bonded` print them per contact and per bond,
+  /// docs/dem.md, "Cost per contact and per bond"). Each pass is timed on the calling thread around
+  /// its parallel region (omp_get_wtime), so a pass's figure includes its barrier. `pair_steps` and
   /// `bond_steps` sum, over the timed steps, the listed pairs the contact pass visits and the
   /// bonds (intact or broken) the bond pass visits.
   struct PassTimes {
@@ -200,7 +201,7 @@ private:
   Vec3 escape_hi_{std::numeric_limits<double>::max(), std::numeric_limits<double>::max(),
                   std::numeric_limits<double>::max()};
   [[nodiscard]] bool runaway() const; // any ball out of the escape bounds or not finite
-  void check_runaway() const;          // throws naming the first such ball, if any
+  void check_runaway() const;         // throws naming the first such ball, if any
   double dt_ = 0;
   long step_ = 0;
   double time_ = 0;
@@ -276,13 +277,14 @@ private:
     double slip = 0, visc = 0;
   };
   struct CrossPlan {
-    long version = -1; // pairs_version_ it was made for
-    long split_version = -1; // split_version_ it was made for
-    int nt = 0;        // team size it was made for
-    std::vector<std::uint32_t> q;            // the cross pairs, ascending
-    std::vector<std::uint32_t> own;          // nt + 1: thread t's first members: q[own[t]..own[t+1])
-    std::vector<std::uint32_t> in, in_start; // entries of q by thread of the second member, by (j, q)
-    std::vector<CrossContact> out;           // per entry of q: this step's result
+    long version = -1;              // pairs_version_ it was made for
+    long split_version = -1;        // split_version_ it was made for
+    int nt = 0;                     // team size it was made for
+    std::vector<std::uint32_t> q;   // the cross pairs, ascending
+    std::vector<std::uint32_t> own; // nt + 1: thread t's first members: q[own[t]..own[t+1])
+    std::vector<std::uint32_t> in,
+        in_start;                  // entries of q by thread of the second member, by (j, q)
+    std::vector<CrossContact> out; // per entry of q: this step's result
   };
   CrossPlan cross_;
   long pairs_version_ = 0; // advanced whenever pairs_ changes

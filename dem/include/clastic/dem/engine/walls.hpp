@@ -18,24 +18,24 @@
 namespace clastic::dem {
 
 struct Wall {
-  Vec3 point;             ///< a point of the plane [m]
-  Vec3 normal{0, 0, 1};   ///< unit normal into the sample
-  double kn = 0, ks = 0;  ///< normal and shear stiffness [N/m]
-  double mu = 0;          ///< friction [-]
-  Vec3 velocity;          ///< imposed velocity [m/s] (velocity control)
-  bool servo = false;     ///< stress control along the normal
-  double target = 0;      ///< servo target normal stress [Pa], >= 0
-  double area = 1;        ///< area the stress refers to [m^2]
-  double alpha = 0.5;     ///< servo relaxation factor [-] (0, 1]
-  double v_max = 0;       ///< servo velocity cap [m/s] (> 0)
+  Vec3 point;            ///< a point of the plane [m]
+  Vec3 normal{0, 0, 1};  ///< unit normal into the sample
+  double kn = 0, ks = 0; ///< normal and shear stiffness [N/m]
+  double mu = 0;         ///< friction [-]
+  Vec3 velocity;         ///< imposed velocity [m/s] (velocity control)
+  bool servo = false;    ///< stress control along the normal
+  double target = 0;     ///< servo target normal stress [Pa], >= 0
+  double area = 1;       ///< area the stress refers to [m^2]
+  double alpha = 0.5;    ///< servo relaxation factor [-] (0, 1]
+  double v_max = 0;      ///< servo velocity cap [m/s] (> 0)
 };
 
 /// What a wall measured in the last step.
 struct WallState {
-  Vec3 force;          ///< force exerted on the wall by the balls [N]
-  double stress = 0;   ///< normal stress on the wall, compression positive [Pa]
+  Vec3 force;        ///< force exerted on the wall by the balls [N]
+  double stress = 0; ///< normal stress on the wall, compression positive [Pa]
   long n_contacts = 0;
-  double work = 0;     ///< work done by the wall on the balls, accumulated [J]
+  double work = 0; ///< work done by the wall on the balls, accumulated [J]
 };
 
 } // namespace clastic::dem

@@ -45,8 +45,8 @@ struct BondStrengthSpec {
 struct BondStrengths {
   std::vector<double> normal_strength; ///< [N] per bond
   std::vector<double> shear_strength;  ///< [N] per bond
-  std::vector<std::uint8_t> flawed;  ///< flaws: 1 where flawed; other schemes: all 0
-  double unflawed_probability = 1.0; ///< flaws: this grain's p; other schemes: 1
+  std::vector<std::uint8_t> flawed;    ///< flaws: 1 where flawed; other schemes: all 0
+  double unflawed_probability = 1.0;   ///< flaws: this grain's p; other schemes: 1
 };
 
 /// Strengths of the `n_bonds` bonds of the grain with seed `seed`.

@@ -3,19 +3,19 @@
 // isotropic compression (edge scale 0.80540 over 20,000 steps) and phase B at fixed volume.
 #pragma once
 
-#include "clastic/dem/io/ball_csv.hpp"
 #include "clastic/dem/engine/system.hpp"
+#include "clastic/dem/io/ball_csv.hpp"
 
 #include <string>
 
 namespace clastic::dem::granular20k {
 
-inline constexpr double kn = 2000.0;          // N/m
-inline constexpr double ks = 2.0 / 7.0 * kn;  // N/m
-inline constexpr double gamma_n = 2.0e4;      // 1/s
-inline constexpr double gamma_t = 1.0e4;      // 1/s
+inline constexpr double kn = 2000.0;         // N/m
+inline constexpr double ks = 2.0 / 7.0 * kn; // N/m
+inline constexpr double gamma_n = 2.0e4;     // 1/s
+inline constexpr double gamma_t = 1.0e4;     // 1/s
 inline constexpr double mu = 0.5;
-inline constexpr double dt = 1.0e-6;          // s
+inline constexpr double dt = 1.0e-6; // s
 inline constexpr long steps_a = 20000;
 inline constexpr long steps_b = 10000;
 inline constexpr double edge_scale = 0.80540;

@@ -15,11 +15,25 @@
 namespace clastic::dem {
 
 /// Scalar columns of the time series, glossary names (one value per measured step).
-inline constexpr std::array<const char*, 19> kSeriesNames = {
-    "step", "time", "dt", "p", "q", "n_contacts", "coordination", "porosity", "unbalanced",
-    "kinetic_energy", "strain_energy", "boundary_work", "friction_dissipation",
-    "damping_dissipation", "viscous_dissipation", "body_work", "bonds_intact", "bonds_broken",
-    "n_rebuilds"};
+inline constexpr std::array<const char*, 19> kSeriesNames = {"step",
+                                                             "time",
+                                                             "dt",
+                                                             "p",
+                                                             "q",
+                                                             "n_contacts",
+                                                             "coordination",
+                                                             "porosity",
+                                                             "unbalanced",
+                                                             "kinetic_energy",
+                                                             "strain_energy",
+                                                             "boundary_work",
+                                                             "friction_dissipation",
+                                                             "damping_dissipation",
+                                                             "viscous_dissipation",
+                                                             "body_work",
+                                                             "bonds_intact",
+                                                             "bonds_broken",
+                                                             "n_rebuilds"};
 
 /// The time series so far: scalar columns, the Love-Weber stress over contacts and bonds
 /// (6 per row, Voigt xx yy zz yz xz xy, compression positive; over the volume between the
@@ -49,7 +63,7 @@ struct RunOutput {
   std::string checkpoint;   ///< checkpoint path ("" : none written)
   std::string snapshot_dir; ///< folder of the .vtp files and the .pvd ("" : none)
   std::string stem = "dem";
-  long stop_at_step = -1;   ///< tests: return after this step as if killed (no record)
+  long stop_at_step = -1; ///< tests: return after this step as if killed (no record)
 };
 
 /// Run `sc.system` (initialised or restored) to sc.run.n_steps. Returns false when stopped at

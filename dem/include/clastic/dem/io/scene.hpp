@@ -27,10 +27,10 @@ namespace clastic::dem {
 struct RunControl {
   long n_steps = 0;
   long measure_every = 100;
-  long snapshot_every = 0;      ///< 0: no snapshots
-  long checkpoint_every = 0;    ///< 0: not by step count
+  long snapshot_every = 0;       ///< 0: no snapshots
+  long checkpoint_every = 0;     ///< 0: not by step count
   double checkpoint_minutes = 0; ///< 0: not by wall-clock time
-  long progress_every = 0;      ///< 0: automatic
+  long progress_every = 0;       ///< 0: automatic
 };
 
 struct Scene {

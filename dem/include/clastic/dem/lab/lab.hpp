@@ -29,8 +29,8 @@
 #include "clastic/dem/engine/bonds.hpp"
 #include "clastic/dem/grains/grain.hpp"
 #include "clastic/dem/grains/grain_strength.hpp"
-#include "clastic/dem/samples/sample.hpp"
 #include "clastic/dem/io/vtk.hpp"
+#include "clastic/dem/samples/sample.hpp"
 
 #include <array>
 #include <cstdint>
@@ -62,8 +62,8 @@ struct Stop {
   double q_max = kNoLimit;             ///< |q| >= this [Pa]
   double breakage_increment = kNoLimit;
   BreakageCount breakage_count = BreakageCount::Points;
-  bool wall_contact_lost = false;      ///< a wall has no contact with the sample
-  long max_steps = 10'000'000;         ///< safety net
+  bool wall_contact_lost = false; ///< a wall has no contact with the sample
+  long max_steps = 10'000'000;    ///< safety net
 };
 
 enum class StageKind { Oedometer, Isotropic, Probe };
@@ -73,7 +73,7 @@ struct Stage {
   StageKind kind = StageKind::Isotropic;
   std::string name;
   // oedometer and strain-controlled probes
-  double strain_rate = 10;  ///< axial natural strain rate [1/s]
+  double strain_rate = 10; ///< axial natural strain rate [1/s]
   // isotropic
   double pressure = 0;      ///< target [Pa]; 0 with ocr > 0: largest p so far / ocr
   double ocr = 0;           ///< over-consolidation ratio of the target (0: not used)
@@ -81,7 +81,7 @@ struct Stage {
   double tolerance = 0.01;  ///< isotropic hold: |s_a / P - 1| on every axis [-]
   double unbalanced = 0.01; ///< isotropic hold: unbalanced force ratio below [-]
   // probe
-  double dp = 1, dq = 0;    ///< direction in (p, q) (normalised on use)
+  double dp = 1, dq = 0; ///< direction in (p, q) (normalised on use)
   ProbeControl control = ProbeControl::Auto;
   Stop stop;
 };
@@ -123,13 +123,35 @@ struct LabControl {
 };
 
 /// Scalar columns of a laboratory record (glossary names), one value per row.
-inline constexpr std::array<const char*, 29> kLabColumns = {
-    "step",         "time",         "dt",           "stage",          "p",
-    "q",            "sigma_1",      "sigma_2",      "sigma_3",        "sigma_v",
-    "sigma_h",      "k0",           "eps_1",        "eps_2",          "eps_3",
-    "eps_v",        "eps_q",        "e_macro",      "e_ball",         "breakage",
-    "bonds_broken", "coordination", "n_contacts",   "unbalanced",     "kinetic_energy",
-    "inertial_number", "p_lw",      "q_lw",         "boundary_work"};
+inline constexpr std::array<const char*, 29> kLabColumns = {"step",
+                                                            "time",
+                                                            "dt",
+                                                            "stage",
+                                                            "p",
+                                                            "q",
+                                                            "sigma_1",
+                                                            "sigma_2",
+                                                            "sigma_3",
+                                                            "sigma_v",
+                                                            "sigma_h",
+                                                            "k0",
+                                                            "eps_1",
+                                                            "eps_2",
+                                                            "eps_3",
+                                                            "eps_v",
+                                                            "eps_q",
+                                                            "e_macro",
+                                                            "e_ball",
+                                                            "breakage",
+                                                            "bonds_broken",
+                                                            "coordination",
+                                                            "n_contacts",
+                                                            "unbalanced",
+                                                            "kinetic_energy",
+                                                            "inertial_number",
+                                                            "p_lw",
+                                                            "q_lw",
+                                                            "boundary_work"};
 
 /// Index of column `name` in kLabColumns (compile time; an unknown name does not compile).
 consteval std::size_t lab_col(std::string_view name) {
@@ -159,8 +181,8 @@ struct StageResult {
 
 /// The reference of strains and the state counters of a run.
 struct LabReference {
-  Vec3 length0;          ///< box edges at the start of the run [m]
-  double max_p = 0;      ///< largest wall p so far [Pa] (for ocr)
+  Vec3 length0;                      ///< box edges at the start of the run [m]
+  double max_p = 0;                  ///< largest wall p so far [Pa] (for ocr)
   LabSnapshots* snapshots = nullptr; ///< where snapshots go (none: null); not owned
 };
 
@@ -168,16 +190,16 @@ struct LabReference {
 /// System, the series and LabReference. Trivially copyable, so that a checkpoint holds it as
 /// bytes and a stage resumed from it continues bitwise (lab_checkpoint.cpp).
 struct StageCursor {
-  bool begun = false;       ///< false: the stage starts from the current state
-  long k = 0;               ///< steps taken in the stage
-  double sx0 = 0, sy0 = 0, sz0 = 0;            ///< axis wall stresses at its start [Pa]
+  bool begun = false;                            ///< false: the stage starts from the current state
+  long k = 0;                                    ///< steps taken in the stage
+  double sx0 = 0, sy0 = 0, sz0 = 0;              ///< axis wall stresses at its start [Pa]
   double ez0 = 0, ev0 = 0, eq0 = 0, broken0 = 0; ///< eps_1, eps_v, eps_q, bonds broken there
-  std::uint64_t row0 = 0;   ///< its first row of the series
-  Vec3 length0;             ///< box edges at its start (the strain-driven wall speeds) [m]
-  double time0 = 0;         ///< simulated time at its start [s]
-  double target_p = 0;      ///< isotropic target P [Pa] (fixed at the start: max_p moves)
+  std::uint64_t row0 = 0;                        ///< its first row of the series
+  Vec3 length0;                   ///< box edges at its start (the strain-driven wall speeds) [m]
+  double time0 = 0;               ///< simulated time at its start [s]
+  double target_p = 0;            ///< isotropic target P [Pa] (fixed at the start: max_p moves)
   std::array<double, 3> target{}; ///< ramped axis targets of an isotropic stage [Pa]
-  double seconds = 0;       ///< wall time spent in the stage (all sessions) [s]
+  double seconds = 0;             ///< wall time spent in the stage (all sessions) [s]
 };
 
 /// Calls from inside a stage's step loop (both may be empty).
@@ -213,8 +235,8 @@ void lab_measure(const Sample& sample, const LabReference& ref, int stage, LabSe
 
 /// Run one stage on `sample.system`, appending rows to `series`. Throws NumericalError when the
 /// stresses stop being finite, InputError-free: the stage was validated when read.
-StageResult run_stage(Sample& sample, const Stage& stage, int stage_index,
-                      const LabControl& ctl, LabReference& ref, LabSeries& series);
+StageResult run_stage(Sample& sample, const Stage& stage, int stage_index, const LabControl& ctl,
+                      LabReference& ref, LabSeries& series);
 
 /// The same, resumable: starts the stage unless `cursor.begun`, else continues it from the
 /// cursor (restored with the System from a checkpoint). Returns false, `result` unset, when

@@ -42,9 +42,9 @@ struct LabProgress {
 
 /// A probe of a fan as its checkpoint keeps it: finished (its result) or running.
 struct ProbeProgress {
-  long branch_step = 0;  ///< System step of the fan's branch point
+  long branch_step = 0; ///< System step of the fan's branch point
   bool finished = false;
-  ProbeResult result;    ///< when finished
+  ProbeResult result; ///< when finished
   // while running (with the probe's System):
   StageCursor cursor;
   Vec3 length0;
@@ -67,8 +67,7 @@ void read_lab_checkpoint(const std::string& path, const LabCheckpoints& ck, Samp
 
 /// A probe's checkpoint; `sample` is the probe's own copy (its System is saved while running).
 void write_probe_checkpoint(const std::string& path, const LabCheckpoints& ck,
-                            const std::string& probe, const Sample& sample,
-                            const ProbeProgress& p);
+                            const std::string& probe, const Sample& sample, const ProbeProgress& p);
 
 /// Read a probe's checkpoint into `p` (and, while running, its System into `sample`, a copy of
 /// the branch point at step `branch_step`). Returns false when there is no such file; errors as

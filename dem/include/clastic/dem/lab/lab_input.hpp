@@ -26,12 +26,12 @@ struct LabSetup {
   std::optional<BondStrengthSpec> strength_override;
   GridSampleSpec grid;
   LabControl control;
-  int threads = 0;          ///< OpenMP threads of the fan (0: the default)
-  long checkpoint_every = 0;     ///< steps between checkpoints (0: off; lab_checkpoint.hpp)
-  double checkpoint_minutes = 0; ///< wall minutes between checkpoints (0: off)
-  std::vector<Stage> stages; ///< before the fan
-  std::string fan_name;      ///< "" : no fan
-  std::vector<Stage> fan;    ///< the fan's probes, each a Probe stage
+  int threads = 0;                 ///< OpenMP threads of the fan (0: the default)
+  long checkpoint_every = 0;       ///< steps between checkpoints (0: off; lab_checkpoint.hpp)
+  double checkpoint_minutes = 0;   ///< wall minutes between checkpoints (0: off)
+  std::vector<Stage> stages;       ///< before the fan
+  std::string fan_name;            ///< "" : no fan
+  std::vector<Stage> fan;          ///< the fan's probes, each a Probe stage
   std::vector<ParamValues> values; ///< for the record's /parameters
 };
 
@@ -49,12 +49,12 @@ void redraw_bond_strengths(Sample& s, const BondStrengthSpec& spec);
 [[nodiscard]] std::vector<const ParamTable*> lab_param_tables();
 
 struct LabRun {
-  LabSeries series;                 ///< every stage before the fan, one series
+  LabSeries series; ///< every stage before the fan, one series
   std::vector<StageResult> stages;
-  std::vector<ProbeResult> probes;  ///< the fan, in input order
-  double fan_seconds = 0;           ///< wall time of the whole fan (this session)
-  bool complete = true;             ///< false: ended by LabCheckpoints::stop_at_step (no record)
-  long resumed_at = -1;             ///< the step a resumed run continued from (-1: not resumed)
+  std::vector<ProbeResult> probes; ///< the fan, in input order
+  double fan_seconds = 0;          ///< wall time of the whole fan (this session)
+  bool complete = true;            ///< false: ended by LabCheckpoints::stop_at_step (no record)
+  long resumed_at = -1;            ///< the step a resumed run continued from (-1: not resumed)
 };
 
 struct LabCheckpoints;

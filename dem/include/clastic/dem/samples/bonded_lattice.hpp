@@ -16,9 +16,9 @@
 // Ball ids are the ball indices (grain by grain); grain ids are g.
 #pragma once
 
+#include "clastic/dem/engine/system.hpp"
 #include "clastic/dem/grains/grain.hpp"
 #include "clastic/dem/grains/grain_strength.hpp"
-#include "clastic/dem/engine/system.hpp"
 
 #include <array>
 #include <cstdint>

@@ -40,8 +40,8 @@ struct Sample {
 /// e = V_box / (n_grains pi D^3 / 6) - 1.
 [[nodiscard]] inline double macro_void_ratio(const Sample& s) {
   const Vec3 L = box_size(s.system);
-  const double vs = s.n_grains * std::numbers::pi * s.grain_diameter * s.grain_diameter *
-                    s.grain_diameter / 6.0;
+  const double vs =
+      s.n_grains * std::numbers::pi * s.grain_diameter * s.grain_diameter * s.grain_diameter / 6.0;
   return L.x * L.y * L.z / vs - 1.0;
 }
 

@@ -32,8 +32,8 @@ struct CompactionEvaluation {
 
 struct CompactionSearch {
   std::vector<CompactionEvaluation> evaluations; ///< in the order they ran
-  std::size_t best = 0;   ///< index of the evaluation closest to e0 (the first of equals)
-  bool met = false;       ///< |e_best - e0| <= tolerance
+  std::size_t best = 0; ///< index of the evaluation closest to e0 (the first of equals)
+  bool met = false;     ///< |e_best - e0| <= tolerance
   /// false: e0 lies outside [min, max] of e at the two ends of the bracket by more than the
   /// tolerance (evaluations 0 and 1: mu_c = mu_max, then mu_c = 0); nothing was bisected.
   bool reachable = true;
@@ -48,8 +48,7 @@ using CompactionEvaluator = std::function<CompactionEvaluation(double friction)>
 /// keeping the half whose ends' e lie on either side of e0, until an evaluation is within the
 /// tolerance or `max_evaluations` (>= 2) have run. Either orientation of e(mu_c) is bisected.
 [[nodiscard]] CompactionSearch search_compaction_friction(double e0, double tolerance,
-                                                          double friction_max,
-                                                          long max_evaluations,
+                                                          double friction_max, long max_evaluations,
                                                           const CompactionEvaluator& evaluate);
 
 } // namespace clastic::dem

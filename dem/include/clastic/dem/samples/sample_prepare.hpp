@@ -63,27 +63,27 @@ namespace clastic::dem {
 /// The `sample` section (sample_params.cpp).
 struct SampleSpec {
   std::int32_t n_grains = 159;
-  double e0 = 0.5;                   ///< target macro void ratio [-]
-  double exo_ratio = 0.95;           ///< D_exo / D [-]
-  double placement_fraction = 0.3;   ///< largest solid fraction of random placement [-]
-  long placement_attempts = 1000;    ///< random tries per exo-sphere before giving up
-  double stiffness_factor = 100;     ///< exo-sphere kn / grain kn [-]
-  long expansion_steps = 5000;       ///< steps over which D grows to D_exo
-  double bond_factor = 1e6;          ///< strong-bond strengths / final strengths [-]
-  double relax_friction = 0.0;       ///< ball friction while the strong bonds relax [-]
+  double e0 = 0.5;                     ///< target macro void ratio [-]
+  double exo_ratio = 0.95;             ///< D_exo / D [-]
+  double placement_fraction = 0.3;     ///< largest solid fraction of random placement [-]
+  long placement_attempts = 1000;      ///< random tries per exo-sphere before giving up
+  double stiffness_factor = 100;       ///< exo-sphere kn / grain kn [-]
+  long expansion_steps = 5000;         ///< steps over which D grows to D_exo
+  double bond_factor = 1e6;            ///< strong-bond strengths / final strengths [-]
+  double relax_friction = 0.0;         ///< ball friction while the strong bonds relax [-]
   double relax_stiffness_start = 1e-3; ///< contact kn / grain kn at the start of the relaxation
-  long relax_steps = 10000;          ///< steps over which the contact kn grows to grain kn
-  double initial_stress = 1e5;       ///< isotropic servo target [Pa]
-  double stress_tolerance = 0.02;    ///< |sigma_wall - target| / target at the end [-]
-  double tolerance = 5e-3;           ///< unbalanced force ratio of equilibrium [-]
-  double kinetic_tolerance = 1e-7;   ///< rest scale: v_ref dt / d, force floor / (kn d) [-]
-  long check_every = 200;            ///< steps between equilibrium checks
-  long max_steps = 2000000;          ///< per stage; a stage that does not converge is reported
-  double damping = 0.7;              ///< local damping alpha [-]
-  double dt_safety = 0.8;            ///< time step / critical step [-]
-  double wall_friction = 0.0;        ///< wall-ball friction [-]
-  double servo_alpha = 0.5;          ///< servo relaxation factor [-]
-  double servo_velocity = 1.0;       ///< servo velocity cap [m/s]
+  long relax_steps = 10000;            ///< steps over which the contact kn grows to grain kn
+  double initial_stress = 1e5;         ///< isotropic servo target [Pa]
+  double stress_tolerance = 0.02;      ///< |sigma_wall - target| / target at the end [-]
+  double tolerance = 5e-3;             ///< unbalanced force ratio of equilibrium [-]
+  double kinetic_tolerance = 1e-7;     ///< rest scale: v_ref dt / d, force floor / (kn d) [-]
+  long check_every = 200;              ///< steps between equilibrium checks
+  long max_steps = 2000000;            ///< per stage; a stage that does not converge is reported
+  double damping = 0.7;                ///< local damping alpha [-]
+  double dt_safety = 0.8;              ///< time step / critical step [-]
+  double wall_friction = 0.0;          ///< wall-ball friction [-]
+  double servo_alpha = 0.5;            ///< servo relaxation factor [-]
+  double servo_velocity = 1.0;         ///< servo velocity cap [m/s]
   /// How e0 is met at initial_stress > 0 (docs/soil-samples.md, "e0 under an initial stress"):
   /// Friction, the compaction friction search (sample_e_control.hpp) from the stage-3 state
   /// dilated by compaction_dilation; None, the servo walls from the e0 box at the grains'
@@ -138,13 +138,13 @@ double remove_unresisted_spin(System& s);
 
 /// One stage of the preparation, for the summary and the record.
 struct StageReport {
-  std::string name;      ///< placement, expansion, strong_bonds, initial_stress
+  std::string name; ///< placement, expansion, strong_bonds, initial_stress
   long steps = 0;
   bool converged = false;
-  double unbalanced = 0; ///< at the end
-  double seconds = 0;    ///< wall time
-  long bonds_broken = 0; ///< during the stage
-  double residual = 0;   ///< the equilibrium force measure at the end (above) [-]
+  double unbalanced = 0;     ///< at the end
+  double seconds = 0;        ///< wall time
+  long bonds_broken = 0;     ///< during the stage
+  double residual = 0;       ///< the equilibrium force measure at the end (above) [-]
   double kinetic_energy = 0; ///< at the end [J]
   double kinetic_limit = 0;  ///< the criterion's bound M v_ref^2 / 2 at the end [J]
 };
@@ -170,7 +170,7 @@ struct PreparedSample {
   CompactionSearch compaction;
   std::size_t n_bonds = 0;
   std::vector<double> normal_strength, shear_strength; ///< the scheme's values, bond order
-  SampleContacts contacts; ///< of the prepared sample
+  SampleContacts contacts;                             ///< of the prepared sample
 };
 
 /// Called after every equilibrium check with the history so far (its last row is the check).
