@@ -27,14 +27,14 @@ include(cmake/ClasticDependencies.cmake)
 #   core <- dem
 #   core, constitutive <- calibration
 #   all <- app (the `clastic` executable)
-#   tools/plot: `clastic-plot`, Python, reads the records (docs/plotting.md)
+#   tools: `clastic-plot` (Python, reads the records; docs/plotting.md), `clastic-upgrade-records`
 add_subdirectory(core)
 add_subdirectory(constitutive)
 add_subdirectory(dem)
 add_subdirectory(calibration)
 add_subdirectory(study)
 add_subdirectory(app)
-add_subdirectory(tools/plot)
+add_subdirectory(tools)
 
 if(CLASTIC_BUILD_TESTS)
   enable_testing()

@@ -368,9 +368,10 @@ RecordReader::RecordReader(const std::string& path) : path_(path) {
 void RecordReader::require_layout(const std::string& what) const {
   if (layout_ == kRecordLayout) return;
   if (layout_ < kRecordLayout)
-    throw IoError(fmt::format("{}: {}: written by an older clastic; convert with "
-                              "tools/upgrade_records.py (record layout {}, this build reads {})",
-                              path_, what, layout_, kRecordLayout));
+    throw IoError(
+        fmt::format("{}: {}: written by an older clastic; convert with clastic-upgrade-records "
+                    "(tools/upgrade_records.py; record layout {}, this build reads {})",
+                    path_, what, layout_, kRecordLayout));
   throw IoError(fmt::format("{}: {}: written by a newer clastic (record layout {}, this build "
                             "reads layout {})",
                             path_, what, layout_, kRecordLayout));

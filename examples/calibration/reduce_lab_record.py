@@ -39,7 +39,8 @@ def main():
     with h5py.File(a.record, "r") as f:
         if int(f.attrs.get("layout_version", 1)) != 2:
             raise SystemExit(f"{a.record}: not record layout 2 (docs/records.md): written by an "
-                             "older clastic; convert with tools/upgrade_records.py")
+                             "older clastic; convert with clastic-upgrade-records "
+                             "(tools/upgrade_records.py)")
     with h5py.File(a.record, "r") as f, h5py.File(a.output, "w") as g:
         copy_attrs(f, g)
         g.attrs["reduced_from"] = a.record

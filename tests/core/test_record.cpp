@@ -193,7 +193,7 @@ TEST(Record, OlderLayoutIsRefusedNamingTheConverter) {
     const std::string m = e.what();
     EXPECT_NE(m.find(path), std::string::npos) << m;
     EXPECT_NE(m.find("series/step"), std::string::npos) << m;
-    EXPECT_NE(m.find("written by an older clastic; convert with tools/upgrade_records.py"),
+    EXPECT_NE(m.find("written by an older clastic; convert with clastic-upgrade-records"),
               std::string::npos)
         << m;
   }

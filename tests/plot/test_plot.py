@@ -392,7 +392,7 @@ def test_cli():
         f.attrs["clastic_version"] = "0.0"
         f["series/step"] = np.arange(3, dtype=float)
     msg = plot("lab", old, "-o", work("out", "old.png"), expect=2)
-    check(old in msg and "older clastic" in msg and "tools/upgrade_records.py" in msg, msg)
+    check(old in msg and "older clastic" in msg and "clastic-upgrade-records" in msg, msg)
     # The default output name is <record stem>_<command>.png in the working directory.
     r = subprocess.run([A.plot, "element", work("element.h5")], cwd=work("out"),
                        capture_output=True, text=True)

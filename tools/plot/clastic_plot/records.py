@@ -71,7 +71,8 @@ def require_layout(f, path):
     v = 1 if v is None else int(np.asarray(v).reshape(-1)[0])
     if v < LAYOUT:
         raise RecordError(f"{path}: record layout {v} (no layout_version {LAYOUT}): written by an "
-                          "older clastic; convert with tools/upgrade_records.py")
+                          "older clastic; convert with clastic-upgrade-records "
+                          "(tools/upgrade_records.py)")
     if v > LAYOUT:
         raise RecordError(f"{path}: record layout {v}: written by a newer clastic (this "
                           f"clastic-plot reads layout {LAYOUT})")
