@@ -74,6 +74,28 @@ TEST(Input, RecursiveAliasIsAnInputErrorNotACrash) {
   EXPECT_EQ(parse_error(deep + "\n"), "no error");
 }
 
+// Aliases share nodes, so a document of a few hundred bytes can stand for a tree of 9^9 nodes
+// ("billion laughs"); walking it would hang a run before it starts. The key check counts every
+// node once per use and stops at 10^7: an input error in about a second, not a hang; an alias
+// tree just under the budget (9^7 = 4.8e6 nodes) still reads.
+TEST(Input, AliasExpansionBeyondTheNodeBudgetIsAnInputError) {
+  auto laughs = [](int levels) {
+    std::string t = "l0: &l0 [x, x, x, x, x, x, x, x, x]\n";
+    for (int k = 1; k < levels; ++k) {
+      const std::string prev = "*l" + std::to_string(k - 1);
+      t += "l" + std::to_string(k) + ": &l" + std::to_string(k) + " [";
+      for (int j = 0; j < 9; ++j)
+        t += (j ? ", " : "") + prev;
+      t += "]\n";
+    }
+    return t;
+  };
+  const std::string m = parse_error(laughs(9));
+  EXPECT_TRUE(has(m, "in.yaml")) << m;
+  EXPECT_TRUE(has(m, "more than 10^7 YAML nodes")) << m;
+  EXPECT_EQ(parse_error(laughs(7)), "no error");
+}
+
 TEST(Input, RealListsRejectNanAndInfinity) {
   for (const std::string bad : {".nan", ".inf", "-.inf"}) {
     const auto f = InputFile::parse("s:\n  v: [1, " + bad + ", 3]\n", "in.yaml");
