@@ -111,6 +111,27 @@ TEST(Calibration, RecoversTheTruthFromANoiseFreeFan) {
   std::filesystem::remove(rec);
 }
 
+// Poisson's ratio is found too when it is free: the probes' shear strains before yield carry
+// G = 3 K (1 - 2 nu) / (2 (1 + nu)) with K from kappa, so a fan without noise pins nu = 0.32
+// from a start at 0.25 as it pins the other three.
+TEST(Calibration, RecoversPoissonsRatioFromTheFan) {
+  Truth truth;
+  truth.values["nu"] = 0.32;
+  const std::string rec = make_record(truth.values, true);
+  CalibrationSetup s = setup_for(rec, true);
+  s.free.push_back({"nu", 0.05, 0.45, false, ""});
+  const FitResult r = calibrate(s);
+  EXPECT_LT(r.objective, 1e-10);
+  ASSERT_EQ(r.names, (std::vector<std::string>{"lambda", "kappa", "M", "nu"}));
+  EXPECT_NEAR(r.estimate[0], 0.2, 1e-6 * 0.2);
+  EXPECT_NEAR(r.estimate[1], 0.02, 1e-6 * 0.02);
+  EXPECT_NEAR(r.estimate[2], 1.25, 1e-6 * 1.25);
+  EXPECT_NEAR(r.estimate[3], 0.32, 1e-6 * 0.32);
+  for (const auto& w : r.warnings)
+    ADD_FAILURE() << "unexpected warning: " << w;
+  std::filesystem::remove(rec);
+}
+
 // Isotropic loading and unloading alone say nothing about M (q = 0 throughout: the yield
 // condition at q = 0 is p = pc whatever M): reported as not identified, in words, while
 // lambda and kappa are found.
