@@ -4,15 +4,22 @@
 #include "commands.hpp"
 
 #include "clastic/core/error.hpp"
+#include "clastic/core/mpi.hpp"
 
 #include <fmt/format.h>
 
 #include <cerrno>
 #include <charconv>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <mutex>
+#include <vector>
+
+#include <fcntl.h>
+#include <sys/file.h>
 #include <unistd.h>
 
 namespace clastic::app {
@@ -112,6 +119,42 @@ void check_writable_file(const std::string& path, const std::string& what) {
     throw IoError(fmt::format("{}: is a folder, not a file (the {})", path, what));
   const fs::path dir = p.parent_path().empty() ? fs::path(".") : p.parent_path();
   probe_folder(dir, path, fmt::format("folder of the {} ({})", what, dir.string()));
+}
+
+namespace {
+std::mutex lock_mutex;
+std::vector<std::string>& held_locks() {
+  static std::vector<std::string> paths;
+  return paths;
+}
+void remove_held_locks() {
+  const std::lock_guard<std::mutex> g(lock_mutex);
+  std::error_code ec;
+  for (const auto& p : held_locks())
+    fs::remove(p, ec);
+}
+} // namespace
+
+void lock_output(const std::string& path, const std::string& what) {
+  if (path.empty() || mpi::rank() != 0) return;
+  const fs::path p = fs::absolute(fs::path(path)).lexically_normal();
+  const fs::path lock = p.parent_path() / ("." + p.filename().string() + ".lock");
+  std::error_code ec;
+  fs::create_directories(p.parent_path(), ec); // the run creates it anyway; checked writable above
+  const int fd = ::open(lock.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd < 0)
+    throw IoError(fmt::format("{}: cannot create the lock {} of the {}: {}", path, lock.string(),
+                              what, std::strerror(errno)));
+  if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
+    ::close(fd);
+    throw IoError(fmt::format("{}: another clastic run is writing this {} (its lock {} is held); "
+                              "wait for it or choose another output",
+                              path, what, lock.string()));
+  }
+  // The descriptor stays open (the lock lives with the process); the file goes at a normal exit.
+  const std::lock_guard<std::mutex> g(lock_mutex);
+  if (held_locks().empty()) std::atexit(remove_held_locks);
+  held_locks().push_back(lock.string());
 }
 
 void check_writable_folder(const std::string& dir, const std::string& what) {

@@ -51,6 +51,7 @@ void add_calibrate_command(CLI::App& app) {
     CalibrationInput in = read_calibration(*input, run_records);
     if (threads > 0) in.setup.optimiser.threads = threads;
     if (output.empty()) output = std::filesystem::path(file).stem().string() + ".h5";
+    lock_output(output, "record (-o)");
     std::size_t rows = 0;
     for (const auto& p : in.setup.paths)
       rows += p.rows.size() - 1;

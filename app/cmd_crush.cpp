@@ -50,6 +50,7 @@ void add_crush_command(CLI::App& app) {
                                           "crush.platen_speed");
     if (output.empty()) output = std::filesystem::path(file).stem().string() + ".h5";
     if (root) check_writable_file(output, "record (-o)");
+    lock_output(output, "record (-o)");
     log.info(fmt::format("crush: {} grains ({} lattice, cutoff {} d), platen speed {} m/s, "
                          "{} MPI rank(s)",
                          setup.n_grains, dem::lattice_name(setup.grain.lattice),

@@ -48,6 +48,7 @@ void add_dem_command(CLI::App& app) {
     dem::Scene sc = dem::read_scene(*input);
     if (output.empty()) output = std::filesystem::path(scene_file).stem().string() + ".h5";
     check_writable_file(output, "record (-o)");
+    lock_output(output, "record (-o)");
     const std::string stem = std::filesystem::path(output).stem().string();
     dem::RunOutput out;
     out.stem = stem;

@@ -120,6 +120,7 @@ void add_element_test_command(CLI::App& app) {
     if (output.empty())
       output = use_demo ? "element_test_demo.h5" : fs::path(file).stem().string() + ".h5";
     check_writable_file(output, "record (-o)");
+    lock_output(output, "record (-o)");
     check_writable_file(csv, "CSV (--csv)");
     check_writable_file(png, "plot (--plot)");
 

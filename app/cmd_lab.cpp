@@ -82,6 +82,7 @@ void add_lab_command(CLI::App& app) {
     // Every output is checked writable before the run, not found unwritable after it.
     if (root) {
       check_writable_file(output, "record (-o)");
+      lock_output(output, "record (-o)");
       check_writable_file(save_sample, "sample file (--save-sample)");
       check_writable_folder(setup.control.snapshot_dir, "snapshot folder");
       if (setup.checkpoint_every > 0 || setup.checkpoint_minutes > 0)

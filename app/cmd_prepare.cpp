@@ -45,6 +45,7 @@ void add_prepare_command(CLI::App& app) {
     if (record.empty()) record = stem + ".h5";
     // Every output is checked writable before the preparation, not found unwritable after it.
     check_writable_file(output, "sample file (-o)");
+    lock_output(output, "sample file (-o)");
     check_writable_file(record, "record (-r)");
     check_writable_file(vtk, "snapshot (--vtk)");
     const auto& sp = setup.sample;

@@ -32,6 +32,12 @@ int checked_threads(const std::string& option, const std::string& raw);
 /// empty paths are not checked.
 void check_writable_file(const std::string& path, const std::string& what);
 void check_writable_folder(const std::string& dir, const std::string& what);
+/// Hold an exclusive lock on the output `path` for the rest of the process: flock on the hidden
+/// file `.NAME.lock` beside it (released by the OS when the process ends, kill -9 included;
+/// removed at a normal exit). A second clastic run given the same output stops at once with an
+/// IoError naming it, instead of clobbering the first run's checkpoints and record. Only MPI rank
+/// 0 locks (it alone writes the record); an empty path is not locked.
+void lock_output(const std::string& path, const std::string& what);
 
 /// Every declared parameter table, in documentation order (for `clastic params`).
 std::vector<const ParamTable*> all_param_tables();

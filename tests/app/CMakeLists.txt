@@ -143,6 +143,10 @@ if(TARGET clastic_dem)
   clastic_expect_failure(app.dem_unwritable_snapshots 1
     "/dev/null/snap: cannot create the snapshot folder: "
     dem run ${CLASTIC_INPUTS}/two_balls.yaml -q -o snap.h5 --snapshots /dev/null/snap)
+  add_test(NAME app.output_lock
+           COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/output_lock.sh ${CLASTIC_EXE}
+                   ${CLASTIC_INPUTS}/two_balls.yaml ${CMAKE_CURRENT_BINARY_DIR}/output_lock)
+  set_tests_properties(app.output_lock PROPERTIES TIMEOUT 120)
   add_test(NAME app.yaml_huge_value_clipped
            COMMAND ${CMAKE_COMMAND} -DEXE=${CLASTIC_EXE} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/huge_value
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/huge_value.cmake)
