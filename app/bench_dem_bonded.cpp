@@ -127,7 +127,7 @@ void run_bonded(const Opts& o) {
              spec.strength.flaw_factor, spec.strength.unflawed_min, spec.strength.unflawed_max);
   fmt::print("  kn = ks = {:g} N/m (contacts and bonds), mu {:g}, local damping {:g}; periodic "
              "cell, isotropic edge strain {:g} over {} steps; seed {}\n",
-             spec.kn, spec.mu, spec.local_damping, o.strain, o.steps, o.seed);
+             spec.kn, spec.friction, spec.local_damping, o.strain, o.steps, o.seed);
   fmt::print("{:>7} {:>6} {:>7} {:>3} {:>11} {:>8} {:>8} {:>7} {:>8} {:>9} {:>8} {:>11} {:>7} "
              "{:>8} {:>10}\n",
              "balls", "grains", "bonds", "thr", "ball-step/s", "run [s]", "CPU [s]", "broken",

@@ -9,7 +9,7 @@ particles:
   balls:
     - [-0.001, 0, 0, 0.001, -0.01, 0, 0]
     - [0.001, 0, 0, 0.001, 0.01, 0, 0]
-contact: {kn: 1.0e5, ks: 1.0e5, mu: 0.5}
+contact: {kn: 1.0e5, ks: 1.0e5, friction: 0.5}
 bonds: {kn: 1.0e5, ks: 1.0e5, normal_strength: 0.01, shear_strength: 0.01}
 time: {dt: 1.0e-6}
 run: {steps: 20000, measure_every: 100}

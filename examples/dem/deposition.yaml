@@ -5,9 +5,9 @@ particles:
   hi: [0.02, 0.02, 0.06]
   density: 2650
   generate: {n: 300, radius_min: 0.0008, radius_max: 0.001, seed: 7}
-contact: {kn: 1.0e4, ks: 1.0e4, mu: 0.5}
+contact: {kn: 1.0e4, ks: 1.0e4, friction: 0.5}
 walls:
-  - {point: [0, 0, 0], normal: [0, 0, 1], kn: 1.0e4, ks: 1.0e4, mu: 0.5}
+  - {point: [0, 0, 0], normal: [0, 0, 1], kn: 1.0e4, ks: 1.0e4, friction: 0.5}
   - {point: [0, 0, 0], normal: [1, 0, 0], kn: 1.0e4}
   - {point: [0.02, 0, 0], normal: [-1, 0, 0], kn: 1.0e4}
   - {point: [0, 0, 0], normal: [0, 1, 0], kn: 1.0e4}

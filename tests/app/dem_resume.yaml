@@ -5,7 +5,7 @@ particles:
   lo: [0, 0, 0]
   hi: [0.0125, 0.0125, 0.0125]
   generate: {n: 150, radius_min: 0.0009, radius_max: 0.0011, seed: 5}
-contact: {kn: 1.0e5, ks: 1.0e5, mu: 0.3}
+contact: {kn: 1.0e5, ks: 1.0e5, friction: 0.3}
 bonds: {kn: 1.0e5, ks: 1.0e5, normal_strength: 0.5, shear_strength: 0.5, gap: 0.0004}
 periodic: {rate_x: -60.0, rate_y: -60.0, rate_z: -60.0}
 damping: {alpha: 0.7}

@@ -32,10 +32,10 @@ std::string scene_text() {
   return "particles:\n  max_overlap: 1.0e-9\n  lo: [0, 0, 0]\n  hi: [0.02, 0.02, 0.02]\n  "
          "balls:\n" +
          balls +
-         R"(contact: {kn: 1.0e4, ks: 8.0e3, mu: 0.4, gamma_n: 2.0e4}
+         R"(contact: {kn: 1.0e4, ks: 8.0e3, friction: 0.4, gamma_n: 2.0e4}
 bonds: {kn: 1.0e4, ks: 8.0e3, normal_strength: 0.15, shear_strength: 0.08, gap: 1.0e-9}
 walls:
-  - {point: [0, 0, 0], normal: [0, 0, 1], kn: 2.0e4, ks: 1.0e4, mu: 0.5}
+  - {point: [0, 0, 0], normal: [0, 0, 1], kn: 2.0e4, ks: 1.0e4, friction: 0.5}
 gravity: {gz: -9.81}
 damping: {alpha: 0.5}
 time: {dt: 2.0e-6}

@@ -257,9 +257,9 @@ std::string hertz_scene() {
         balls += fmt::format("    - [{}, {}, {}, 0.001, 0.02, 0, -0.5]\n", 0.004 + 0.0021 * i,
                              0.004 + 0.0021 * j, 0.0015 + 0.0021 * k);
   return "particles:\n  lo: [0, 0, 0]\n  hi: [0.02, 0.02, 0.02]\n  balls:\n" + balls +
-         R"(contact: {law: hertz_mindlin, young_modulus: 1.0e8, poisson_ratio: 0.3, restitution: 0.6, mu: 0.4}
+         R"(contact: {law: hertz_mindlin, young_modulus: 1.0e8, poisson_ratio: 0.3, restitution: 0.6, friction: 0.4}
 walls:
-  - {point: [0, 0, 0], normal: [0, 0, 1], kn: 1.0e4, mu: 0.5}
+  - {point: [0, 0, 0], normal: [0, 0, 1], kn: 1.0e4, friction: 0.5}
 gravity: {gz: -9.81}
 time: {dt: 0}
 run: {steps: 3000, measure_every: 50, checkpoint_every: 600}
@@ -287,6 +287,16 @@ TEST(ContactHertzMindlin, SceneChoosesTheLawAndOldKeysAreRenamed) {
                            "    - [0.002, 0.005, 0.005, 0.001]\nrun: {steps: 1}\n";
   EXPECT_EQ(message(base + "contact:\n  kn: 1.0e4\n  kt: 1.0e4\n"),
             "scene.yaml:9: contact.kt: this key was renamed to contact.ks");
+  // Friction is `friction` in every table (grain, contact, walls, lab walls).
+  EXPECT_EQ(message(base + "contact:\n  kn: 1.0e4\n  ks: 1.0e4\n  mu: 0.5\n"),
+            "scene.yaml:10: contact.mu: this key was renamed to contact.friction");
+  EXPECT_NE(message(base +
+                    "contact: {kn: 1.0e4}\nwalls:\n  - {point: [0, 0, 0], normal: [0, 0, 1], "
+                    "kn: 1.0e4, mu: 0.5}\n")
+                .find("mu: this key was renamed to walls[0].friction"),
+            std::string::npos)
+      << message(base + "contact: {kn: 1.0e4}\nwalls:\n  - {point: [0, 0, 0], normal: [0, 0, 1], "
+                        "kn: 1.0e4, mu: 0.5}\n");
   EXPECT_NE(message(base + "contact: {law: hertz_mindlin, young_modulus: 1e8, kn: 1e4}\n")
                 .find("contact.kn = '10000': a parameter of law linear"),
             std::string::npos);

@@ -56,7 +56,7 @@ TEST(LinearContact, NormalForceIsSpringPlusDashpotWithoutClamp) {
 TEST(LinearContact, ShearSpringSlipsAtTheCoulombLimitAndStaysInThePlane) {
   const double r = 0.5e-3, delta = 2e-6;
   const Vec3 d{0, 0, 2 * r - delta}; // n = +z
-  const LinearContact law{kLaw.kn, kLaw.ks, 0, 0, kLaw.mu};
+  const LinearContact law{kLaw.kn, kLaw.ks, 0, 0, kLaw.friction};
   Vec3 s{};
   const Vec3 vi{0.01, 0.0, 0.0}; // steady sliding of i over j along x
   const double fn = law.kn * delta;
@@ -65,14 +65,14 @@ TEST(LinearContact, ShearSpringSlipsAtTheCoulombLimitAndStaysInThePlane) {
     ContactForce c;
     ASSERT_TRUE((linear_contact<false, true>(law, d, r, r, vi, {}, {}, {}, kMeff, kDt, s, c)));
     const double ft = std::hypot(c.f.x, c.f.y);
-    EXPECT_LE(ft, law.mu * fn * (1 + 1e-12));
+    EXPECT_LE(ft, law.friction * fn * (1 + 1e-12));
     EXPECT_EQ(s.z, 0.0);   // rotated into the contact plane
     EXPECT_LT(c.f.x, 0.0); // opposes the sliding
     last_ft = ft;
   }
   // Elastic until kt u = mu Fn (u = v t): 0.01 m/s reaches 1.75e-6 m in 175 steps < 2000.
-  EXPECT_NEAR(last_ft, law.mu * fn, 1e-12 * fn);
-  EXPECT_NEAR(std::abs(s.x), law.mu * fn / law.ks, 1e-12 * std::abs(s.x));
+  EXPECT_NEAR(last_ft, law.friction * fn, 1e-12 * fn);
+  EXPECT_NEAR(std::abs(s.x), law.friction * fn / law.ks, 1e-12 * std::abs(s.x));
 }
 
 TEST(LinearContact, RelativeVelocityIncludesBothSpins) {
@@ -98,8 +98,8 @@ TEST(LinearContact, ViscousSlipLeavesTheSpringTheLimitLessTheDashpot) {
   // limit by m_eff gamma_t |v_t|. Closed forms, not the kernel against itself.
   const double r = 0.5e-3, delta = 2e-6;
   const Vec3 d{0, 0, 2 * r - delta}; // n = +z
-  const LinearContact law{kLaw.kn, kLaw.ks, 0, 1.0e4, kLaw.mu};
-  const double fn = law.kn * delta, lim = law.mu * fn, v = 0.01;
+  const LinearContact law{kLaw.kn, kLaw.ks, 0, 1.0e4, kLaw.friction};
+  const double fn = law.kn * delta, lim = law.friction * fn, v = 0.01;
   const double dash = kMeff * law.gamma_t * v; // 6.5e-5 N: 3 % of the limit
   Vec3 s{};
   int slipping = 0;

@@ -30,7 +30,7 @@ System granular_box() {
   bottom.normal = {0, 0, 1};
   bottom.kn = 4000;
   bottom.ks = 1000;
-  bottom.mu = 0.3;
+  bottom.friction = 0.3;
   top = bottom;
   top.point = {0, 0, l};
   top.normal = {0, 0, -1};

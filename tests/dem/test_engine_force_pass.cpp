@@ -46,7 +46,7 @@ template <bool V, bool T> void check_batch(std::uint64_t seed) {
     c.vj = {0.01 * u(g), 0.01 * u(g), 0.01 * u(g)};
     c.wi = {10 * u(g), 10 * u(g), 10 * u(g)};
     c.wj = {10 * u(g), 10 * u(g), 10 * u(g)};
-    const double slip_len = kLaw.mu * kLaw.kn * overlap / kLaw.ks;
+    const double slip_len = kLaw.friction * kLaw.kn * overlap / kLaw.ks;
     c.u = (4 * slip_len * pos(g)) * Vec3{u(g), u(g), u(g)};
     c.meff = 0.5 * 1.309e-6 * (0.5 + pos(g));
     b.dx[k] = c.d.x, b.dy[k] = c.d.y, b.dz[k] = c.d.z, b.rs[k] = c.ri + c.rj;
@@ -76,7 +76,8 @@ template <bool V, bool T> void check_batch(std::uint64_t seed) {
       EXPECT_EQ(b.uy[k], us.y) << k;
       EXPECT_EQ(b.uz[k], us.z) << k;
       // Sliding: |F_t| = |n x F_t| sits on mu |F_n| (to rounding).
-      if (std::abs(norm(cf.nxft) - kLaw.mu * std::abs(cf.fn)) < 1e-9 * std::abs(cf.fn)) ++n_slip;
+      if (std::abs(norm(cf.nxft) - kLaw.friction * std::abs(cf.fn)) < 1e-9 * std::abs(cf.fn))
+        ++n_slip;
     }
   }
   if constexpr (T) {

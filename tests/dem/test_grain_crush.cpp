@@ -26,6 +26,21 @@ CrushSetup fast_setup() {
   return c;
 }
 
+/// Quasi-static loading: while no bond has broken, the two platen forces agree (the grain's
+/// inertia carries only the difference) within 1 % of the force once it exceeds a tenth of the
+/// peak. (Breaks release energy and make the test dynamic; the strength uses the mean force.)
+void expect_quasi_static(const CrushRun& a) {
+  const auto& cu = a.curve;
+  int checked = 0;
+  for (std::size_t k = 0; k < cu.force.size() && cu.bonds_broken[k] == 0; ++k) {
+    if (cu.force[k] > 0.1 * a.outcome.peak_force) {
+      EXPECT_NEAR(cu.force_upper[k], cu.force_lower[k], 0.01 * cu.force[k]) << k;
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 3);
+}
+
 } // namespace
 
 TEST(CrushGrain, IdenticalBondsAndFixedOrientationCrushInQuasiStaticEquilibrium) {
@@ -47,18 +62,7 @@ TEST(CrushGrain, IdenticalBondsAndFixedOrientationCrushInQuasiStaticEquilibrium)
   EXPECT_EQ(std::accumulate(a.fragment_sizes.begin(), a.fragment_sizes.end(), 0), 57);
   EXPECT_EQ(o.largest_fragment, a.fragment_sizes.front());
   EXPECT_GE(o.n_fragments, 2) << "fragments after failure";
-  // Quasi-static loading: while no bond has broken, the two platen forces agree (the grain's
-  // inertia carries only the difference) within 1 % of the force once it exceeds a tenth of the
-  // peak. (Breaks release energy and make the test dynamic; the strength uses the mean force.)
-  const auto& cu = a.curve;
-  int checked = 0;
-  for (std::size_t k = 0; k < cu.force.size() && cu.bonds_broken[k] == 0; ++k) {
-    if (cu.force[k] > 0.1 * o.peak_force) {
-      EXPECT_NEAR(cu.force_upper[k], cu.force_lower[k], 0.01 * cu.force[k]) << k;
-      ++checked;
-    }
-  }
-  EXPECT_GT(checked, 3);
+  expect_quasi_static(a);
 }
 
 TEST(CrushGrain, PopulationIsTheSameOnOneAndTwoThreadsAndRecorded) {
@@ -138,4 +142,34 @@ TEST(CrushGrain, RunSurvivesPackingForTheExchangeBetweenRanksBitwise) {
   EXPECT_EQ(a.bounding_diameter, b.bounding_diameter);
   EXPECT_THROW((void)unpack_crush_run(bytes.substr(0, bytes.size() - 1)), Error);
   EXPECT_THROW((void)unpack_crush_run(bytes + "x"), Error);
+}
+
+TEST(CrushGrain, HertzMindlinBallsCrushQuasiStaticallyAndSofterThanTheLinearBalls) {
+  // The grain's balls under the Hertz-Mindlin law (grain.law): quartz-like E = 7e10 Pa,
+  // nu = 0.25; the platens are then of the balls' material (docs/dem.md, "Contact laws"). At
+  // the overlaps of this test the Hertz contact stiffness 2 E* sqrt(R* delta) is below the
+  // linear kn = 4e6 N/m (at delta = 1e-3 d: 1.2e5 N/m), so the platens close further before
+  // the grain fails: the platen travel at the peak exceeds the linear grain's. Without a
+  // dashpot (restitution 1) the Hertz platen contacts, soft at small overlap, ring at the
+  // default speed (measured: platen forces up to 1.5 % apart, 0.45 % at a quarter of the
+  // speed; docs/grains.md); Tsuji damping at restitution 0.5 makes the test quasi-static.
+  auto c = fast_setup();
+  c.platen = PlatenSpec{};
+  const auto lin = crush_grain(c.grain, c.bonds, c.platen, 3);
+  c.grain.material.contact = HertzMindlinContact::make(7e10, 0.25, 0.5, 0.5);
+  const auto a = crush_grain(c.grain, c.bonds, c.platen, 3);
+  const auto& o = a.outcome;
+  ASSERT_TRUE(o.failed);
+  EXPECT_GT(o.peak_force, 5 * c.bonds.normal_strength);
+  EXPECT_EQ(std::size_t(o.bonds_broken), a.breaks.size());
+  EXPECT_EQ(std::accumulate(a.fragment_sizes.begin(), a.fragment_sizes.end(), 0), 57);
+  expect_quasi_static(a);
+  // The platen travel to the peak: larger with the softer Hertz contacts.
+  const auto travel_at_peak = [](const CrushRun& r) {
+    std::size_t kp = 0;
+    for (std::size_t k = 0; k < r.curve.force.size(); ++k)
+      if (r.curve.force[k] > r.curve.force[kp]) kp = k;
+    return r.curve.displacement[kp];
+  };
+  EXPECT_GT(travel_at_peak(a), travel_at_peak(lin));
 }

@@ -1,6 +1,7 @@
 // `clastic lab` input files: a good file gives the stages and the fan; bad ones give messages
 // with file:line, the key, the value and what is allowed.
 #include "clastic/core/input.hpp"
+#include "clastic/dem/lab/lab.hpp"
 #include "clastic/dem/lab/lab_input.hpp"
 
 #include <gtest/gtest.h>
@@ -110,6 +111,21 @@ TEST(LabInput, BadValuesNamedWithAllowedRange) {
   m = message_of(replaced(kGood, "sample: {nx: 2, ny: 2, nz: 2}", "sample: {nx: 2, file: s.h5}"));
   EXPECT_NE(m.find("nx"), std::string::npos) << m;
   EXPECT_NE(m.find("lab.yaml:1"), std::string::npos) << m;
+}
+
+TEST(LabInput, TheGridGrainsCarryTheirContactLawAndWallFrictionIsNamedSo) {
+  // grain.law reaches the grid sample's engine (lab_grid.cpp builds the grains' own law).
+  const LabSetup s = read_lab_setup(*InputFile::parse(
+      replaced(kGood, "grain: {cutoff_ratio: 1.0, seed: 3}",
+               "grain: {cutoff_ratio: 1.0, seed: 3, law: hertz_mindlin, young_modulus: 7.0e10}"),
+      "lab.yaml"));
+  const Sample g = grid_sample(s.grid, s.control.walls);
+  ASSERT_TRUE(std::holds_alternative<HertzMindlinContact>(g.system.contact_law()));
+  EXPECT_EQ(std::get<HertzMindlinContact>(g.system.contact_law()).young, 7.0e10);
+  // The walls' friction is wall_friction, as friction is everywhere else.
+  EXPECT_EQ(message_of(replaced(kGood, "lab: {measure_every: 10}",
+                                "lab: {measure_every: 10, wall_mu: 0.2}")),
+            "lab.yaml:4: lab.wall_mu: this key was renamed to lab.wall_friction");
 }
 
 } // namespace

@@ -58,7 +58,7 @@ TEST(LocalDamping, ASpinAgainstItsTorqueSlowsByOnePlusAlpha) {
   floor.normal = {0, 0, 1};
   floor.kn = kn;
   floor.ks = kn;
-  floor.mu = mu;
+  floor.friction = mu;
   s.walls.push_back(floor);
   s.set_time_step(dt);
   s.set_skin(0.1e-3);

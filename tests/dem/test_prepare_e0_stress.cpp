@@ -137,8 +137,9 @@ TEST(PrepareE0Stress, ReachableE0IsMetAtTheStressAfterTheFrictionIsRestored) {
     for (const auto& ev : c.evaluations)
       EXPECT_GE(std::abs(ev.e - e0), std::abs(e - e0)) << "a closer evaluation was not kept";
     // The grains' own contact law, not the compaction's.
-    EXPECT_EQ(std::get<LinearContact>(sys.contact_law()).mu, su.grain.material.friction);
-    EXPECT_EQ(std::get<LinearContact>(sys.contact_law()).ks, su.grain.material.ks);
+    EXPECT_EQ(friction_of(sys.contact_law()), friction_of(su.grain.material.contact));
+    EXPECT_EQ(std::get<LinearContact>(sys.contact_law()).ks,
+              std::get<LinearContact>(su.grain.material.contact).ks);
     EXPECT_TRUE(sys.effects().tangential);
     // The time step within the critical one of the restored law (kt on: a step left from a
     // frictionless compaction would exceed it).

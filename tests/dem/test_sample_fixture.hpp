@@ -79,7 +79,8 @@ inline void expect_at_rest(const System& sys, const PrepareSetup& su, double bal
     ASSERT_GT(m.n_contacts, 0);
   }
   if (m.n_contacts > 0) fc /= double(m.n_contacts);
-  EXPECT_LT(fb / std::max(fc, su.grain.material.kn * kt * d), su.sample.tolerance);
+  EXPECT_LT(fb / std::max(fc, free_stiffness(su.grain.material.contact, 0.5 * d) * kt * d),
+            su.sample.tolerance);
   const double v_ref = kt * d / sys.dt();
   EXPECT_LE(m.kinetic_energy, 0.5 * mass * v_ref * v_ref);
 }

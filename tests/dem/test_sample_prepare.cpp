@@ -125,6 +125,33 @@ void expect_well_made(const PreparedSample& p, const PrepareSetup& su) {
   }
 }
 
+/// Servo walls at the initial stress, each with contacts, and the Love-Weber stress equal to
+/// the walls' mean.
+void expect_servo_equilibrium(const System& sys, const PrepareSetup& su, double target) {
+  {
+    SCOPED_TRACE("every wall at the initial stress");
+    for (const auto& ws : sys.wall_states()) {
+      EXPECT_NEAR(ws.stress, target, su.sample.stress_tolerance * target);
+      EXPECT_GT(ws.n_contacts, 0);
+    }
+  }
+  {
+    SCOPED_TRACE("wall stress = Love-Weber stress with the wall contacts");
+    // In static equilibrium the Love-Weber sum over every contact equals the boundary average
+    // (Christoffersen et al. 1981); out of balance by the unbalanced ratio (< 0.5 %) and the
+    // kinetic part (negligible at rest), 2 % bounds the difference.
+    const Vec3 L = box_size(sys);
+    const Measures m = measure(sys, L.x * L.y * L.z);
+    double wall_mean = 0;
+    for (const auto& ws : sys.wall_states())
+      wall_mean += ws.stress / 6;
+    const double p_lw = (m.stress[0] + m.stress[1] + m.stress[2] + m.stress_walls[0] +
+                         m.stress_walls[1] + m.stress_walls[2]) /
+                        3;
+    EXPECT_NEAR(p_lw, wall_mean, 0.02 * target);
+  }
+}
+
 } // namespace
 
 TEST(SamplePrepare, ZeroInitialStressLeavesTheSampleAtRestInTheE0Box) {
@@ -210,29 +237,7 @@ TEST(SamplePrepare, ServoWallsCarryTheInitialStressAtRest) {
   su.sample.e_control = SampleSpec::EControl::None;
   const PreparedSample p = prepare_sample(su);
   expect_well_made(p, su);
-  const System& sys = p.sample.system;
-  {
-    SCOPED_TRACE("every wall at the initial stress");
-    for (const auto& ws : sys.wall_states()) {
-      EXPECT_NEAR(ws.stress, target, su.sample.stress_tolerance * target);
-      EXPECT_GT(ws.n_contacts, 0);
-    }
-  }
-  {
-    SCOPED_TRACE("wall stress = Love-Weber stress with the wall contacts");
-    // In static equilibrium the Love-Weber sum over every contact equals the boundary average
-    // (Christoffersen et al. 1981); out of balance by the unbalanced ratio (< 0.5 %) and the
-    // kinetic part (negligible at rest), 2 % bounds the difference.
-    const Vec3 L = box_size(sys);
-    const Measures m = measure(sys, L.x * L.y * L.z);
-    double wall_mean = 0;
-    for (const auto& ws : sys.wall_states())
-      wall_mean += ws.stress / 6;
-    const double p_lw = (m.stress[0] + m.stress[1] + m.stress[2] + m.stress_walls[0] +
-                         m.stress_walls[1] + m.stress_walls[2]) /
-                        3;
-    EXPECT_NEAR(p_lw, wall_mean, 0.02 * target);
-  }
+  expect_servo_equilibrium(p.sample.system, su, target);
   {
     SCOPED_TRACE("the walls moved as the stage-3 stresses ask: e moves away from e0 one way");
     // The servo moves a wall inward while its stress is below the target and outward above it
@@ -258,6 +263,29 @@ TEST(SamplePrepare, ServoWallsCarryTheInitialStressAtRest) {
     }
     EXPECT_NEAR(p.history.e_macro.back(), e, 1e-12); // the last check is the final state
   }
+}
+
+TEST(SamplePrepare, HertzMindlinGrainsComeToRestAtTheInitialStress) {
+  // grain.law hertz_mindlin (quartz-like E = 7e10 Pa, nu 0.25): the preparation's stiffness
+  // ramp scales Young's modulus, its frictionless stages drop the friction only, the walls are
+  // of the balls' material and the servo gain and rest criterion count the law's free
+  // stiffness (contact_law.hpp). The checks are the linear sample's: every stage at rest, the
+  // strengths the scheme's, every wall at the stress, wall stress = Love-Weber stress.
+  const double target = 1e5;
+  std::string y = sample_test::small_sample_yaml(12, 5, target);
+  y.replace(y.find("grain:\n"), 7,
+            "grain:\n  law: hertz_mindlin\n  young_modulus: 7.0e10\n  poisson_ratio: 0.25\n");
+  auto f = InputFile::parse(y, "small_hertz.yaml");
+  PrepareSetup su = read_prepare_setup(*f);
+  su.sample.e_control = SampleSpec::EControl::None;
+  const PreparedSample p = prepare_sample(su);
+  expect_well_made(p, su);
+  const System& sys = p.sample.system;
+  ASSERT_TRUE(std::holds_alternative<HertzMindlinContact>(sys.contact_law()));
+  const auto& law = std::get<HertzMindlinContact>(sys.contact_law());
+  EXPECT_EQ(law.young, 7.0e10); // the ramp ends at the grains' own modulus
+  EXPECT_EQ(law.friction, 0.5); // and friction
+  expect_servo_equilibrium(sys, su, target);
 }
 
 namespace {

@@ -70,8 +70,8 @@ TEST(Scene, BadValueNamedWithAllowedRange) {
   const std::string m2 =
       message_of(std::string(kBase).replace(kBase.find("kn: 1.0e4"), 9, "kn: -3"));
   EXPECT_NE(m2.find("contact.kn"), std::string::npos) << m2;
-  const std::string m3 =
-      message_of(std::string(kBase).replace(kBase.find("{kn: 1.0e4}"), 11, "{kn: 1.0e4, mu: 0.5}"));
+  const std::string m3 = message_of(
+      std::string(kBase).replace(kBase.find("{kn: 1.0e4}"), 11, "{kn: 1.0e4, friction: 0.5}"));
   EXPECT_NE(m3.find("ks > 0"), std::string::npos) << m3; // contact.kt was renamed ks (issue 18)
 }
 

@@ -35,7 +35,7 @@ System ball_on_incline(double theta, double mu) {
   w.normal = n;
   w.kn = kn;
   w.ks = kn;
-  w.mu = mu;
+  w.friction = mu;
   s.walls.push_back(w);
   s.set_contact_law({kn, 0, 0, 0, 0});
   s.set_gravity({0, 0, -g});

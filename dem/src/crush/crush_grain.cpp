@@ -26,7 +26,7 @@ CrushRun crush_grain(const GrainSpec& spec, const BondStrengthSpec& bspec, const
     zlo = std::min(zlo, g.centres[i].z - r);
     zhi = std::max(zhi, g.centres[i].z + r);
   }
-  s.set_contact_law({mat.kn, mat.ks, 0, 0, mat.friction});
+  s.set_contact_law(mat.contact);
   // Bonds at zero force in the built state: reference distance = d, the touching distance.
   for (std::size_t b = 0; b < g.bonds.size(); ++b)
     s.bonds.add(static_cast<std::uint32_t>(g.bonds[b][0]),
@@ -42,7 +42,7 @@ CrushRun crush_grain(const GrainSpec& spec, const BondStrengthSpec& bspec, const
   for (Wall* w : {&lower, &upper}) {
     w->kn = platen.kn;
     w->ks = platen.ks;
-    w->mu = platen.friction;
+    w->friction = platen.friction;
   }
   s.walls = {lower, upper};
   s.set_local_damping(platen.damping);

@@ -19,7 +19,7 @@ std::vector<ParamSpec> contact_law_specs() {
   std::vector<ParamSpec> out;
   out.push_back(choice("law", contact_law_names(), std::string(LinearContact::kName),
                        "contact law (docs/dem.md, \"Contact laws\")"));
-  out.push_back(real("mu", "-", 0.0, 0.0, 100.0, "Coulomb friction coefficient"));
+  out.push_back(real("friction", "-", 0.0, 0.0, 100.0, "Coulomb friction coefficient"));
   for_each_law([&](auto l) {
     const auto specs = decltype(l)::param_specs();
     out.insert(out.end(), specs.begin(), specs.end());
@@ -38,7 +38,7 @@ ContactLaw read_contact_law(const ParamValues& v) {
     }
     for (const auto& s : L::param_specs())
       v.require(!v.given(s.name), s.name, fmt::format("a parameter of law {}", L::kName),
-                fmt::format("the parameters of law {} (contact.law)", name));
+                fmt::format("the parameters of law {} ({})", name, v.key_path("law")));
   });
   return law;
 }

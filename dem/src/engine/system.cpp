@@ -214,7 +214,7 @@ template <class L, bool V> void System::bond_pass() {
       bond_slot_[k] = {};
       if (bf.broken == int(BreakMode::Shear) && bf.fn > 0 && fx_.contact) {
         // Goes on as a frictional contact: this step already at the Coulomb limit.
-        const double lim = law.mu * bf.fn;
+        const double lim = law.friction * bf.fn;
         const Vec3 n = d * (1.0 / norm(d));
         Vec3 ft = -bonds.ks[k] * bonds.us[k];
         if (bf.fs > lim) ft = (lim / bf.fs) * ft;
@@ -260,7 +260,7 @@ template <class L, bool V> void System::bond_pass() {
     if (ev.mode == BreakMode::Shear && fn > 0 && fx_.contact) {
       // Contact history: the same shear force under the contact's stiffness, at most mu F_n.
       us = bonds.us[k];
-      const double lim = law.mu * fn;
+      const double lim = law.friction * fn;
       if (ev.fs > lim && ev.fs > 0) us = (lim / ev.fs) * us;
       us = law.history_from_bond(us, bonds.ks[k], bonds.d0[k] - norm(d),
                                  r[i] * r[j] / (r[i] + r[j]));

@@ -56,7 +56,7 @@ void System::stiffness(std::vector<Vec3>& kt, std::vector<Vec3>& kr) const {
             const double delta = balls.r[b] - dot(balls.x[b] - walls[w].point, walls[w].normal);
             if (delta > 0)
               add(b, walls[w].normal, wlaw.normal_stiffness(delta, balls.r[b]),
-                  walls[w].mu > 0 ? wlaw.tangential_stiffness(delta, balls.r[b]) : 0.0);
+                  walls[w].friction > 0 ? wlaw.tangential_stiffness(delta, balls.r[b]) : 0.0);
           }
         }
         // A ball without contacts: one contact of the law's free stiffness (linear: kn; it will

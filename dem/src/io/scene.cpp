@@ -168,10 +168,10 @@ void read_walls(const Section& sec, Scene& sc) {
     w.normal = w.normal * (1.0 / len);
     w.kn = wv.real("kn");
     w.ks = wv.real("ks");
-    w.mu = wv.real("mu");
-    wv.require(!(w.mu > 0) || w.ks > 0 ||
+    w.friction = wv.real("friction");
+    wv.require(!(w.friction > 0) || w.ks > 0 ||
                    !std::holds_alternative<LinearContact>(sc.system.contact_law()),
-               "mu", "friction needs a tangential stiffness", "ks > 0");
+               "friction", "friction needs a tangential stiffness", "ks > 0");
     w.servo = wv.boolean("servo");
     wv.require(!(w.servo && wv.given("speed")), "speed", "a servo wall has no imposed speed",
                "speed or servo, not both");

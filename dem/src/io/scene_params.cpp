@@ -50,7 +50,8 @@ const ParamTable& scene_contact_param_table() {
                  "optional viscous dashpots; `law: hertz_mindlin`: Hertz normal force, no-slip "
                  "Mindlin shear stiffness, Coulomb limit, Tsuji damping from a restitution.",
                  contact_law_specs())
-          .renamed("kt", "ks");
+          .renamed("kt", "ks")
+          .renamed("mu", "friction");
   return t;
 }
 
@@ -78,11 +79,11 @@ const ParamTable& scene_wall_param_table() {
                  "One planar wall: `point` and unit `normal` (into the sample) as lists of 3; "
                  "velocity-controlled (speed along the normal) or a stress servo. With "
                  "contact.law hertz_mindlin the wall is of the balls' material (its kn, ks give "
-                 "only the servo's gain), its friction mu.",
+                 "only the servo's gain), its own friction.",
                  {
                      positive("kn", "N/m", std::nullopt, "wall normal stiffness"),
                      real("ks", "N/m", 0.0, 0.0, 1e30, "wall shear (tangential) stiffness"),
-                     real("mu", "-", 0.0, 0.0, 100.0, "wall friction coefficient"),
+                     real("friction", "-", 0.0, 0.0, 100.0, "wall friction coefficient"),
                      real("speed", "m/s", 0.0, -1e30, 1e30,
                           "velocity along the normal (into the sample "
                           "positive), velocity control"),
@@ -93,7 +94,8 @@ const ParamTable& scene_wall_param_table() {
                      real("alpha", "-", 0.5, 0.0, 1.0, "servo relaxation factor", true, false),
                      real("v_max", "m/s", 1.0, 0.0, 1e30, "servo velocity cap", true, false),
                  })
-          .renamed("kt", "ks");
+          .renamed("kt", "ks")
+          .renamed("mu", "friction");
   return t;
 }
 

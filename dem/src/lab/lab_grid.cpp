@@ -12,7 +12,7 @@ Sample grid_sample(const GridSampleSpec& spec, const LabWalls& lw) {
   Sample out;
   System& s = out.system;
   const GrainMaterial& mat = spec.grain.material;
-  s.set_contact_law({mat.kn, mat.ks, 0, 0, mat.friction});
+  s.set_contact_law(mat.contact);
   const int n = spec.n[0] * spec.n[1] * spec.n[2];
   std::vector<Grain> grains;
   double D = 0;

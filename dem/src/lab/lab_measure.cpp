@@ -21,7 +21,7 @@ void configure_lab_walls(System& s, const LabWalls& lw) {
   for (Wall& w : s.walls) {
     w.kn = lw.kn;
     w.ks = lw.ks;
-    w.mu = lw.mu;
+    w.friction = lw.friction;
     w.alpha = lw.alpha;
     w.v_max = lw.v_max;
   }

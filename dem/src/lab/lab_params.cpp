@@ -47,7 +47,7 @@ const ParamTable& lab_table() {
           {
               positive("wall_kn", "N/m", 4e7, "wall normal stiffness"),
               real("wall_ks", "N/m", 0.0, 0.0, 1e30, "wall shear stiffness"),
-              real("wall_mu", "-", 0.0, 0.0, 10.0,
+              real("wall_friction", "-", 0.0, 0.0, 10.0,
                    "wall friction (0: smooth walls; the Love-Weber wall term then is exact)"),
               real("servo_alpha", "-", 0.5, 0.0, 1.0, "servo relaxation factor", true, false),
               positive("servo_v_max", "m/s", 1.0, "servo velocity cap"),
@@ -63,7 +63,8 @@ const ParamTable& lab_table() {
               real("checkpoint_minutes", "min", 0.0, 0.0, 1e6,
                    "checkpoint after this many wall-clock minutes since the last one (0: off)"),
           })
-          .renamed("wall_kt", "wall_ks");
+          .renamed("wall_kt", "wall_ks")
+          .renamed("wall_mu", "wall_friction");
   return t;
 }
 
@@ -279,8 +280,9 @@ LabSetup read_lab_setup(const InputFile& input) {
   LabWalls& w = out.control.walls;
   w.kn = lv.real("wall_kn");
   w.ks = lv.real("wall_ks");
-  w.mu = lv.real("wall_mu");
-  lv.require(!(w.mu > 0) || w.ks > 0, "wall_mu", "friction needs a shear stiffness", "wall_ks > 0");
+  w.friction = lv.real("wall_friction");
+  lv.require(!(w.friction > 0) || w.ks > 0, "wall_friction", "friction needs a shear stiffness",
+             "wall_ks > 0");
   w.alpha = lv.real("servo_alpha");
   w.v_max = lv.real("servo_v_max");
   out.control.measure_every = lv.integer("measure_every");

@@ -75,7 +75,7 @@ BondedLattice build_bonded_lattice(const BondedLatticeSpec& spec, System& s) {
   out.n_balls = s.balls.size();
   out.n_bonds = s.bonds.size();
 
-  s.set_contact_law({spec.kn, spec.ks, 0.0, 0.0, spec.mu});
+  s.set_contact_law({spec.kn, spec.ks, 0.0, 0.0, spec.friction});
   s.set_local_damping(spec.local_damping);
   const double d = spec.grain.ball_diameter;
   const double mass = spec.density * std::numbers::pi / 6.0 * d * d * d;

@@ -30,8 +30,8 @@ const ParamTable& sample_param_table() {
           integer("placement_attempts", 1000, 1, 100000000,
                   "random tries per exo-sphere before the placement gives up"),
           positive("stiffness_factor", "-", 100,
-                   "exo-sphere (and wall) normal stiffness / grain.kn during the expansion "
-                   "(paper: 100)"),
+                   "exo-sphere (and wall) contact stiffness / the grains' during the expansion "
+                   "(grain.kn; Young's modulus for law hertz_mindlin; paper: 100)"),
           integer("expansion_steps", 5000, 1, 100000000,
                   "time steps over which the exo-sphere diameter grows to exo_ratio D"),
           positive("bond_factor", "-", 1e6,
@@ -41,11 +41,12 @@ const ParamTable& sample_param_table() {
                "ball friction while the strong bonds relax (0: frictionless, with no shear "
                "stiffness, as the exo-spheres)"),
           real("relax_stiffness_start", "-", 1e-3, 0.0, 1.0,
-               "contact and wall kn / grain.kn when the agglomerates replace the exo-spheres; it "
-               "grows geometrically to 1 over relax_steps, so that the overlaps relax slowly",
+               "contact and wall stiffness / the grains' (grain.kn, or Young's modulus) when the "
+               "agglomerates replace the exo-spheres; it grows geometrically to 1 over "
+               "relax_steps, so that the overlaps relax slowly",
                true, false),
           integer("relax_steps", 10000, 1, 100000000,
-                  "time steps over which the contact stiffness grows to grain.kn"),
+                  "time steps over which the contact stiffness grows to the grains'"),
           real("initial_stress", "Pa", 1e5, 0.0, 1e10,
                "isotropic stress the six servo walls bring the sample to; 0: the walls stay "
                "fixed at the box of e0 (the paper's sample, e = e0 with no initial stress)"),

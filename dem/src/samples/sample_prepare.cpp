@@ -40,7 +40,7 @@ std::vector<Wall> cube_walls(double edge, double kn, double ks, double mu) {
   for (auto& x : w) {
     x.kn = kn;
     x.ks = ks;
-    x.mu = mu;
+    x.friction = mu;
     x.area = edge * edge;
   }
   return w;
@@ -110,8 +110,7 @@ double remove_unresisted_spin(System& s) {
     couple(bonds.i[k], d);
     couple(bonds.j[k], d);
   }
-  const LinearContact& law = std::get<LinearContact>(s.contact_law()); // samples are linear
-  if (s.effects().tangential && law.ks > 0 && law.mu > 0) {
+  if (s.effects().tangential && is_tangential(s.contact_law())) {
     const PairList& pairs = s.pairs();
     for (std::size_t q = 0; q < pairs.size(); ++q) {
       const auto i = pairs.i[q], j = pairs.j[q];
@@ -123,7 +122,9 @@ double remove_unresisted_spin(System& s) {
     }
   }
   for (const Wall& w : s.walls) {
-    if (!(w.ks > 0 && w.mu > 0)) continue;
+    const bool tangential =
+        std::visit([&w](const auto& law) { return law.wall(w).tangential(); }, s.contact_law());
+    if (!tangential) continue;
     for (std::size_t b = 0; b < n; ++b)
       if (dot(s.balls.x[b] - w.point, w.normal) < s.balls.r[b]) couple(b, w.normal);
   }
@@ -278,8 +279,11 @@ public:
         s.balls.add(k, centres[std::size_t(k)], 0.5 * dplace, rho, {}, k);
         s.balls.set_mass(std::size_t(k), mass);
       }
-      const double kn = sp_.stiffness_factor * mat.kn;
-      s.set_contact_law({kn, 0, 0, 0, 0});
+      // The grains' law, stiffness x stiffness_factor, without tangential force; kn the
+      // exo-spheres' free stiffness (linear: stiffness_factor x kn).
+      s.set_contact_law(
+          without_tangential(with_stiffness_factor(mat.contact, sp_.stiffness_factor)));
+      const double kn = free_stiffness(s.contact_law(), 0.5 * dexo);
       s.walls = cube_walls(edge, kn, 0, 0);
       s.box.lo = {};
       s.box.hi = {edge, edge, edge};
@@ -336,9 +340,14 @@ public:
       }
     }
     out_.n_bonds = g.bonds.size();
+    // The grains' law at relax_friction (0: without tangential force); kn the balls' free
+    // stiffness, for the walls and the rest criterion (linear: the law's kn).
     const bool relax_t = sp_.relax_friction > 0;
-    g.set_contact_law({mat.kn, relax_t ? mat.ks : 0.0, 0, 0, sp_.relax_friction});
-    g.walls = cube_walls(edge, mat.kn, 0, 0);
+    const ContactLaw relax_law =
+        relax_t ? with_friction(mat.contact, sp_.relax_friction) : without_tangential(mat.contact);
+    const double kn = free_stiffness(mat.contact, 0.5 * gs.ball_diameter);
+    g.set_contact_law(relax_law);
+    g.walls = cube_walls(edge, kn, 0, 0);
     g.box.lo = {};
     g.box.hi = {edge, edge, edge};
     g.set_local_damping(sp_.damping);
@@ -352,17 +361,14 @@ public:
     // m/s for 0.1 d); so the contact (and wall) stiffness grows geometrically from
     // kn x relax_stiffness_start to kn over relax_steps, the time step following it, and the
     // overlaps relax quasi-statically.
-    const LinearContact relax_law = std::get<LinearContact>(g.contact_law());
     const long ramp = sp_.relax_steps;
     const long ramp_every = 100;
     for (long k = 0; k < ramp; ++k) {
       if (k % ramp_every == 0) {
         const double f = std::pow(sp_.relax_stiffness_start, 1.0 - double(k) / double(ramp));
-        LinearContact law = relax_law;
-        law.kn *= f;
-        g.set_contact_law(law);
+        g.set_contact_law(with_stiffness_factor(relax_law, f));
         for (auto& w : g.walls)
-          w.kn = f * mat.kn;
+          w.kn = f * kn;
         g.init();
       }
       g.step();
@@ -371,11 +377,10 @@ public:
     }
     g.set_contact_law(relax_law);
     for (auto& w : g.walls)
-      w.kn = mat.kn;
+      w.kn = kn;
     g.init();
     const double d = gs.ball_diameter;
-    cycle(g, kStrongBonds, d, mat.kn, strong,
-          [&](const Measures& m) { return at_rest(m, strong); });
+    cycle(g, kStrongBonds, d, kn, strong, [&](const Measures& m) { return at_rest(m, strong); });
     strong.bonds_broken = long(g.bonds.size() - g.bonds.n_intact());
     strong.seconds = seconds_since(t0);
     out_.stages.push_back(strong);
@@ -389,7 +394,7 @@ public:
     const long broken0 = strong.bonds_broken;
     g.set_bond_strengths(out_.normal_strength, out_.shear_strength);
     if (!friction_control) {
-      settle(g, mat.friction, stress);
+      settle(g, friction_of(mat.contact), stress);
     } else {
       stress = compaction_search(g, broken0);
     }
@@ -417,11 +422,12 @@ private:
   /// is within stress_tolerance of the target and the sample is at rest.
   void settle(System& g, double friction, StageReport& rep) {
     const GrainMaterial& mat = su_.grain.material;
-    g.set_contact_law({mat.kn, mat.ks, 0, 0, friction});
+    g.set_contact_law(with_friction(mat.contact, friction));
     const bool servo = sp_.initial_stress > 0;
+    const double ks = free_shear_stiffness(mat.contact, 0.5 * su_.grain.ball_diameter);
     for (auto& w : g.walls) {
-      w.ks = mat.ks;
-      w.mu = sp_.wall_friction;
+      w.ks = ks;
+      w.friction = sp_.wall_friction;
       w.servo = servo;
       w.target = sp_.initial_stress;
       w.alpha = sp_.servo_alpha;
@@ -435,7 +441,8 @@ private:
 
   void cycle_at_stress(System& g, StageReport& rep) {
     const bool servo = sp_.initial_stress > 0;
-    cycle(g, kInitialStress, su_.grain.ball_diameter, su_.grain.material.kn, rep,
+    const double d = su_.grain.ball_diameter;
+    cycle(g, kInitialStress, d, free_stiffness(su_.grain.material.contact, 0.5 * d), rep,
           [&](const Measures& m) {
             if (servo) {
               for (const auto& ws : g.wall_states())
@@ -454,8 +461,7 @@ private:
   /// sets it (dt_safety x critical), since the critical step falls where the tangential
   /// stiffness comes on (mu_c = 0 runs without it); then a new equilibrium at the stress.
   void restore_friction(System& s, StageReport& rep) {
-    const GrainMaterial& mat = su_.grain.material;
-    s.set_contact_law({mat.kn, mat.ks, 0, 0, mat.friction});
+    s.set_contact_law(su_.grain.material.contact);
     s.set_time_step(sp_.dt_safety * s.critical_time_step());
     rep.converged = false;
     cycle_at_stress(s, rep);
@@ -510,7 +516,7 @@ private:
     const System start = dilated(g, s_edge);
     out_.edge_start = s_edge * out_.edge0;
     const PrepareHistory history0 = out_.history;
-    const double mu_grain = su_.grain.material.friction;
+    const double mu_grain = friction_of(su_.grain.material.contact);
     System kept;
     PrepareHistory kept_history;
     StageReport kept_report;
@@ -571,7 +577,8 @@ private:
         "friction 0 and e = {:.4f} with compaction_friction_max = {:g} (after the grains' "
         "friction {:g} is restored; e_tolerance {:g})",
         sp_.initial_stress, (1.0 + sp_.e0) * sp_.compaction_dilation - 1.0, sp_.compaction_dilation,
-        e_lo, e_hi, sp_.compaction_friction_max, su_.grain.material.friction, sp_.e_tolerance);
+        e_lo, e_hi, sp_.compaction_friction_max, friction_of(su_.grain.material.contact),
+        sp_.e_tolerance);
     const CompactionEvaluation& top = search.evaluations.at(0);
     const std::string change =
         loose ? fmt::format("e0 <= {:.4f} here. A looser sample at this stress needs grains that "

@@ -38,16 +38,16 @@ struct HertzMindlinContact {
   double young = 0;       ///< Young's modulus of the balls [Pa]
   double poisson = 0;     ///< Poisson ratio [-]
   double restitution = 1; ///< normal coefficient of restitution [-] (1: no damping)
-  double mu = 0;          ///< Coulomb friction coefficient [-]
+  double friction = 0;    ///< Coulomb friction coefficient [-]
   // Derived by make(): 4/3 E*, 8 G*, alpha(e) sqrt(4/3 E*).
   double kh = 0, kg = 0, cd = 0;
 
   [[nodiscard]] static std::vector<ParamSpec> param_specs();
   [[nodiscard]] static HertzMindlinContact from_params(const ParamValues& v);
   [[nodiscard]] static HertzMindlinContact make(double young, double poisson, double restitution,
-                                                double mu);
+                                                double friction);
   [[nodiscard]] std::string problem() const;
-  [[nodiscard]] bool tangential() const { return mu > 0; }
+  [[nodiscard]] bool tangential() const { return friction > 0; }
   [[nodiscard]] bool viscous() const { return restitution < 1; }
   /// Tsuji's damping coefficient alpha for a restitution e (0 < e <= 1).
   [[nodiscard]] static double damping_for_restitution(double e);
@@ -59,7 +59,7 @@ struct HertzMindlinContact {
   /// The law of a (wall, ball) contact: the balls' material, the wall's friction.
   [[nodiscard]] HertzMindlinContact wall(const Wall& w) const {
     HertzMindlinContact l = *this;
-    l.mu = w.mu;
+    l.friction = w.friction;
     return l;
   }
   [[nodiscard]] WallContactForce wall_contact(double delta, const Vec3& n, double rb, double mb,
@@ -90,6 +90,20 @@ struct HertzMindlinContact {
   [[nodiscard]] double free_stiffness(double r) const {
     return normal_stiffness(0.01 * r, 0.5 * r);
   }
+  [[nodiscard]] double free_shear_stiffness(double r) const {
+    return tangential_stiffness(0.01 * r, 0.5 * r);
+  }
+  /// The law of Young's modulus E x f, both stiffnesses scaled by f (a preparation's ramp).
+  [[nodiscard]] HertzMindlinContact with_stiffness_factor(double f) const {
+    return make(young * f, poisson, restitution, friction);
+  }
+  [[nodiscard]] HertzMindlinContact with_friction(double f) const {
+    HertzMindlinContact l = *this;
+    l.friction = f;
+    return l;
+  }
+  /// No tangential force: friction zero (the Mindlin stiffness follows the material).
+  [[nodiscard]] HertzMindlinContact without_tangential() const { return with_friction(0); }
   /// The Hertz dashpot lives on the overlap; a bonded pair has none.
   [[nodiscard]] Vec3 bond_dashpot(double, double, const Vec3&, const Vec3&) const { return {}; }
   /// The history is the elastic shear force: the bond's -ks_bond us.
@@ -99,9 +113,9 @@ struct HertzMindlinContact {
 };
 
 inline HertzMindlinContact HertzMindlinContact::make(double young, double poisson,
-                                                     double restitution, double mu) {
+                                                     double restitution, double friction) {
   HertzMindlinContact l;
-  l.young = young, l.poisson = poisson, l.restitution = restitution, l.mu = mu;
+  l.young = young, l.poisson = poisson, l.restitution = restitution, l.friction = friction;
   const double estar = young / (2 * (1 - poisson * poisson));
   const double gstar = young / (4 * (2 - poisson) * (1 + poisson));
   l.kh = 4.0 / 3.0 * estar;
@@ -127,7 +141,7 @@ inline HertzMindlinContact HertzMindlinContact::from_params(const ParamValues& v
   v.require(v.real("young_modulus") > 0, "young_modulus", "required parameter is missing",
             "(0, inf) for law hertz_mindlin");
   return make(v.real("young_modulus"), v.real("poisson_ratio"), v.real("restitution"),
-              v.real("mu"));
+              v.real("friction"));
 }
 
 inline std::string HertzMindlinContact::problem() const {
@@ -136,7 +150,7 @@ inline std::string HertzMindlinContact::problem() const {
     return "hertz_mindlin contact: poisson_ratio must be in [0, 0.5)";
   if (!(restitution > 0 && restitution <= 1))
     return "hertz_mindlin contact: restitution must be in (0, 1]";
-  if (!(mu >= 0)) return "hertz_mindlin contact: mu must be >= 0";
+  if (!(friction >= 0)) return "hertz_mindlin contact: friction must be >= 0";
   return {};
 }
 
@@ -209,7 +223,7 @@ inline bool HertzMindlinContact::pair(const Vec3& d, double ri, double rj, const
     shear += (-(kt * dt)) * vt;
     shear -= dot(shear, n) * n;
     const double ft2 = dot(shear, shear);
-    const double fmax = mu * std::abs(fn);
+    const double fmax = friction * std::abs(fn);
     if (ft2 > fmax * fmax) {
       shear = (fmax / std::sqrt(ft2)) * shear;
       if constexpr (Energy)
@@ -226,7 +240,7 @@ inline bool HertzMindlinContact::pair(const Vec3& d, double ri, double rj, const
 // built with -ffp-contract=off; test ContactHertzMindlin.BatchEqualsScalarBitwise).
 template <bool Viscous, bool Tangential>
 inline void HertzMindlinContact::batch(double dt, int m, ContactBatch& b) const {
-  const double kh_ = kh, kg_ = kg, cd_ = cd, mu_ = mu;
+  const double kh_ = kh, kg_ = kg, cd_ = cd, mu_ = friction;
 #pragma omp simd
   for (int k = 0; k < m; ++k) {
     const double dx = b.dx[k], dy = b.dy[k], dz = b.dz[k];
@@ -282,7 +296,7 @@ inline WallContactForce HertzMindlinContact::wall_contact(double delta, const Ve
     const Vec3 vt = tangential_velocity(vr, vn, n, rb * wb);
     shear += (-((kg * a) * dt)) * vt;
     shear -= dot(shear, n) * n;
-    const double ft2 = dot(shear, shear), fmax = mu * std::abs(fn);
+    const double ft2 = dot(shear, shear), fmax = friction * std::abs(fn);
     if (ft2 > fmax * fmax) shear = (fmax / std::sqrt(ft2)) * shear;
     out.f += shear;
     out.ft = shear;

@@ -46,6 +46,36 @@ using ContactLaw = std::variant<LinearContact, HertzMindlinContact>;
   return out;
 }
 
+/// Operations every law provides, on whichever the variant holds: the preparation and the
+/// protocols use these, never a law's own fields (docs/architecture.md, "Contact laws").
+/// The law with its stiffness scaled by f (linear: kn; hertz_mindlin: Young's modulus).
+[[nodiscard]] inline ContactLaw with_stiffness_factor(const ContactLaw& law, double f) {
+  return std::visit([f](const auto& l) -> ContactLaw { return l.with_stiffness_factor(f); }, law);
+}
+/// The law with friction coefficient f.
+[[nodiscard]] inline ContactLaw with_friction(const ContactLaw& law, double f) {
+  return std::visit([f](const auto& l) -> ContactLaw { return l.with_friction(f); }, law);
+}
+/// The law without tangential force (no shear spring, no friction).
+[[nodiscard]] inline ContactLaw without_tangential(const ContactLaw& law) {
+  return std::visit([](const auto& l) -> ContactLaw { return l.without_tangential(); }, law);
+}
+[[nodiscard]] inline double friction_of(const ContactLaw& law) {
+  return std::visit([](const auto& l) { return l.friction; }, law);
+}
+[[nodiscard]] inline bool is_tangential(const ContactLaw& law) {
+  return std::visit([](const auto& l) { return l.tangential(); }, law);
+}
+/// The normal and shear stiffness a contact of two balls of radius r counts before it has an
+/// overlap (linear: kn, ks; hertz_mindlin: the tangent stiffnesses at an overlap of 0.01 r):
+/// the force scale of a rest criterion, the stiffness a servo wall's gain divides by.
+[[nodiscard]] inline double free_stiffness(const ContactLaw& law, double r) {
+  return std::visit([r](const auto& l) { return l.free_stiffness(r); }, law);
+}
+[[nodiscard]] inline double free_shear_stiffness(const ContactLaw& law, double r) {
+  return std::visit([r](const auto& l) { return l.free_shear_stiffness(r); }, law);
+}
+
 /// The declared parameters of the contact laws in one table named `section` (scene `contact`,
 /// grain materials): `law` (one of contact_law_names(), default linear) and every law's
 /// parameters; those of another law than the one chosen are errors (read_contact_law).

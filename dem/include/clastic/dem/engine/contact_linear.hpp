@@ -16,8 +16,8 @@
 //
 // Everything the engine needs of the law is here: the scalar kernel linear_contact<Viscous,
 // Tangential, Energy>, the SIMD batch kernel linear_contact_batch (bitwise the scalar one), the
-// (wall, ball) form with the wall's own kn, ks, mu (walls.cpp), the stiffness the critical time
-// step and the cell servo read, the strain energy, and the bond-to-contact hand-over.
+// (wall, ball) form with the wall's own kn, ks, friction (walls.cpp), the stiffness the critical
+// time step and the cell servo read, the strain energy, and the bond-to-contact hand-over.
 #pragma once
 
 #include "clastic/dem/engine/contact_batch.hpp"
@@ -34,19 +34,19 @@ struct LinearContact {
   static constexpr const char* kName = "linear";
   static constexpr bool kReducedRadius = false; // the batch kernel reads no ContactBatch::rr
 
-  double kn = 0;      ///< normal stiffness [N/m]
-  double ks = 0;      ///< tangential (shear) stiffness [N/m] (scene key contact.ks)
-  double gamma_n = 0; ///< normal viscous damping rate [1/s], force m_eff gamma_n v_n
-  double gamma_t = 0; ///< tangential viscous damping rate [1/s]
-  double mu = 0;      ///< Coulomb friction coefficient [-]
+  double kn = 0;       ///< normal stiffness [N/m]
+  double ks = 0;       ///< tangential (shear) stiffness [N/m] (scene key contact.ks)
+  double gamma_n = 0;  ///< normal viscous damping rate [1/s], force m_eff gamma_n v_n
+  double gamma_t = 0;  ///< tangential viscous damping rate [1/s]
+  double friction = 0; ///< Coulomb friction coefficient [-]
 
-  /// Its parameters in a contact table (contact_law.hpp; `law` and `mu` are shared), and the
+  /// Its parameters in a contact table (contact_law.hpp; `law` and `friction` are shared), and the
   /// law they declare (relations checked, naming the key).
   [[nodiscard]] static std::vector<ParamSpec> param_specs();
   [[nodiscard]] static LinearContact from_params(const ParamValues& v);
   /// What is wrong with the parameters (empty when they can be used).
   [[nodiscard]] std::string problem() const;
-  [[nodiscard]] bool tangential() const { return mu > 0 && ks > 0; }
+  [[nodiscard]] bool tangential() const { return friction > 0 && ks > 0; }
   [[nodiscard]] bool viscous() const { return gamma_n > 0 || gamma_t > 0; }
   /// Scalar kernel: linear_contact().
   template <bool Viscous, bool Tangential, bool Energy>
@@ -54,8 +54,10 @@ struct LinearContact {
             const Vec3& wj, double meff, double dt, Vec3& shear, ContactForce& out) const;
   /// Batch kernel: linear_contact_batch().
   template <bool Viscous, bool Tangential> void batch(double dt, int m, ContactBatch& b) const;
-  /// The law of a (wall, ball) contact: the wall's own kn, ks and mu, no dashpots.
-  [[nodiscard]] LinearContact wall(const Wall& w) const { return {w.kn, w.ks, 0.0, 0.0, w.mu}; }
+  /// The law of a (wall, ball) contact: the wall's own kn, ks and friction, no dashpots.
+  [[nodiscard]] LinearContact wall(const Wall& w) const {
+    return {w.kn, w.ks, 0.0, 0.0, w.friction};
+  }
   /// A wall law's force on a ball of radius rb, mass mb at overlap delta > 0, n the wall's
   /// normal, vr = v_b - v_wall: kn delta n plus the incremental shear spring with Coulomb limit
   /// (the wall's shear history u_s updated).
@@ -81,6 +83,28 @@ struct LinearContact {
   [[nodiscard]] double tangential_stiffness(double, double) const { return ks; }
   /// The stiffness a ball of radius r without contacts counts (it will collide): kn.
   [[nodiscard]] double free_stiffness(double) const { return kn; }
+  /// Its shear counterpart: ks.
+  [[nodiscard]] double free_shear_stiffness(double) const { return ks; }
+  /// The law with its normal stiffness kn x f (a preparation's stiffness ramp, sample_prepare.cpp).
+  [[nodiscard]] LinearContact with_stiffness_factor(double f) const {
+    LinearContact l = *this;
+    l.kn *= f;
+    return l;
+  }
+  /// The law with friction coefficient f.
+  [[nodiscard]] LinearContact with_friction(double f) const {
+    LinearContact l = *this;
+    l.friction = f;
+    return l;
+  }
+  /// The law without tangential force: shear stiffness and friction zero (the seed paper's
+  /// preparation law).
+  [[nodiscard]] LinearContact without_tangential() const {
+    LinearContact l = *this;
+    l.ks = 0;
+    l.friction = 0;
+    return l;
+  }
   /// Dashpot force on i of a bonded pair (PFC applies viscous damping at every contact).
   [[nodiscard]] Vec3 bond_dashpot(double meff, double vn, const Vec3& n, const Vec3& vt) const {
     return -(meff * gamma_n * vn) * n - (meff * gamma_t) * vt;
@@ -122,7 +146,7 @@ inline bool linear_contact(const LinearContact& law, const Vec3& d, double ri, d
     Vec3 ft = -law.ks * shear;
     if constexpr (Viscous) ft -= (meff * law.gamma_t) * vt;
     const double ft2 = dot(ft, ft);
-    const double fmax = law.mu * std::abs(fn);
+    const double fmax = law.friction * std::abs(fn);
     if (ft2 > fmax * fmax) {
       const double s = fmax / std::sqrt(ft2);
       if constexpr (Viscous) {
@@ -153,7 +177,7 @@ inline bool linear_contact(const LinearContact& law, const Vec3& d, double ri, d
 template <bool Viscous, bool Tangential>
 inline void linear_contact_batch(const LinearContact& law, double dt, int m, ContactBatch& b) {
   const double kn = law.kn, mks = -law.ks, gn = law.gamma_n, gt = law.gamma_t, ks = law.ks;
-  const double mu = law.mu;
+  const double mu = law.friction;
 #pragma omp simd
   for (int k = 0; k < m; ++k) {
     const double dx = b.dx[k], dy = b.dy[k], dz = b.dz[k];
@@ -222,14 +246,15 @@ inline std::vector<ParamSpec> LinearContact::param_specs() {
 
 inline LinearContact LinearContact::from_params(const ParamValues& v) {
   v.require(v.real("kn") > 0, "kn", "required parameter is missing", "(0, inf) for law linear");
-  v.require(!(v.real("mu") > 0) || v.real("ks") > 0, "mu", "friction needs a tangential stiffness",
-            "ks > 0 (contact.ks)");
-  return {v.real("kn"), v.real("ks"), v.real("gamma_n"), v.real("gamma_t"), v.real("mu")};
+  v.require(!(v.real("friction") > 0) || v.real("ks") > 0, "friction",
+            "friction needs a tangential stiffness", "ks > 0 (contact.ks)");
+  return {v.real("kn"), v.real("ks"), v.real("gamma_n"), v.real("gamma_t"), v.real("friction")};
 }
 
 inline std::string LinearContact::problem() const {
   if (!(kn > 0)) return "linear contact: kn must be > 0";
-  if (mu > 0 && !(ks > 0)) return "linear contact: friction mu > 0 needs a shear stiffness ks > 0";
+  if (friction > 0 && !(ks > 0))
+    return "linear contact: friction > 0 needs a shear stiffness ks > 0";
   return {};
 }
 
@@ -259,7 +284,7 @@ inline WallContactForce LinearContact::wall_contact(double delta, const Vec3& n,
     shear += dt * vt;
     shear -= dot(shear, n) * n;
     Vec3 ft = -ks * shear;
-    const double lim = mu * fn, mag = norm(ft);
+    const double lim = friction * fn, mag = norm(ft);
     if (mag > lim) {
       shear = (lim / mag) * shear;
       ft = (lim / mag) * ft;

@@ -21,7 +21,7 @@ struct Wall {
   Vec3 point;            ///< a point of the plane [m]
   Vec3 normal{0, 0, 1};  ///< unit normal into the sample
   double kn = 0, ks = 0; ///< normal and shear stiffness [N/m]
-  double mu = 0;         ///< friction [-]
+  double friction = 0;   ///< friction [-]
   Vec3 velocity;         ///< imposed velocity [m/s] (velocity control)
   bool servo = false;    ///< stress control along the normal
   double target = 0;     ///< servo target normal stress [Pa], >= 0

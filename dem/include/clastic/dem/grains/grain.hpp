@@ -13,6 +13,7 @@
 #pragma once
 
 #include "clastic/core/params.hpp"
+#include "clastic/dem/engine/contact_law.hpp"
 #include "clastic/dem/engine/vec3.hpp"
 
 #include <Eigen/Core>
@@ -40,11 +41,11 @@ enum class Orientation {
 /// density and bond stiffness not given, docs/grains.md).
 struct GrainMaterial {
   double density = 2650; ///< ball density [kg/m^3] (quartz)
-  double kn = 4e6;       ///< ball contact normal stiffness [N/m]
-  double ks = 4e6;       ///< ball contact shear stiffness [N/m]
-  double friction = 0.5; ///< ball-ball friction coefficient [-]
-  double bond_kn = 4e6;  ///< contact bond normal stiffness [N/m]
-  double bond_ks = 4e6;  ///< contact bond shear stiffness [N/m]
+  /// The contact law between balls, of one grain and of two (grain.law; linear by default,
+  /// kn = ks = 4e6 N/m and friction 0.5 as the seed paper's).
+  ContactLaw contact = LinearContact{4e6, 4e6, 0.0, 0.0, 0.5};
+  double bond_kn = 4e6; ///< contact bond normal stiffness [N/m]
+  double bond_ks = 4e6; ///< contact bond shear stiffness [N/m]
 };
 
 struct GrainSpec {

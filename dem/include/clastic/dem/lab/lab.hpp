@@ -88,11 +88,11 @@ struct Stage {
 
 /// Walls of the laboratory box: stiffness, friction and servo (walls.hpp).
 struct LabWalls {
-  double kn = 4e7;    ///< [N/m]
-  double ks = 0;      ///< [N/m]
-  double mu = 0;      ///< smooth walls by default [-]
-  double alpha = 0.5; ///< servo relaxation factor [-]
-  double v_max = 1.0; ///< servo velocity cap [m/s]
+  double kn = 4e7;     ///< [N/m]
+  double ks = 0;       ///< [N/m]
+  double friction = 0; ///< smooth walls by default [-]
+  double alpha = 0.5;  ///< servo relaxation factor [-]
+  double v_max = 1.0;  ///< servo velocity cap [m/s]
 };
 
 /// ParaView snapshots of a laboratory series: `<stem>_<step>.vtp` in `dir` and the index

@@ -33,7 +33,7 @@ struct BondedLatticeSpec {
   double density = 2650.0;              ///< ball density [kg/m^3] (quartz)
   double kn = 4.0e6;                    ///< contact normal stiffness [N/m]
   double ks = 4.0e6;                    ///< contact shear stiffness [N/m]
-  double mu = 0.5;                      ///< contact friction coefficient [-]
+  double friction = 0.5;                ///< contact friction coefficient [-]
   double bond_kn = 4.0e6;               ///< bond normal stiffness [N/m]
   double bond_ks = 4.0e6;               ///< bond shear stiffness [N/m]
   double local_damping = 0.7;           ///< PFC local damping alpha [-] (0: off)
