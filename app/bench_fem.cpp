@@ -31,7 +31,7 @@ mesh: {{dim: 3, degree: {}, shape: footing, lx: 4, ly: 4, lz: 3, nx: {}, ny: {},
         footing_half_width: 0.5}}
 material: {{model: mcc, M: 1.25, lambda: 0.2, kappa: 0.02, nu: 0.25}}
 initial_stress: {{kind: geostatic, unit_weight: 1.0e4, surcharge: 2.0e4, k0: 0.5, ocr: 1.5}}
-loading: {{t_end: 1, dt: {}, dt_max: {}, growth: 1}}
+loading: {{load_factor_end: 1, load_step: {}, load_step_max: {}, growth: 1}}
 solver: {{tolerance: 1.0e-8, linear_tolerance: 1.0e-8, amg_rebuild: {}}}
 output: {{monitor_face: footing, vtu: false, record: false}}
 boundary:

@@ -45,10 +45,10 @@ void add_fem_command(CLI::App& app) {
       std::size_t newton = 0;
       for (const auto& s : rep.steps)
         newton += static_cast<std::size_t>(s.newton_iterations);
-      fmt::print("fem: {} steps to t = {:.6g}, {} Newton iterations, wall {:.2f} s "
+      fmt::print("fem: {} steps to load factor {:.6g}, {} Newton iterations, wall {:.2f} s "
                  "(assembly {:.2f} s, linear solves {:.2f} s)\n",
-                 rep.steps.size() - 1, last.time, newton, rep.wall_seconds, rep.assembly_seconds,
-                 rep.solve_seconds);
+                 rep.steps.size() - 1, last.load_factor, newton, rep.wall_seconds,
+                 rep.assembly_seconds, rep.solve_seconds);
       if (!cfg.output.monitor_face.empty())
         fmt::print("fem: {} load {:.6g} N at settlement {:.6g} m\n", cfg.output.monitor_face,
                    last.load, last.settlement);

@@ -161,6 +161,9 @@ const std::vector<GlossaryEntry>& glossary() {
       {"dofs", "-", "number of degrees of freedom", I},
       {"yielded_fraction", "-", "volume fraction of quadrature points on the yield surface"},
       {"cutbacks", "-", "load-step cut-backs before the step converged", I},
+      {"load_factor", "-",
+       "the finite-element loading's pseudo-time: boundary loads and prescribed paths are "
+       "evaluated at this value, from 0 to load_factor_end"},
       {"control_pressure", "Pa",
        "pressure of each FE stress-path control on its faces (compression positive), per step "
        "(rows) x control (columns)"},

@@ -7,7 +7,7 @@ mesh: {dim: 2, axisymmetric: true, degree: 2, nx: 2, ny: 2}
 material: {model: mcc, M: 1.25, lambda: 0.2, kappa: 0.02, elasticity: constant_poisson, nu: 0.25}
 integrator: {method: implicit}
 initial_stress: {kind: isotropic, p0: 20.0e6, ocr: 2.0, e0: 0.6}
-loading: {t_end: 1, dt: 0.005, dt_max: 0.005, growth: 1}
+loading: {load_factor_end: 1, load_step: 0.005, load_step_max: 0.005, growth: 1}
 output: {directory: out, basename: specimen_path_axisym, monitor_face: y1}
 boundary:
   - {face: x0, kind: displacement, component: x}                # the axis: u_r = 0

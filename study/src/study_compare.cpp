@@ -262,16 +262,17 @@ std::string specimen_input(const Stage& st, const std::string& lab_record,
   std::istringstream mat(material_yaml);
   for (std::string l; std::getline(mat, l);)
     if (!l.empty() && l[0] != '#') out += l + "\n";
-  const double dt = 1.0 / steps;
-  out += fmt::format("integrator: {{method: implicit}}\n"
-                     "initial_stress: {{kind: isotropic, p0: {:.17g}, ocr: {:.17g}, e0: {:.17g}}}\n"
-                     "loading: {{t_end: 1, dt: {:.17g}, dt_max: {:.17g}, growth: 1}}\n"
-                     "output: {{directory: ., basename: specimen, monitor_face: y1}}\n"
-                     "boundary:\n"
-                     "  - {{face: x0, kind: displacement, component: x}}\n"
-                     "  - {{face: y0, kind: displacement, component: y}}\n"
-                     "  - {{face: y1, kind: displacement, component: y, rate: {:.17g}}}\n",
-                     path.p0, ocr, path.e0, dt, dt, -ea);
+  const double load_step = 1.0 / steps; // of the load factor (pseudo-time)
+  out += fmt::format(
+      "integrator: {{method: implicit}}\n"
+      "initial_stress: {{kind: isotropic, p0: {:.17g}, ocr: {:.17g}, e0: {:.17g}}}\n"
+      "loading: {{load_factor_end: 1, load_step: {:.17g}, load_step_max: {:.17g}, growth: 1}}\n"
+      "output: {{directory: ., basename: specimen, monitor_face: y1}}\n"
+      "boundary:\n"
+      "  - {{face: x0, kind: displacement, component: x}}\n"
+      "  - {{face: y0, kind: displacement, component: y}}\n"
+      "  - {{face: y1, kind: displacement, component: y, rate: {:.17g}}}\n",
+      path.p0, ocr, path.e0, load_step, load_step, -ea);
   if (path.control == Control::Oedometric)
     out += "  - {face: x1, kind: displacement, component: x}\n";
   else if (std::abs(path.dp) < 1e-12)

@@ -19,7 +19,7 @@ const char* footing = R"(
 mesh: {dim: 2, degree: 2, shape: footing, lx: 4, ly: 3, nx: 8, ny: 6, footing_half_width: 0.5}
 material: {model: mcc, M: 1.25, lambda: 0.2, kappa: 0.02, nu: 0.25}
 initial_stress: {kind: geostatic, unit_weight: 1.0e4, surcharge: 2.0e4, k0: 0.6, ocr: 1.5, e0: 0.6}
-loading: {t_end: 1, dt: 0.25, dt_max: 0.25}
+loading: {load_factor_end: 1, load_step: 0.25, load_step_max: 0.25}
 solver: {tolerance: 1.0e-11}
 output: {monitor_face: footing}
 boundary:
@@ -48,7 +48,7 @@ TEST(FemMpi, OneRankEqualsTwoRanks) {
   // catching any partition-dependent assembly (which would differ at O(1)).
   for (std::size_t i = 0; i < serial.steps.size(); ++i) {
     const auto &a = serial.steps[i], &b = parallel.steps[i];
-    EXPECT_DOUBLE_EQ(a.time, b.time);
+    EXPECT_DOUBLE_EQ(a.load_factor, b.load_factor);
     EXPECT_NEAR(a.load, b.load, 1e-7 * std::abs(a.load) + 1e-9);
     EXPECT_NEAR(a.u_l2, b.u_l2, 1e-7 * a.u_l2 + 1e-15);
     EXPECT_NEAR(a.yielded_fraction, b.yielded_fraction, 1e-12);
@@ -66,7 +66,7 @@ TEST(FemMpi, ControlOneRankEqualsTwoRanks) {
 mesh: {dim: 2, axisymmetric: true, degree: 2, nx: 4, ny: 4}
 material: {model: mcc, M: 1.25, lambda: 0.2, kappa: 0.02, nu: 0.25}
 initial_stress: {kind: isotropic, p0: 1.0e5, ocr: 1.5, e0: 0.6}
-loading: {t_end: 1, dt: 0.1, dt_max: 0.1, growth: 1}
+loading: {load_factor_end: 1, load_step: 0.1, load_step_max: 0.1, growth: 1}
 solver: {tolerance: 1.0e-11}
 output: {monitor_face: y1}
 boundary:

@@ -59,7 +59,7 @@ SphereResult run_sphere(int degree, int refinements) {
       "mesh: {{dim: 2, axisymmetric: true, degree: {}, shape: quarter_ring, inner_radius: {}, "
       "outer_radius: {}, refinements: {}}}\n"
       "material: {{model: linear_elastic, E: {}, nu: {}}}\n"
-      "loading: {{t_end: 1, dt: 1, dt_max: 1}}\n"
+      "loading: {{load_factor_end: 1, load_step: 1, load_step_max: 1}}\n"
       "output: {{monitor_face: y0, monitor_component: x}}\n"
       "boundary:\n"
       "  - {{face: x0, kind: displacement, component: x}}\n"
@@ -110,18 +110,18 @@ constexpr double p0 = 1e5, ocr = 1.5, e0 = 0.6;
 /// The axisymmetric cylinder (radius 1, half height 1; y0 the mid-plane), axial y displaced by
 /// -ea ly over the run, the mantle x1 under `lateral` (a boundary item or a control).
 std::string cylinder(int n, double ea, const std::string& lateral, bool control) {
-  return fmt::format("mesh: {{dim: 2, axisymmetric: true, degree: 2, nx: 2, ny: 2}}\n"
-                     "material: {{model: mcc, M: 1.25, lambda: 0.2, kappa: 0.02, nu: 0.25}}\n"
-                     "initial_stress: {{kind: isotropic, p0: {}, ocr: {}, e0: {}}}\n"
-                     "loading: {{t_end: 1, dt: {}, dt_max: {}, growth: 1}}\n"
-                     "solver: {{tolerance: 1.0e-12}}\n"
-                     "boundary:\n"
-                     "  - {{face: x0, kind: displacement, component: x}}\n"
-                     "  - {{face: y0, kind: displacement, component: y}}\n"
-                     "  - {{face: y1, kind: displacement, component: y, rate: {}}}\n"
-                     "{}{}\n",
-                     p0, ocr, e0, 1.0 / n, 1.0 / n, -ea, control ? "controls:\n  - " : "  - ",
-                     lateral);
+  return fmt::format(
+      "mesh: {{dim: 2, axisymmetric: true, degree: 2, nx: 2, ny: 2}}\n"
+      "material: {{model: mcc, M: 1.25, lambda: 0.2, kappa: 0.02, nu: 0.25}}\n"
+      "initial_stress: {{kind: isotropic, p0: {}, ocr: {}, e0: {}}}\n"
+      "loading: {{load_factor_end: 1, load_step: {}, load_step_max: {}, growth: 1}}\n"
+      "solver: {{tolerance: 1.0e-12}}\n"
+      "boundary:\n"
+      "  - {{face: x0, kind: displacement, component: x}}\n"
+      "  - {{face: y0, kind: displacement, component: y}}\n"
+      "  - {{face: y1, kind: displacement, component: y, rate: {}}}\n"
+      "{}{}\n",
+      p0, ocr, e0, 1.0 / n, 1.0 / n, -ea, control ? "controls:\n  - " : "  - ", lateral);
 }
 
 /// The driver's axial x, lateral y z in FE order (r, z = axial, theta): (s1, s0, s2, 0, 0, 0).

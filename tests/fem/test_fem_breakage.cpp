@@ -45,7 +45,7 @@ TEST(FemBreakage, DrainedSpecimenEqualsElementTestDriverAndRecordsBreakage) {
   const std::string yaml =
       fmt::format("mesh: {{dim: 3, degree: 1, nx: 1, ny: 1, nz: 1}}\n{}"
                   "initial_stress: {{kind: isotropic, p0: {}, ocr: {}, e0: {}}}\n"
-                  "loading: {{t_end: 1, dt: {}, dt_max: {}, growth: 1}}\n"
+                  "loading: {{load_factor_end: 1, load_step: {}, load_step_max: {}, growth: 1}}\n"
                   "solver: {{tolerance: 1.0e-12}}\n"
                   "output: {{directory: '{}', basename: run, vtu_every: {}}}\n"
                   "boundary:\n"

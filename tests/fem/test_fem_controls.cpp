@@ -40,20 +40,21 @@ double rel(const Vec6& a, const Vec6& b) {
 /// the run, the lateral faces y1 z1 under the control `control` (a YAML flow map); `extra`
 /// (whole lines) follows the control: further control items or top-level keys.
 std::string specimen(int n, double ea, const std::string& control, const std::string& extra = "") {
-  return fmt::format("mesh: {{dim: 3, degree: 1, nx: 2, ny: 2, nz: 2}}\n"
-                     "material: {{model: mcc, M: 1.25, lambda: 0.2, kappa: 0.02, nu: 0.25}}\n"
-                     "initial_stress: {{kind: isotropic, p0: {}, ocr: {}, e0: {}}}\n"
-                     "loading: {{t_end: 1, dt: {}, dt_max: {}, growth: 1}}\n"
-                     "solver: {{tolerance: 1.0e-12}}\n"
-                     "boundary:\n"
-                     "  - {{face: x0, kind: displacement, component: x}}\n"
-                     "  - {{face: y0, kind: displacement, component: y}}\n"
-                     "  - {{face: z0, kind: displacement, component: z}}\n"
-                     "  - {{face: x1, kind: displacement, component: x, rate: {}}}\n"
-                     "controls:\n"
-                     "  - {}\n"
-                     "{}",
-                     p0, ocr, e0, 1.0 / n, 1.0 / n, -ea, control, extra);
+  return fmt::format(
+      "mesh: {{dim: 3, degree: 1, nx: 2, ny: 2, nz: 2}}\n"
+      "material: {{model: mcc, M: 1.25, lambda: 0.2, kappa: 0.02, nu: 0.25}}\n"
+      "initial_stress: {{kind: isotropic, p0: {}, ocr: {}, e0: {}}}\n"
+      "loading: {{load_factor_end: 1, load_step: {}, load_step_max: {}, growth: 1}}\n"
+      "solver: {{tolerance: 1.0e-12}}\n"
+      "boundary:\n"
+      "  - {{face: x0, kind: displacement, component: x}}\n"
+      "  - {{face: y0, kind: displacement, component: y}}\n"
+      "  - {{face: z0, kind: displacement, component: z}}\n"
+      "  - {{face: x1, kind: displacement, component: x, rate: {}}}\n"
+      "controls:\n"
+      "  - {}\n"
+      "{}",
+      p0, ocr, e0, 1.0 / n, 1.0 / n, -ea, control, extra);
 }
 
 constitutive::ElementTestResult driver(const constitutive::Stage& stage) {

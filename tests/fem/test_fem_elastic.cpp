@@ -32,7 +32,7 @@ void patch_test(int dim, int degree) {
   const std::string yaml =
       fmt::format("mesh: {{dim: {}, degree: {}, nx: 3, ny: 3{}, distortion: 0.3, seed: 7}}\n"
                   "material: {{model: linear_elastic, E: {}, nu: {}}}\n"
-                  "loading: {{t_end: 1, dt: 1, dt_max: 1}}\n"
+                  "loading: {{load_factor_end: 1, load_step: 1, load_step_max: 1}}\n"
                   "output: {{monitor_face: x1}}\n"
                   "boundary:\n{}",
                   dim, degree, dim == 3 ? ", nz: 3" : "", E, nu, bcs);
@@ -110,7 +110,7 @@ LameResult run_lame(int degree, int refinements) {
       "mesh: {{dim: 2, degree: {}, shape: quarter_ring, inner_radius: {}, outer_radius: {}, "
       "refinements: {}}}\n"
       "material: {{model: linear_elastic, E: {}, nu: {}}}\n"
-      "loading: {{t_end: 1, dt: 1, dt_max: 1}}\n"
+      "loading: {{load_factor_end: 1, load_step: 1, load_step_max: 1}}\n"
       "output: {{monitor_face: y0, monitor_component: x}}\n"
       "boundary:\n"
       "  - {{face: x0, kind: displacement, component: x}}\n"

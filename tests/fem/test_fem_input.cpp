@@ -48,8 +48,9 @@ TEST(FemInput, UnknownKeyAndOutOfRange) {
              {"test.yaml:1", "mesh.degre", "unknown key", "degree"});
   expect_has(input_error("mesh: {dim: 3, degree: 3}\n" + elastic),
              {"mesh.degree", "'3'", "out of range", "[1, 2]"});
-  expect_has(input_error("mesh: {dim: 3}\n" + elastic + "loading: {dt: 0.5, dt_max: 0.1}\n"),
-             {"loading.dt", "larger than dt_max"});
+  expect_has(
+      input_error("mesh: {dim: 3}\n" + elastic + "loading: {load_step: 0.5, load_step_max: 0.1}\n"),
+      {"loading.load_step", "larger than load_step_max"});
 }
 
 TEST(FemInput, MccNeedsAnInitialStress) {
@@ -77,10 +78,10 @@ TEST(FemInput, ShapeParametersMustBeUsed) {
 TEST(FemInput, HistoryTable) {
   expect_has(input_error("mesh: {dim: 2}\n" + elastic +
                          "boundary:\n  - {face: x1, kind: pressure, table: [0, 0, 1]}\n"),
-             {"boundary[0].table", "(t, value) pairs"});
+             {"boundary[0].table", "(load factor t, value) pairs"});
   expect_has(input_error("mesh: {dim: 2}\n" + elastic +
                          "boundary:\n  - {face: x1, kind: pressure, table: [0, 0, 0, 1]}\n"),
-             {"boundary[0].table", "times must increase"});
+             {"boundary[0].table", "load factors must increase"});
   const auto cfg =
       config_from("mesh: {dim: 2}\n" + elastic +
                   "boundary:\n  - {face: x1, kind: pressure, table: [0, 0, 1, 10, 3, 0]}\n");
@@ -103,23 +104,40 @@ TEST(FemInput, TwoConditionsOnOneComponentAreRejectedAtSetUp) {
   }
 }
 
-// A pseudo-time end that the step cap cannot reach (t_end 1e300 used to run for ever) is refused
+// A load-factor end that the step cap cannot reach (1e300 used to run for ever) is refused
 // before the run; a run that meets the cap stops as failed with the reason.
-TEST(FemInput, TEndBeyondTheStepCapIsRefused) {
-  expect_has(input_error("mesh: {dim: 2}\n" + elastic + "loading: {t_end: 1.0e300}\n"),
-             {"test.yaml:3", "loading.t_end", "exceed max_steps = 100000", "raise max_steps"});
+TEST(FemInput, LoadFactorEndBeyondTheStepCapIsRefused) {
+  expect_has(
+      input_error("mesh: {dim: 2}\n" + elastic + "loading: {load_factor_end: 1.0e300}\n"),
+      {"test.yaml:3", "loading.load_factor_end", "exceed max_steps = 100000", "raise max_steps"});
   expect_has(input_error("mesh: {dim: 2}\n" + elastic +
-                         "loading: {t_end: 10, dt_max: 0.1, max_steps: 50}\n"),
-             {"loading.t_end", "t_end / dt_max = 100 steps exceed max_steps = 50"});
+                         "loading: {load_factor_end: 10, load_step_max: 0.1, max_steps: 50}\n"),
+             {"loading.load_factor_end",
+              "load_factor_end / load_step_max = 100 steps exceed max_steps = 50"});
 }
 
 TEST(FemInput, RunStopsAtTheStepCap) {
   const auto rep = run_yaml("mesh: {dim: 2, nx: 1, ny: 1}\n" + elastic +
-                            "loading: {t_end: 1, dt: 0.1, dt_max: 0.25, growth: 1, max_steps: 4}\n"
+                            "loading: {load_factor_end: 1, load_step: 0.1, load_step_max: 0.25, "
+                            "growth: 1, max_steps: 4}\n"
                             "boundary:\n  - {face: x0, kind: displacement, component: x}\n"
                             "  - {face: y0, kind: displacement, component: y}\n"
                             "  - {face: x1, kind: displacement, component: x, rate: 0.01}\n");
   EXPECT_EQ(rep.status, clastic::fem::RunStatus::Failed);
   EXPECT_NE(rep.message.find("max_steps = 4"), std::string::npos) << rep.message;
-  EXPECT_EQ(rep.steps.size(), 5u); // the initial state and 4 steps of 0.1 (dt does not grow)
+  EXPECT_EQ(rep.steps.size(), 5u); // the initial state and 4 steps of 0.1 (growth 1)
+}
+
+// The loading keys were named as if the load factor were a time (t_end, dt, dt_min, dt_max;
+// the glossary's dt is the DEM time step in s): an input with an old key is told the new one,
+// at its line, never a plain "unknown key".
+TEST(FemInput, OldLoadingKeysNameTheirNewNames) {
+  const std::vector<std::pair<std::string, std::string>> renamed{{"t_end", "load_factor_end"},
+                                                                 {"dt", "load_step"},
+                                                                 {"dt_min", "load_step_min"},
+                                                                 {"dt_max", "load_step_max"}};
+  for (const auto& [from, to] : renamed)
+    expect_has(
+        input_error("mesh: {dim: 2}\n" + elastic + "loading:\n  growth: 1\n  " + from + ": 0.5\n"),
+        {"test.yaml:5", "loading." + from, "this key was renamed to loading." + to});
 }

@@ -46,7 +46,7 @@ TEST(FemMcc, UndrainedSpecimenEqualsMaterialPointSequence) {
   const std::string yaml =
       fmt::format("mesh: {{dim: 3, degree: 2, nx: 2, ny: 2, nz: 2}}\n{}"
                   "initial_stress: {{kind: isotropic, p0: {}, ocr: {}, e0: {}}}\n"
-                  "loading: {{t_end: 1, dt: {}, dt_max: {}, growth: 1}}\n"
+                  "loading: {{load_factor_end: 1, load_step: {}, load_step_max: {}, growth: 1}}\n"
                   "boundary:\n"
                   "  - {{face: x0, kind: displacement, component: x}}\n"
                   "  - {{face: y0, kind: displacement, component: y}}\n"
@@ -86,18 +86,19 @@ namespace {
 
 std::string drained_yaml(int n, double ea, int nx, int degree, double ocr_) {
   // Axial direction x, as in the element-test driver; cell pressure p0 on y1 and z1.
-  return fmt::format("mesh: {{dim: 3, degree: {}, nx: {}, ny: {}, nz: {}}}\n{}"
-                     "initial_stress: {{kind: isotropic, p0: {}, ocr: {}, e0: {}}}\n"
-                     "loading: {{t_end: 1, dt: {}, dt_max: {}, growth: 1}}\n"
-                     "solver: {{tolerance: 1.0e-12}}\n"
-                     "boundary:\n"
-                     "  - {{face: x0, kind: displacement, component: x}}\n"
-                     "  - {{face: y0, kind: displacement, component: y}}\n"
-                     "  - {{face: z0, kind: displacement, component: z}}\n"
-                     "  - {{face: x1, kind: displacement, component: x, rate: {}}}\n"
-                     "  - {{face: y1, kind: pressure, value: {}}}\n"
-                     "  - {{face: z1, kind: pressure, value: {}}}\n",
-                     degree, nx, nx, nx, material, p0, ocr_, e0, 1.0 / n, 1.0 / n, -ea, p0, p0);
+  return fmt::format(
+      "mesh: {{dim: 3, degree: {}, nx: {}, ny: {}, nz: {}}}\n{}"
+      "initial_stress: {{kind: isotropic, p0: {}, ocr: {}, e0: {}}}\n"
+      "loading: {{load_factor_end: 1, load_step: {}, load_step_max: {}, growth: 1}}\n"
+      "solver: {{tolerance: 1.0e-12}}\n"
+      "boundary:\n"
+      "  - {{face: x0, kind: displacement, component: x}}\n"
+      "  - {{face: y0, kind: displacement, component: y}}\n"
+      "  - {{face: z0, kind: displacement, component: z}}\n"
+      "  - {{face: x1, kind: displacement, component: x, rate: {}}}\n"
+      "  - {{face: y1, kind: pressure, value: {}}}\n"
+      "  - {{face: z1, kind: pressure, value: {}}}\n",
+      degree, nx, nx, nx, material, p0, ocr_, e0, 1.0 / n, 1.0 / n, -ea, p0, p0);
 }
 
 } // namespace
@@ -164,21 +165,23 @@ TEST(FemMcc, NewtonConvergesQuadratically) {
 
 // Heavily overconsolidated clay (dry side) under a rising axial *stress*: past the peak the
 // soil softens and no equilibrium exists, so the run must stop with status Failed and a
-// message after cutting the step below dt_min, all recorded states finite and below the peak.
+// message after cutting the step below load_step_min, all recorded states finite and below the
+// peak.
 namespace {
 
 std::string softening_specimen() {
-  return fmt::format("mesh: {{dim: 3, degree: 1, nx: 2, ny: 2, nz: 2}}\n{}"
-                     "initial_stress: {{kind: isotropic, p0: {}, ocr: 10, e0: {}}}\n"
-                     "loading: {{t_end: 1, dt: 0.1, dt_max: 0.1, dt_min: 1.0e-3}}\n"
-                     "boundary:\n"
-                     "  - {{face: x0, kind: displacement, component: x}}\n"
-                     "  - {{face: y0, kind: displacement, component: y}}\n"
-                     "  - {{face: z0, kind: displacement, component: z}}\n"
-                     "  - {{face: x1, kind: pressure, value: {}, rate: 8.0e5}}\n"
-                     "  - {{face: y1, kind: pressure, value: {}}}\n"
-                     "  - {{face: z1, kind: pressure, value: {}}}\n",
-                     material, p0, e0, p0, p0, p0);
+  return fmt::format(
+      "mesh: {{dim: 3, degree: 1, nx: 2, ny: 2, nz: 2}}\n{}"
+      "initial_stress: {{kind: isotropic, p0: {}, ocr: 10, e0: {}}}\n"
+      "loading: {{load_factor_end: 1, load_step: 0.1, load_step_max: 0.1, load_step_min: 1.0e-3}}\n"
+      "boundary:\n"
+      "  - {{face: x0, kind: displacement, component: x}}\n"
+      "  - {{face: y0, kind: displacement, component: y}}\n"
+      "  - {{face: z0, kind: displacement, component: z}}\n"
+      "  - {{face: x1, kind: pressure, value: {}, rate: 8.0e5}}\n"
+      "  - {{face: y1, kind: pressure, value: {}}}\n"
+      "  - {{face: z1, kind: pressure, value: {}}}\n",
+      material, p0, e0, p0, p0, p0);
 }
 
 } // namespace
@@ -186,7 +189,7 @@ std::string softening_specimen() {
 TEST(FemMcc, SofteningUnderStressControlEndsWithClearStatus) {
   const auto rep = run_yaml(softening_specimen());
   EXPECT_EQ(rep.status, RunStatus::Failed);
-  EXPECT_NE(rep.message.find("dt_min"), std::string::npos) << rep.message;
+  EXPECT_NE(rep.message.find("load_step_min"), std::string::npos) << rep.message;
   // Peak of the drained path dq/dp = 3 on the ellipse pc = 10 p0 (M = 1.25): q = 5.65e5 Pa
   // (dry side, p = 2.9e5 < pc / 2): the run must stop before the axial stress exceeds it.
   const double q_peak = 5.66e5;
@@ -196,7 +199,7 @@ TEST(FemMcc, SofteningUnderStressControlEndsWithClearStatus) {
     EXPECT_LT(constitutive::deviator_q(s.stress), q_peak);
   }
   EXPECT_GT(rep.steps.size(), 3u);
-  EXPECT_GT(rep.steps.back().time, 0.5) << "it should get close to the peak before stopping";
+  EXPECT_GT(rep.steps.back().load_factor, 0.5) << "it should get close to the peak before stopping";
 }
 
 // The run that cannot go on leaves its last converged state behind for inspection: the record
@@ -213,9 +216,12 @@ TEST(FemMcc, FailedRunSavesLastConvergedState) {
   EXPECT_GT(r.integer_attribute("/", "dofs"), 0);
   EXPECT_EQ(r.attribute("/", "status"), "failed");
   EXPECT_EQ(r.attribute("/", "message"), rep.message);
-  const auto t = r.reals("series/time");
+  // The load factor is a pseudo-time: dimensionless, never series/time (a time in s).
+  const auto t = r.reals("series/load_factor");
   ASSERT_EQ(t.size(), rep.steps.size());
-  EXPECT_DOUBLE_EQ(t.back(), rep.steps.back().time);
+  EXPECT_DOUBLE_EQ(t.back(), rep.steps.back().load_factor);
+  EXPECT_EQ(r.attribute("series/load_factor", "unit"), "-");
+  EXPECT_FALSE(r.has("series/time"));
   const auto q = r.reals("series/q");
   EXPECT_DOUBLE_EQ(q.back(), constitutive::deviator_q(rep.steps.back().stress));
   const auto base = std::filesystem::path(dir.record()).parent_path();

@@ -37,7 +37,7 @@ double apparent_modulus(double slenderness, double nu, bool rough) {
   const std::string yaml = fmt::format(
       "mesh: {{dim: 2, axisymmetric: true, degree: 2, lx: {}, ly: {}, nx: {}, ny: {}}}\n"
       "material: {{model: linear_elastic, E: {}, nu: {}}}\n"
-      "loading: {{t_end: 1, dt: 1, dt_max: 1}}\n"
+      "loading: {{load_factor_end: 1, load_step: 1, load_step_max: 1}}\n"
       "output: {{monitor_face: y1}}\n"
       "boundary:\n"
       "  - {{face: x0, kind: displacement, component: x}}\n"
@@ -76,7 +76,7 @@ std::vector<double> mcc_axial_stress(bool rough) {
       "mesh: {{dim: 2, axisymmetric: true, degree: 2, lx: 0.5, ly: 0.5, nx: 6, ny: 6}}\n"
       "material: {{model: mcc, M: 1.25, lambda: 0.2, kappa: 0.02, nu: 0.25}}\n"
       "initial_stress: {{kind: isotropic, p0: {}, ocr: 1.5, e0: 0.6}}\n"
-      "loading: {{t_end: 1, dt: {}, dt_max: {}, growth: 1}}\n"
+      "loading: {{load_factor_end: 1, load_step: {}, load_step_max: {}, growth: 1}}\n"
       "output: {{monitor_face: y1}}\n"
       "boundary:\n"
       "  - {{face: x0, kind: displacement, component: x}}\n"

@@ -62,10 +62,10 @@ std::string prism(double slenderness, int degree, const std::string& material,
 /// Apparent Young's modulus (mean axial stress / axial strain) of the elastic prism.
 double apparent_modulus(double slenderness, double nu, bool rough) {
   const double half_h = 0.5 * slenderness, strain = 1e-4;
-  const auto yaml =
-      prism(slenderness, 2, fmt::format("{{model: linear_elastic, E: {}, nu: {}}}", E, nu),
-            "loading: {t_end: 1, dt: 1, dt_max: 1}\noutput: {monitor_face: x1}\n", -strain * half_h,
-            rough, "");
+  const auto yaml = prism(
+      slenderness, 2, fmt::format("{{model: linear_elastic, E: {}, nu: {}}}", E, nu),
+      "loading: {load_factor_end: 1, load_step: 1, load_step_max: 1}\noutput: {monitor_face: x1}\n",
+      -strain * half_h, rough, "");
   const auto rep = run_yaml(yaml);
   EXPECT_EQ(rep.status, RunStatus::Completed) << rep.message;
   const auto& s = rep.steps.back();
@@ -103,16 +103,16 @@ PlasticRun drained(bool rough) {
   const double p0 = 1e5, ea = 0.1, half_h = 0.5;
   const int n = 10;
   const ScratchDir dir(rough ? "rough3d_rough" : "rough3d_smooth");
-  const auto yaml =
-      prism(1.0, 1, "{model: mcc, M: 1.25, lambda: 0.2, kappa: 0.02, nu: 0.25}",
-            fmt::format("initial_stress: {{kind: isotropic, p0: {}, ocr: 1.5, e0: 0.6}}\n"
-                        "loading: {{t_end: 1, dt: {}, dt_max: {}, growth: 1}}\n",
-                        p0, 1.0 / n, 1.0 / n),
-            -ea * half_h, rough,
-            fmt::format("  - {{face: y1, kind: pressure, value: {}}}\n"
-                        "  - {{face: z1, kind: pressure, value: {}}}\n",
-                        p0, p0) +
-                dir.output("monitor_face: x1"));
+  const auto yaml = prism(
+      1.0, 1, "{model: mcc, M: 1.25, lambda: 0.2, kappa: 0.02, nu: 0.25}",
+      fmt::format("initial_stress: {{kind: isotropic, p0: {}, ocr: 1.5, e0: 0.6}}\n"
+                  "loading: {{load_factor_end: 1, load_step: {}, load_step_max: {}, growth: 1}}\n",
+                  p0, 1.0 / n, 1.0 / n),
+      -ea * half_h, rough,
+      fmt::format("  - {{face: y1, kind: pressure, value: {}}}\n"
+                  "  - {{face: z1, kind: pressure, value: {}}}\n",
+                  p0, p0) +
+          dir.output("monitor_face: x1"));
   const auto rep = run_yaml(yaml, MPI_COMM_WORLD, true);
   EXPECT_EQ(rep.status, RunStatus::Completed) << rep.message;
   EXPECT_EQ(rep.steps.size(), static_cast<std::size_t>(n + 1)) << "fixed steps, no cut-back";

@@ -1,5 +1,5 @@
 // Load stepping and the boundary conditions the other tests do not reach (issue 6, items 2 and
-// 3): dt grows after easy steps; a rejected step is rolled back, leaving nothing in the
+// 3): the load step grows after easy steps; a rejected step is rolled back, leaving nothing in the
 // committed history; a geostatic layer is at rest under its own weight and surcharge; a shear
 // traction gives the closed-form simple shear.
 #include "fem_test_util.hpp"
@@ -24,22 +24,24 @@ constexpr double p0 = 1e5, ocr = 1.5, e0 = 0.6;
 
 } // namespace
 
-// After a step of at most easy_iterations Newton iterations dt grows by `growth` up to dt_max,
-// and the last step is shortened to end at t_end: on an elastic problem (every step easy) with
-// dt 0.1, growth 2, dt_max 0.4 the steps end at 0.1, 0.3, 0.7, 1.0.
+// After a step of at most easy_iterations Newton iterations the load step grows by `growth` up
+// to load_step_max, and the last step is shortened to end at load_factor_end: on an elastic
+// problem (every step easy) with load_step 0.1, growth 2, load_step_max 0.4 the steps end at
+// load factors 0.1, 0.3, 0.7, 1.0.
 TEST(FemStepping, StepGrowsAfterEasySteps) {
-  const auto rep = run_yaml("mesh: {dim: 2, degree: 1}\n"
-                            "material: {model: linear_elastic, E: 1.0e8, nu: 0.3}\n"
-                            "loading: {t_end: 1, dt: 0.1, dt_max: 0.4, growth: 2}\n"
-                            "boundary:\n"
-                            "  - {face: x0, kind: displacement, component: x}\n"
-                            "  - {face: y0, kind: displacement, component: y}\n"
-                            "  - {face: x1, kind: pressure, rate: 1.0e5}\n");
+  const auto rep =
+      run_yaml("mesh: {dim: 2, degree: 1}\n"
+               "material: {model: linear_elastic, E: 1.0e8, nu: 0.3}\n"
+               "loading: {load_factor_end: 1, load_step: 0.1, load_step_max: 0.4, growth: 2}\n"
+               "boundary:\n"
+               "  - {face: x0, kind: displacement, component: x}\n"
+               "  - {face: y0, kind: displacement, component: y}\n"
+               "  - {face: x1, kind: pressure, rate: 1.0e5}\n");
   ASSERT_EQ(rep.status, RunStatus::Completed) << rep.message;
   const std::vector<double> t{0, 0.1, 0.3, 0.7, 1.0};
   ASSERT_EQ(rep.steps.size(), t.size());
   for (std::size_t i = 0; i < t.size(); ++i) {
-    EXPECT_NEAR(rep.steps[i].time, t[i], 1e-14) << "step " << i;
+    EXPECT_NEAR(rep.steps[i].load_factor, t[i], 1e-14) << "step " << i;
     EXPECT_EQ(rep.steps[i].cutbacks, 0);
   }
 }
@@ -56,20 +58,21 @@ TEST(FemStepping, StepGrowsAfterEasySteps) {
 // in the history (a trial state committed, u not restored) would break the sequence.
 TEST(FemStepping, RejectedStepsAreRolledBack) {
   const double rate = 0.1; // axial strain per unit pseudo-time
-  const auto rep = run_yaml(
-      fmt::format("mesh: {{dim: 3, degree: 1, nx: 1, ny: 1, nz: 1}}\n"
-                  "material: {{model: mcc, M: 1.25, lambda: 0.2, kappa: 0.02, nu: 0.25}}\n"
-                  "integrator: {{method: implicit, max_iterations: 1}}\n"
-                  "initial_stress: {{kind: isotropic, p0: {}, ocr: {}, e0: {}}}\n"
-                  "loading: {{t_end: 0.25, dt: 0.25, dt_max: 0.25, growth: 2, dt_min: 1.0e-6}}\n"
-                  "boundary:\n"
-                  "  - {{face: x0, kind: displacement, component: x}}\n"
-                  "  - {{face: y0, kind: displacement, component: y}}\n"
-                  "  - {{face: z0, kind: displacement, component: z}}\n"
-                  "  - {{face: x1, kind: displacement, component: x, rate: {}}}\n"
-                  "  - {{face: y1, kind: displacement, component: y, rate: {}}}\n"
-                  "  - {{face: z1, kind: displacement, component: z, rate: {}}}\n",
-                  p0, ocr, e0, -rate, rate / 2, rate / 2));
+  const auto rep =
+      run_yaml(fmt::format("mesh: {{dim: 3, degree: 1, nx: 1, ny: 1, nz: 1}}\n"
+                           "material: {{model: mcc, M: 1.25, lambda: 0.2, kappa: 0.02, nu: 0.25}}\n"
+                           "integrator: {{method: implicit, max_iterations: 1}}\n"
+                           "initial_stress: {{kind: isotropic, p0: {}, ocr: {}, e0: {}}}\n"
+                           "loading: {{load_factor_end: 0.25, load_step: 0.25, load_step_max: "
+                           "0.25, growth: 2, load_step_min: 1.0e-6}}\n"
+                           "boundary:\n"
+                           "  - {{face: x0, kind: displacement, component: x}}\n"
+                           "  - {{face: y0, kind: displacement, component: y}}\n"
+                           "  - {{face: z0, kind: displacement, component: z}}\n"
+                           "  - {{face: x1, kind: displacement, component: x, rate: {}}}\n"
+                           "  - {{face: y1, kind: displacement, component: y, rate: {}}}\n"
+                           "  - {{face: z1, kind: displacement, component: z, rate: {}}}\n",
+                           p0, ocr, e0, -rate, rate / 2, rate / 2));
   ASSERT_EQ(rep.status, RunStatus::Completed) << rep.message;
 
   constitutive::MccParameters par;
@@ -83,8 +86,8 @@ TEST(FemStepping, RejectedStepsAreRolledBack) {
   bool yielded = false;
   for (std::size_t i = 1; i < rep.steps.size(); ++i) {
     const auto& s = rep.steps[i];
-    const double dt = s.time - rep.steps[i - 1].time;
-    EXPECT_NEAR(dt, s.dt, 1e-14);
+    const double dt = s.load_factor - rep.steps[i - 1].load_factor;
+    EXPECT_NEAR(dt, s.load_step, 1e-14);
     cut_steps += s.cutbacks > 0 ? 1 : 0;
     Vec6 d_eps = Vec6::Zero();
     d_eps << rate * dt, -rate / 2 * dt, -rate / 2 * dt, 0, 0, 0;
@@ -115,7 +118,7 @@ TEST(FemStepping, GeostaticLayerIsAtRest) {
                            "material: {{model: mcc, M: 1.25, lambda: 0.2, kappa: 0.02, nu: 0.25}}\n"
                            "initial_stress: {{kind: geostatic, unit_weight: {}, surcharge: {}, k0: "
                            "{}, ocr: 1.5, e0: 0.6}}\n"
-                           "loading: {{t_end: 1, dt: 0.5, dt_max: 0.5}}\n"
+                           "loading: {{load_factor_end: 1, load_step: 0.5, load_step_max: 0.5}}\n"
                            "solver: {{tolerance: 1.0e-12}}\n"
                            "output: {{monitor_face: y0}}\n"
                            "boundary:\n"
@@ -130,11 +133,11 @@ TEST(FemStepping, GeostaticLayerIsAtRest) {
   const double K = 1.6 * qs / 0.02;          // smallest initial bulk modulus v p / kappa
   const double u_scale = qs / K * H * std::sqrt(B * H);
   for (const auto& s : rep.steps) {
-    EXPECT_NEAR(s.load, (qs + gamma * H) * B, 1e-9 * (qs + gamma * H) * B) << "t " << s.time;
-    EXPECT_NEAR(s.stress[1], sv_mean, 1e-9 * sv_mean) << "t " << s.time;
-    EXPECT_NEAR(s.stress[0], k0 * sv_mean, 1e-9 * sv_mean) << "t " << s.time;
-    EXPECT_LT(s.u_l2, 1e-9 * u_scale) << "t " << s.time;
-    EXPECT_EQ(s.yielded_fraction, 0.0) << "t " << s.time;
+    EXPECT_NEAR(s.load, (qs + gamma * H) * B, 1e-9 * (qs + gamma * H) * B) << "t " << s.load_factor;
+    EXPECT_NEAR(s.stress[1], sv_mean, 1e-9 * sv_mean) << "t " << s.load_factor;
+    EXPECT_NEAR(s.stress[0], k0 * sv_mean, 1e-9 * sv_mean) << "t " << s.load_factor;
+    EXPECT_LT(s.u_l2, 1e-9 * u_scale) << "t " << s.load_factor;
+    EXPECT_EQ(s.yielded_fraction, 0.0) << "t " << s.load_factor;
   }
 }
 
@@ -150,7 +153,7 @@ TEST(FemStepping, ShearTractionGivesSimpleShear) {
   const auto rep =
       run_yaml(fmt::format("mesh: {{dim: 2, degree: 1, lx: {}, ly: {}, nx: 4, ny: 2}}\n"
                            "material: {{model: linear_elastic, E: {}, nu: {}}}\n"
-                           "loading: {{t_end: 1, dt: 1, dt_max: 1}}\n"
+                           "loading: {{load_factor_end: 1, load_step: 1, load_step_max: 1}}\n"
                            "solver: {{tolerance: 1.0e-12}}\n"
                            "output: {{monitor_face: y1, monitor_component: x}}\n"
                            "boundary:\n"

@@ -36,7 +36,7 @@ FEM_YAML = """\
 mesh: {dim: 2, degree: 1, shape: footing, lx: 4, ly: 3, nx: 4, ny: 3, footing_half_width: 1.0}
 material: {model: mcc, M: 1.25, lambda: 0.2, kappa: 0.02, elasticity: constant_poisson, nu: 0.25}
 initial_stress: {kind: geostatic, unit_weight: 1.0e4, surcharge: 2.0e4, k0: 0.5, ocr: 1.5, e0: 0.6}
-loading: {t_end: 1, dt: 0.1, dt_max: 0.1, dt_min: 1.0e-5}
+loading: {load_factor_end: 1, load_step: 0.1, load_step_max: 0.1, load_step_min: 1.0e-5}
 output: {directory: fem, basename: footing, monitor_face: footing, vtu_every: 5}
 boundary:
   - {face: x0, kind: displacement, component: x}

@@ -61,7 +61,8 @@ const ParamTable& boundary_param_table() {
   static const ParamTable t(
       "fem.boundary[]",
       "One item of the `boundary:` list: one prescribed quantity on one face, value + rate t "
-      "(t the pseudo-time of `loading`), or a piecewise-linear `table: [t0, v0, t1, v1, ...]`. "
+      "(t the load factor of `loading`, a dimensionless pseudo-time), or a piecewise-linear "
+      "`table: [t0, v0, t1, v1, ...]`. "
       "Faces without an item are traction free.",
       {
           text("face", std::nullopt, "face name (see mesh.shape)"),
@@ -70,7 +71,7 @@ const ParamTable& boundary_param_table() {
                  "traction component [Pa]"),
           choice("component", {"x", "y", "z"}, "x", "axis of a displacement or traction"),
           real("value", "m or Pa", 0.0, -inf, inf, "value at t = 0", true, true),
-          real("rate", "m or Pa", 0.0, -inf, inf, "change per unit pseudo-time", true, true),
+          real("rate", "m or Pa", 0.0, -inf, inf, "change per unit load factor", true, true),
       });
   return t;
 }
@@ -97,22 +98,30 @@ const ParamTable& initial_stress_param_table() {
 }
 
 const ParamTable& loading_param_table() {
-  static const ParamTable t(
-      "fem.loading",
-      "The `loading:` section: pseudo-time from 0 to t_end in automatically sized steps, cut "
-      "back when a point asks for it or Newton fails, grown after easy steps.",
-      {
-          positive("t_end", "-", 1.0, "final pseudo-time"),
-          positive("dt", "-", 0.1, "first step"),
-          positive("dt_min", "-", 1e-6, "smallest step before the run stops as failed"),
-          positive("dt_max", "-", 0.1, "largest step"),
-          real("growth", "-", 1.5, 1.0, 10.0, "step factor after an easy step"),
-          integer("easy_iterations", 4, 0, 100, "Newton iterations of an easy step"),
-          real("cut", "-", 0.5, 0.01, 0.99, "step factor after a failed step", false, false),
-          integer("max_steps", 100000, 1, 100000000,
-                  "load-step attempts (converged and rejected) before the run stops as failed; "
-                  "t_end / dt_max must not exceed it"),
-      });
+  static const ParamTable t =
+      ParamTable(
+          "fem.loading",
+          "The `loading:` section: the load factor (the pseudo-time at which boundary loads and "
+          "prescribed paths are evaluated, dimensionless) from 0 to load_factor_end in "
+          "automatically sized steps, cut back when a point asks for it or Newton fails, grown "
+          "after easy steps.",
+          {
+              positive("load_factor_end", "-", 1.0, "final load factor"),
+              positive("load_step", "-", 0.1, "first load-factor step"),
+              positive("load_step_min", "-", 1e-6,
+                       "smallest load-factor step before the run stops as failed"),
+              positive("load_step_max", "-", 0.1, "largest load-factor step"),
+              real("growth", "-", 1.5, 1.0, 10.0, "step factor after an easy step"),
+              integer("easy_iterations", 4, 0, 100, "Newton iterations of an easy step"),
+              real("cut", "-", 0.5, 0.01, 0.99, "step factor after a failed step", false, false),
+              integer("max_steps", 100000, 1, 100000000,
+                      "load-step attempts (converged and rejected) before the run stops as "
+                      "failed; load_factor_end / load_step_max must not exceed it"),
+          })
+          .renamed("t_end", "load_factor_end")
+          .renamed("dt", "load_step")
+          .renamed("dt_min", "load_step_min")
+          .renamed("dt_max", "load_step_max");
   return t;
 }
 
@@ -177,7 +186,7 @@ const ParamTable& control_param_table() {
                true),
           real("value", "Pa or -", 0.0, -inf, inf, "change of the held quantity at t = 0", true,
                true),
-          real("rate", "Pa or -", 0.0, -inf, inf, "its change per unit pseudo-time", true, true),
+          real("rate", "Pa or -", 0.0, -inf, inf, "its change per unit load factor", true, true),
       });
   return t;
 }
@@ -278,11 +287,13 @@ BoundaryCondition read_bc(const Section& item, const MeshConfig& mesh, ParamValu
               "either value + rate or table");
     const auto r = item.reals("table");
     if (r.size() < 4 || r.size() % 2)
-      item.fail("table", fmt::format("<{} numbers>", r.size()), "not a list of (t, value) pairs",
+      item.fail("table", fmt::format("<{} numbers>", r.size()),
+                "not a list of (load factor t, value) pairs",
                 "t0, v0, t1, v1, ... with at least two pairs");
     for (std::size_t i = 0; i < r.size(); i += 2) {
       if (i && !(r[i] > r[i - 2]))
-        item.fail("table", fmt::format("{}", r[i]), "times must increase", "increasing t");
+        item.fail("table", fmt::format("{}", r[i]), "load factors must increase",
+                  "increasing t (load factor)");
       if (!std::isfinite(r[i]) || !std::isfinite(r[i + 1]))
         item.fail("table", fmt::format("{}", r[i]), "not finite", "finite numbers");
       bc.table.push_back({r[i], r[i + 1]});
@@ -445,23 +456,25 @@ FemConfig read_fem_config(const Section& root, std::vector<ParamValues>* values)
   const auto lsec = root.optional_child("loading");
   const auto lv = lsec ? lsec->read(loading_param_table()) : loading_param_table().defaults();
   keep(lv);
-  c.loading.t_end = lv.real("t_end");
-  c.loading.dt = lv.real("dt");
-  c.loading.dt_min = lv.real("dt_min");
-  c.loading.dt_max = lv.real("dt_max");
+  c.loading.load_factor_end = lv.real("load_factor_end");
+  c.loading.load_step = lv.real("load_step");
+  c.loading.load_step_min = lv.real("load_step_min");
+  c.loading.load_step_max = lv.real("load_step_max");
   c.loading.growth = lv.real("growth");
   c.loading.easy_iterations = static_cast<int>(lv.integer("easy_iterations"));
   c.loading.max_steps = lv.integer("max_steps");
-  // A run that cannot reach t_end within its step cap would run for ever (t_end 1e300).
-  lv.require(c.loading.t_end / c.loading.dt_max <= double(c.loading.max_steps), "t_end",
-             fmt::format("t_end / dt_max = {:.3g} steps exceed max_steps = {}",
-                         c.loading.t_end / c.loading.dt_max, c.loading.max_steps),
-             "t_end <= max_steps x dt_max (raise max_steps or dt_max)");
+  // A run that cannot reach load_factor_end within its step cap would run for ever (1e300).
+  lv.require(c.loading.load_factor_end / c.loading.load_step_max <= double(c.loading.max_steps),
+             "load_factor_end",
+             fmt::format("load_factor_end / load_step_max = {:.3g} steps exceed max_steps = {}",
+                         c.loading.load_factor_end / c.loading.load_step_max, c.loading.max_steps),
+             "load_factor_end <= max_steps x load_step_max (raise max_steps or load_step_max)");
   c.loading.cut = lv.real("cut");
-  lv.require(c.loading.dt_min <= c.loading.dt, "dt_min", "larger than dt",
-             fmt::format("<= dt = {}", c.loading.dt));
-  lv.require(c.loading.dt <= c.loading.dt_max, "dt", "larger than dt_max",
-             fmt::format("<= dt_max = {}", c.loading.dt_max));
+  lv.require(c.loading.load_step_min <= c.loading.load_step, "load_step_min",
+             "larger than load_step", fmt::format("<= load_step = {}", c.loading.load_step));
+  lv.require(c.loading.load_step <= c.loading.load_step_max, "load_step",
+             "larger than load_step_max",
+             fmt::format("<= load_step_max = {}", c.loading.load_step_max));
 
   const auto ssec = root.optional_child("solver");
   const auto sv = ssec ? ssec->read(solver_param_table()) : solver_param_table().defaults();

@@ -1,6 +1,7 @@
 // Load stepping and the global Newton iteration.
 //
-// A load step t -> t + dt:
+// A load step t -> t + dt of the load factor t (glossary load_factor, the dimensionless
+// pseudo-time; dt the load step, loading.load_step):
 //   1. predictor: solve K_n du = f_ext(t + dt) - f_int(sigma_n) with du = g(t + dt) - g(t) on
 //      the prescribed degrees of freedom, K_n the consistent tangent of the last converged step;
 //   2. corrections: K(u_k) du = R(u_k) with du = 0 on prescribed degrees of freedom, each
@@ -16,7 +17,7 @@
 // the merit sqrt(||R||^2 + sum (scale c_k / cscale_k)^2), cscale ||sigma|| or 1 for strains.
 // The step is rejected (and cut) when a quadrature point returns Cut or Failed, the residual is
 // not finite, the linear solver fails, or Newton needs more than max_iterations. A rejected
-// step leaves the committed states untouched; after an easy step dt grows.
+// step leaves the committed states untouched; after an easy step the load step grows.
 #include "solver.hpp"
 
 #include "clastic/core/error.hpp"
@@ -273,24 +274,25 @@ FemReport Solver<dim>::run(const InputFile* input,
     const double r0 = ev.residual / std::max(ev.scale, 1e-300);
     if (r0 > 1e-6 && rank0_)
       log_.warn(fmt::format("fem: the initial stress is not in equilibrium with the loads at "
-                            "t = 0 (relative residual {:.2e}); the first step absorbs it",
+                            "load factor 0 (relative residual {:.2e}); the first step absorbs it",
                             r0));
   }
   rep.steps.push_back(measure(0));
 
   const auto& L = cfg_.loading;
-  double t = 0, dt = L.dt;
+  double t = 0, dt = L.load_step; // load factor and load step
   int cutbacks = 0, n_steps = 0;
   long attempts = 0;
-  while (t < L.t_end * (1 - 1e-12)) {
+  while (t < L.load_factor_end * (1 - 1e-12)) {
     if (++attempts > L.max_steps) {
       rep.status = RunStatus::Failed;
-      rep.message = fmt::format("stopped at t = {:.6g} of {:.6g}: max_steps = {} load-step "
-                                "attempts reached (raise loading.max_steps or dt_max)",
-                                t, L.t_end, L.max_steps);
+      rep.message = fmt::format("stopped at load factor {:.6g} of {:.6g}: max_steps = {} "
+                                "load-step attempts reached (raise loading.max_steps or "
+                                "load_step_max)",
+                                t, L.load_factor_end, L.max_steps);
       break;
     }
-    const double h = std::min(dt, L.t_end - t);
+    const double h = std::min(dt, L.load_factor_end - t);
     StepRecord rec;
     double cut = 1;
     std::string why;
@@ -299,7 +301,7 @@ FemReport Solver<dim>::run(const InputFile* input,
       t += h;
       ++n_steps;
       StepRecord m = measure(t);
-      m.dt = h;
+      m.load_step = h;
       m.newton_iterations = rec.newton_iterations;
       m.residuals = rec.residuals;
       m.cutbacks = cutbacks;
@@ -308,13 +310,14 @@ FemReport Solver<dim>::run(const InputFile* input,
         std::string rs;
         for (double r : rec.residuals)
           rs += fmt::format(" {:.1e}", r);
-        log_.detail(fmt::format("step {:4d} t {:.5g} dt {:.3g} newton {:2d} residuals{}", n_steps,
-                                t, h, rec.newton_iterations, rs));
+        log_.detail(fmt::format("step {:4d} load factor {:.5g} load step {:.3g} newton {:2d} "
+                                "residuals{}",
+                                n_steps, t, h, rec.newton_iterations, rs));
       }
       if (cfg_.output.vtu && cfg_.output.vtu_every > 0 && n_steps % cfg_.output.vtu_every == 0)
         write_vtu(n_steps, t);
       if (rec.newton_iterations <= L.easy_iterations)
-        dt = std::min(h * L.growth, L.dt_max);
+        dt = std::min(h * L.growth, L.load_step_max);
       else
         dt = h;
       cutbacks = 0;
@@ -325,12 +328,15 @@ FemReport Solver<dim>::run(const InputFile* input,
       dt = h * std::min(L.cut, cut);
       if (rank0_)
         log_.detail(
-            fmt::format("step at t {:.5g} dt {:.3g} rejected ({}); dt -> {:.3g}", t, h, why, dt));
-      if (dt < L.dt_min) {
+            fmt::format("step at load factor {:.5g} load step {:.3g} rejected ({}); load step "
+                        "-> {:.3g}",
+                        t, h, why, dt));
+      if (dt < L.load_step_min) {
         rep.status = RunStatus::Failed;
-        rep.message = fmt::format("cannot go on at t = {:.6g} of {:.6g}: the load step was cut "
-                                  "below dt_min = {:.3g} after {} cut-backs; last reason: {}",
-                                  t, L.t_end, L.dt_min, cutbacks, why);
+        rep.message = fmt::format("cannot go on at load factor {:.6g} of {:.6g}: the load step "
+                                  "was cut below load_step_min = {:.3g} after {} cut-backs; last "
+                                  "reason: {}",
+                                  t, L.load_factor_end, L.load_step_min, cutbacks, why);
         break;
       }
     }

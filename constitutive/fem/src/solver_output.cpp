@@ -55,7 +55,7 @@ std::string control_columns(const std::vector<ControlConfig>& controls) {
 
 template <int dim> StepRecord Solver<dim>::measure(double t) const {
   StepRecord r;
-  r.time = t;
+  r.load_factor = t;
   Vector u(owned_, relevant_, comm_);
   u = u_n_;
 
@@ -275,13 +275,13 @@ void Solver<dim>::write_record(const FemReport& rep, const InputFile* input,
   for (const auto* v : parameters)
     w.parameters(*v);
   const auto n = rep.steps.size();
-  std::vector<double> time(n), load(n), settlement(n), p(n), q(n), ev(n), eq(n), v(n), yf(n),
+  std::vector<double> load_factor(n), load(n), settlement(n), p(n), q(n), ev(n), eq(n), v(n), yf(n),
       res(n), sigma(6 * n), eps(6 * n);
   std::vector<std::vector<double>> iv(ivs.size(), std::vector<double>(n));
   std::vector<std::int64_t> iters(n), cuts(n);
   for (std::size_t i = 0; i < n; ++i) {
     const auto& s = rep.steps[i];
-    time[i] = s.time, load[i] = s.load, settlement[i] = s.settlement;
+    load_factor[i] = s.load_factor, load[i] = s.load, settlement[i] = s.settlement;
     p[i] = constitutive::mean_stress(s.stress), q[i] = constitutive::deviator_q(s.stress);
     ev[i] = constitutive::volumetric_strain(s.strain), eq[i] = constitutive::shear_strain(s.strain);
     for (std::size_t k = 0; k < ivs.size(); ++k)
@@ -292,7 +292,7 @@ void Solver<dim>::write_record(const FemReport& rep, const InputFile* input,
     for (int k = 0; k < 6; ++k)
       sigma[6 * i + k] = s.stress[k], eps[6 * i + k] = s.strain[k];
   }
-  w.write("series/time", time);
+  w.write("series/load_factor", load_factor); // pseudo-time, not a time in s
   w.write("series/load", load);
   w.write("series/settlement", settlement);
   w.write("series/p", p);

@@ -3,7 +3,7 @@
 mesh: {dim: 3, degree: 1, nx: 1, ny: 1, nz: 1}
 material: {model: mcc, M: 1.25, lambda: 0.2, kappa: 0.02, nu: 0.25}
 initial_stress: {kind: isotropic, p0: 1.0e5, ocr: 1.5, e0: 0.6}
-loading: {t_end: 1, dt: 0.5, dt_max: 0.5}
+loading: {load_factor_end: 1, load_step: 0.5, load_step_max: 0.5}
 output: {directory: /dev/null/fem_out, basename: unwritable}
 boundary:
   - {face: x0, kind: displacement, component: x}

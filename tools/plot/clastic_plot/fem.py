@@ -17,7 +17,7 @@ from .figures import MPA
 
 
 def data(path):
-    """{name, status, message, series {time, load, settlement, p, q, eps_q, eps_v, ...},
+    """{name, status, message, series {load_factor, load, settlement, p, q, eps_q, eps_v, ...},
     control_pressure (n x controls or None), control_columns, final {position, yielding, p, q,
     eps_q_p, (breakage, pc)} or None, shape, half_width, axisymmetric, dim, pressure (the mean
     bearing pressure of a footing, else None), loaded_length}."""

@@ -55,7 +55,7 @@ struct BoundaryCondition {
   BcKind kind = BcKind::Displacement;
   int component = 0; ///< 0 x, 1 y, 2 z (Displacement, Traction)
   double value = 0;  ///< value at t = 0 [m or Pa]
-  double rate = 0;   ///< change per unit of pseudo-time [m or Pa]
+  double rate = 0;   ///< change per unit load factor (pseudo-time) [m or Pa]
   /// Optional piecewise-linear history (t, value) pairs, replacing value + rate t.
   std::vector<std::array<double, 2>> table;
   SourceLocation where; ///< the entry in the input file, for messages
@@ -77,7 +77,7 @@ struct ControlConfig {
   double slope = 0;     ///< Path: dq/dp
   double pressure0 = 0; ///< the pressure at t = 0 [Pa], compression positive
   double value = 0;     ///< change of the held quantity at t = 0 [Pa or -]
-  double rate = 0;      ///< its change per unit pseudo-time
+  double rate = 0;      ///< its change per unit load factor
   SourceLocation where;
 };
 
@@ -99,14 +99,16 @@ struct MaterialConfig {
 };
 
 struct LoadingConfig {
-  double t_end = 1;
-  double dt = 0.1;      ///< first step
-  double dt_min = 1e-6; ///< smallest step before the run gives up
-  double dt_max = 0.1;
-  double growth = 1.5;     ///< dt factor after an easy step
+  /// The load factor (glossary `load_factor`: the dimensionless pseudo-time at which boundary
+  /// loads and prescribed paths are evaluated) runs from 0 to load_factor_end.
+  double load_factor_end = 1;
+  double load_step = 0.1;      ///< first load-factor step
+  double load_step_min = 1e-6; ///< smallest step before the run gives up
+  double load_step_max = 0.1;
+  double growth = 1.5;     ///< step factor after an easy step
   int easy_iterations = 4; ///< a step with at most this many Newton iterations is easy
   long max_steps = 100000; ///< load-step attempts before the run stops as failed
-  double cut = 0.5;        ///< dt factor after Newton failure (a point's own factor if smaller)
+  double cut = 0.5;        ///< step factor after Newton failure (a point's own factor if smaller)
 };
 
 enum class LinearSolver { GmresAmg, Direct };

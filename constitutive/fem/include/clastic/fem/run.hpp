@@ -19,8 +19,8 @@ namespace clastic::fem {
 
 /// One converged load step (values identical on every rank).
 struct StepRecord {
-  double time = 0;
-  double dt = 0;
+  double load_factor = 0; ///< the load factor (pseudo-time, glossary) at the end of the step
+  double load_step = 0;   ///< the load-factor increment of the step
   int newton_iterations = 0;
   int cutbacks = 0;              ///< cut-backs before this step converged
   std::vector<double> residuals; ///< relative residual at each Newton iteration (first = 1st
