@@ -45,6 +45,18 @@ if(TARGET clastic_fem)
                    -DMODE=check -P ${PROJECT_SOURCE_DIR}/cmake/ClasticDocs.cmake)
 endif()
 
+# Every declared key that is a glossary name has the glossary's unit, over the tables of
+# `clastic params` (app/param_tables.cpp, compiled in here as in the executable).
+clastic_test(test_app_params test_param_units.cpp ${PROJECT_SOURCE_DIR}/app/param_tables.cpp)
+target_include_directories(test_app_params PRIVATE ${PROJECT_SOURCE_DIR}/app)
+target_link_libraries(test_app_params PRIVATE clastic::core clastic::constitutive CLI11::CLI11
+                                              fmt::fmt)
+foreach(lib clastic_dem clastic_fem clastic_calibration clastic_study)
+  if(TARGET ${lib})
+    target_link_libraries(test_app_params PRIVATE ${lib})
+  endif()
+endforeach()
+
 # cmake --install gives a prefix with the executable, libraries, headers and a working
 # find_package(Clastic) config.
 add_test(NAME app.install_and_find_package
