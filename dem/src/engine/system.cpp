@@ -31,6 +31,12 @@ void System::set_gravity(Vec3 g) {
   fx_.gravity = !(g == Vec3{});
 }
 
+void System::set_drag(double rate) {
+  if (!(rate >= 0) || !std::isfinite(rate))
+    throw NumericalError(fmt::format("drag rate {} 1/s: must be finite and >= 0", rate));
+  drag_ = rate;
+}
+
 void System::set_local_damping(double alpha) {
   alpha_ = alpha;
   fx_.local_damping = alpha > 0;
@@ -965,6 +971,24 @@ template <bool G, bool D, bool E, bool B> void System::finish_pass(double kick) 
 }
 
 void System::finish(double kick) {
+  if (drag_ > 0) {
+    // Background drag (set_drag) on the force and torque sums of this step, at the half-step
+    // velocities the local damping also sees; its dissipation in ball order (thread-count
+    // independent) into the ledger's viscous entry.
+    const bool par = balls.size() >= min_parallel_;
+    const double c = drag_;
+#pragma omp parallel for schedule(static) if (par)
+    for (std::size_t b = 0; b < balls.size(); ++b) {
+      // The inertial mass and inertia (density scaling included): v decays as exp(-c t).
+      balls.f[b] -= (c / balls.inv_m[b]) * balls.v[b];
+      balls.t[b] -= (c / balls.inv_i[b]) * balls.w[b];
+    }
+    if (fx_.energy)
+      for (std::size_t b = 0; b < balls.size(); ++b)
+        ledger_.viscous += c * dt_ *
+                           (dot(balls.v[b], balls.v[b]) / balls.inv_m[b] +
+                            dot(balls.w[b], balls.w[b]) / balls.inv_i[b]);
+  }
   dispatch(
       [this, kick](auto G, auto D, auto E, auto B) {
         finish_pass<decltype(G)::value, decltype(D)::value, decltype(E)::value, decltype(B)::value>(

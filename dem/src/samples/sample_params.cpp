@@ -37,6 +37,10 @@ const ParamTable& sample_param_table() {
           positive("bond_factor", "-", 1e6,
                    "bond strengths x this while the agglomerates relax (paper: very strong), "
                    "then set to their values"),
+          real("relax_drag", "1/s", 0.0, 0.0, 1e30,
+               "background viscous drag on every ball while the strong bonds relax (stage 3): a "
+               "grain in flight, which no contact slows, loses its speed as exp(-rate t); 0: "
+               "none (the seed paper's protocol; docs/soil-samples.md, \"Grains in flight\")"),
           real("relax_friction", "-", 0.0, 0.0, 10.0,
                "ball friction while the strong bonds relax (0: frictionless, with no shear "
                "stiffness, as the exo-spheres)"),
@@ -106,6 +110,7 @@ SampleSpec sample_spec_from(const ParamValues& v) {
   s.expansion_steps = v.integer("expansion_steps");
   s.bond_factor = v.real("bond_factor");
   s.relax_friction = v.real("relax_friction");
+  s.relax_drag = v.real("relax_drag");
   s.relax_stiffness_start = v.real("relax_stiffness_start");
   s.relax_steps = v.integer("relax_steps");
   s.initial_stress = v.real("initial_stress");

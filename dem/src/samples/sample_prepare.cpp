@@ -351,6 +351,7 @@ public:
     g.box.lo = {};
     g.box.hi = {edge, edge, edge};
     g.set_local_damping(sp_.damping);
+    g.set_drag(sp_.relax_drag); // grains in flight slowed (0: none); cleared after the stage
     g.set_time_step_auto(sp_.dt_safety);
     g.set_skin(0.1 * gs.ball_diameter);
     if (su_.min_parallel) g.set_min_parallel(su_.min_parallel);
@@ -381,6 +382,7 @@ public:
     g.init();
     const double d = gs.ball_diameter;
     cycle(g, kStrongBonds, d, kn, strong, [&](const Measures& m) { return at_rest(m, strong); });
+    g.set_drag(0);
     strong.bonds_broken = long(g.bonds.size() - g.bonds.n_intact());
     strong.seconds = seconds_since(t0);
     out_.stages.push_back(strong);

@@ -69,6 +69,13 @@ public:
   void set_skin(double skin) { ns_.set_skin(skin); }
   void set_gravity(Vec3 g);
   void set_local_damping(double alpha);
+  /// Background viscous drag of rate `rate` [1/s]: every ball feels -m rate v and -I rate w, so
+  /// that a ball in flight, which no contact and no local damping slows, loses its kinetic
+  /// energy as exp(-2 rate t). A protocol setting, not state: save_state does not store it (the
+  /// preparation sets it for its relaxation stage and clears it; docs/soil-samples.md). Its
+  /// dissipation joins the ledger's viscous entry. 0 (the default) costs one test per step.
+  void set_drag(double rate);
+  [[nodiscard]] double drag() const { return drag_; }
   void set_energy_tracking(bool on) { fx_.energy = on; }
   /// Below this many balls the loops run on one thread (thread start-up would dominate).
   /// Results do not depend on it.
@@ -207,6 +214,7 @@ private:
   double time_ = 0;
   Vec3 gravity_{};
   double alpha_ = 0.7;
+  double drag_ = 0; // background drag rate [1/s] (set_drag; not saved)
   Vec3 box_velocity_{};
   struct CellServo {
     bool on = false;

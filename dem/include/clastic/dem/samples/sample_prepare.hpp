@@ -63,14 +63,15 @@ namespace clastic::dem {
 /// The `sample` section (sample_params.cpp).
 struct SampleSpec {
   std::int32_t n_grains = 159;
-  double e0 = 0.5;                     ///< target macro void ratio [-]
-  double exo_ratio = 0.95;             ///< D_exo / D [-]
-  double placement_fraction = 0.3;     ///< largest solid fraction of random placement [-]
-  long placement_attempts = 1000;      ///< random tries per exo-sphere before giving up
-  double stiffness_factor = 100;       ///< exo-sphere kn / grain kn [-]
-  long expansion_steps = 5000;         ///< steps over which D grows to D_exo
-  double bond_factor = 1e6;            ///< strong-bond strengths / final strengths [-]
-  double relax_friction = 0.0;         ///< ball friction while the strong bonds relax [-]
+  double e0 = 0.5;                 ///< target macro void ratio [-]
+  double exo_ratio = 0.95;         ///< D_exo / D [-]
+  double placement_fraction = 0.3; ///< largest solid fraction of random placement [-]
+  long placement_attempts = 1000;  ///< random tries per exo-sphere before giving up
+  double stiffness_factor = 100;   ///< exo-sphere kn / grain kn [-]
+  long expansion_steps = 5000;     ///< steps over which D grows to D_exo
+  double bond_factor = 1e6;        ///< strong-bond strengths / final strengths [-]
+  double relax_friction = 0.0;     ///< ball friction while the strong bonds relax [-]
+  double relax_drag = 0.0; ///< background drag rate while the strong bonds relax [1/s] (0: none)
   double relax_stiffness_start = 1e-3; ///< contact kn / grain kn at the start of the relaxation
   long relax_steps = 10000;            ///< steps over which the contact kn grows to grain kn
   double initial_stress = 1e5;         ///< isotropic servo target [Pa]
