@@ -265,6 +265,24 @@ TEST(SamplePrepare, ServoWallsCarryTheInitialStressAtRest) {
   }
 }
 
+TEST(SamplePrepare, DragOnGrainsInFlightShortensTheStrongBondStageOfALooseBox) {
+  // initial_stress 0: the strong-bond stage cycles until grains that no contact slows have
+  // drifted to rest (docs/soil-samples.md, "Grains in flight"). relax_drag 1e5 1/s slows them
+  // (speed x exp(-1) in 1e-5 s, about 3000 steps here): the stage ends in a fraction of the
+  // steps, the sample is well made and at rest by both criteria, e = e0, and the drag is gone
+  // from the sample's engine (a protocol setting: the laboratory must not inherit it).
+  PrepareSetup su = sample_test::small_setup(20, 5, 0.0);
+  const PreparedSample plain = prepare_sample(su);
+  su.sample.relax_drag = 1e5;
+  const PreparedSample p = prepare_sample(su);
+  expect_well_made(p, su);
+  EXPECT_NEAR(macro_void_ratio(p.sample), 0.5, 1e-12);
+  EXPECT_EQ(p.sample.system.drag(), 0.0);
+  EXPECT_LT(p.stages[2].steps, plain.stages[2].steps / 3)
+      << "with drag " << p.stages[2].steps << ", without " << plain.stages[2].steps;
+  EXPECT_GE(p.stages[2].steps, su.sample.relax_steps); // the stiffness ramp runs whole
+}
+
 TEST(SamplePrepare, HertzMindlinGrainsComeToRestAtTheInitialStress) {
   // grain.law hertz_mindlin (quartz-like E = 7e10 Pa, nu 0.25): the preparation's stiffness
   // ramp scales Young's modulus, its frictionless stages drop the friction only, the walls are
