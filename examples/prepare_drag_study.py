@@ -10,7 +10,7 @@ flight") slows them. For each seed and drag rate this script prepares a sample o
 one markdown table: steps and CPU of the preparation's strong-bond stage, the state it leaves,
 and the numbers of docs/soil-paper.md's table (isotropic breakage and e at the end of the load
 stage, held at 40 MPa; 1D onset,
-K0 early and plateau, breakage and sigma_v at the end) beside their CPU. The seeds at drag 0
+K0 early and plateau, breakage at the end, the median sigma_v of the plateau's rows) beside their CPU. The seeds at drag 0
 give the run-to-run scatter of today's protocol at this scale.
 
     /usr/bin/python3 examples/prepare_drag_study.py --clastic build/app/clastic \
@@ -20,6 +20,7 @@ Every job runs on one OpenMP thread, `-j` at a time; CPU seconds are the process
 system time (os.wait4). Runs whose record exists are not rerun (delete --work to start over).
 """
 import argparse
+import json
 import os
 import subprocess
 import sys
@@ -119,23 +120,33 @@ def main():
                 jobs.start(f"{kind}_{n}", [a.clastic, "lab", str(work / f"{kind}_{n}.yaml"), "-o",
                                            str(work / f"{kind}_{n}.h5"), "-q", "-t", "1"])
     jobs.wait_all()
+    # CPU seconds of every job ever run here, kept beside the records (a table redrawn from
+    # existing records keeps them).
+    cpu_file = work / "cpu.json"
+    cpu_all = json.loads(cpu_file.read_text()) if cpu_file.exists() else {}
+    cpu_all.update(jobs.cpu)
+    cpu_file.write_text(json.dumps(cpu_all, indent=1))
     print(f"{a.grains} HCP-57 grains, e0 = 0.5, initial_stress 0; {time.time() - t0:.0f} s wall "
           f"for the jobs run now ({len(jobs.cpu)}), {a.j} at a time, one thread each\n")
-    cpu = lambda k: f"{jobs.cpu[k]:.1f}" if k in jobs.cpu else "(earlier)"  # noqa: E731
+    cpu = lambda k: f"{cpu_all[k]:.1f}" if k in cpu_all else "?"  # noqa: E731
     print("| seed | relax_drag [1/s] | strong-bond steps | prepare CPU [s] | grain / wall "
           "contacts | iso: B at 40 MPa | iso: e at 40 MPa | iso CPU [s] | 1D onset | "
-          "1D K0 early | 1D K0 plateau | 1D B end | 1D sigma_v end [MPa] | 1D CPU [s] |")
+          "1D K0 early | 1D K0 plateau | 1D B end | 1D sigma_v, last fifth [MPa] | 1D CPU [s] |")
     print("|" + "---|" * 14)
     for c in cases:
         n = name[c]
         p = strong_stage(work / f"prep_{n}.h5")
         i = end_of_load(str(work / f"iso_{n}.h5"))
         o = paper_soil.oedometer_numbers(str(work / f"oed_{n}.h5"))
+        # sigma_v jumps by tens of MPa from row to row near the end (grains crushing): the
+        # median over the rows of the K0 plateau (the last fifth of the strain) stands for it.
+        ea, sv = o["series"][0], o["series"][1]
+        sv_late = float(np.median(sv[ea >= ea[0] + 0.8 * (ea[-1] - ea[0])]))
         print(f"| {c[0]} | {c[1]:g} | {p['steps']} | {cpu('prep_' + n)} | "
               f"{p['grain_contacts']} / {p['wall_contacts']} | {i['b']:.4f} | "
               f"{i['e']:.4f} | {cpu('iso_' + n)} | {100 * o['onset']:.1f} % | "
               f"{o['k0_early']:.2f} | {o['k0_late']:.2f} | {o['b_end']:.4f} | "
-              f"{o['sv_end'] * 1e-6:.1f} | {cpu('oed_' + n)} |")
+              f"{sv_late * 1e-6:.1f} | {cpu('oed_' + n)} |")
 
 
 if __name__ == "__main__":
