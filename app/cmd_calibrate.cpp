@@ -7,6 +7,7 @@
 #include "clastic/core/files.hpp"
 #include "clastic/core/input.hpp"
 #include "clastic/core/log.hpp"
+#include "clastic/core/mpi.hpp"
 #include "clastic/core/record.hpp"
 
 #include <fmt/format.h>
@@ -38,7 +39,11 @@ void add_calibrate_command(CLI::App& app) {
   cmd->add_flag("-q,--quiet", quiet, "no summary");
   cmd->callback([] {
     using namespace calibration;
-    const Log log(quiet ? Verbosity::Quiet : Verbosity::Normal);
+    // Under mpirun the starts are shared round-robin by the ranks (calibrate()); every rank
+    // ends with the same fit, and rank 0 alone writes the record and the material, and reports.
+    const mpi::Session session;
+    const bool root = mpi::rank() == 0;
+    const Log log(quiet || !root ? Verbosity::Quiet : Verbosity::Normal);
     const auto input = InputFile::load(file);
     RunRecords run_records;
     for (const auto& r : runs) {
@@ -56,9 +61,9 @@ void add_calibrate_command(CLI::App& app) {
     for (const auto& p : in.setup.paths)
       rows += p.rows.size() - 1;
     log.info(fmt::format("calibrate: model {}, {} free parameter(s), {} path(s), {} rows; {} "
-                         "starts on {} thread(s){}",
+                         "starts on {} thread(s) x {} MPI rank(s){}",
                          in.setup.model, in.setup.free.size(), in.setup.paths.size(), rows,
-                         in.setup.optimiser.starts, in.setup.optimiser.threads,
+                         in.setup.optimiser.starts, in.setup.optimiser.threads, mpi::size(),
                          in.setup.optimiser.global_check ? ", CRS2 cross-check" : ""));
     for (const auto& [name, v] : in.staged.values)
       log.info(
@@ -76,6 +81,7 @@ void add_calibrate_command(CLI::App& app) {
     const FitResult r = calibrate(in.setup, &log);
     const double secs =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (!root) return;
 
     RecordWriter w(output, "calibration");
     w.provenance(input.get(), command_line());
@@ -98,6 +104,7 @@ void add_calibrate_command(CLI::App& app) {
                         c.algebraic[i].pc, model[i].first, model[i].second));
     }
     w.attribute("/", "run_seconds", secs);
+    w.attribute("/", "mpi_ranks", std::int64_t(mpi::size()));
     w.commit();
     if (!emit.empty()) write_text_atomic(emit, fitted_material_yaml(in, r));
 

@@ -3,6 +3,7 @@
 
 #include "clastic/core/error.hpp"
 #include "clastic/core/log.hpp"
+#include "clastic/core/mpi.hpp"
 
 #include <Eigen/Dense>
 #include <boost/math/distributions/students_t.hpp>
@@ -12,6 +13,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <memory>
 #include <random>
@@ -143,15 +145,17 @@ namespace {
 
 struct Context {
   const CalibrationSetup* setup;
-  std::atomic<long>* evaluations;
+  std::atomic<long>* evaluations; ///< every evaluation of the fit (all threads)
+  long own = 0;                   ///< this optimisation's own (one thread)
 };
 
 double nlopt_objective(const std::vector<double>& y, std::vector<double>&, void* data) {
-  const auto* c = static_cast<const Context*>(data);
+  auto* c = static_cast<Context*>(data);
   std::vector<double> x(y.size());
   for (std::size_t i = 0; i < y.size(); ++i)
     x[i] = from_var(c->setup->free[i], y[i]);
   ++*c->evaluations;
+  ++c->own;
   return objective(*c->setup, x);
 }
 
@@ -175,10 +179,12 @@ StartResult local(const CalibrationSetup& s, const std::vector<double>& y0,
                   std::atomic<long>& evals, nlopt::algorithm first = nlopt::LN_BOBYQA) {
   StartResult out;
   const std::size_t k = y0.size();
+  // The start's own evaluations, both methods if BOBYQA fails (counted in its Context: the
+  // shared total moves with the other threads' starts too).
+  long own = 0;
   for (const nlopt::algorithm alg : {first, nlopt::LN_SBPLX}) {
     std::vector<double> y = y0;
     double f = kPenalty;
-    long before = evals.load();
     Context ctx{&s, &evals};
     nlopt::opt o(alg, static_cast<unsigned>(k));
     o.set_lower_bounds(lo);
@@ -198,11 +204,44 @@ StartResult local(const CalibrationSetup& s, const std::vector<double>& y0,
     for (std::size_t i = 0; i < k; ++i)
       out.end[i] = y[i];
     out.objective = f;
-    out.evaluations = static_cast<int>(evals.load() - before);
+    own += ctx.own;
+    out.evaluations = static_cast<int>(own);
     out.method = alg == nlopt::LN_BOBYQA ? "bobyqa" : "sbplx";
     if (ok && f < kPenalty) break;
   }
   return out;
+}
+
+/// A start's result as bytes (MPI exchange): start, end (k each), objective, evaluations,
+/// method.
+std::string start_bytes(const StartResult& r) {
+  std::string b;
+  const auto put = [&b](const void* p, std::size_t n) { b.append(static_cast<const char*>(p), n); };
+  put(r.start.data(), r.start.size() * sizeof(double));
+  put(r.end.data(), r.end.size() * sizeof(double));
+  put(&r.objective, sizeof r.objective);
+  put(&r.evaluations, sizeof r.evaluations);
+  b += r.method;
+  return b;
+}
+StartResult start_from_bytes(const std::string& b, std::size_t k) {
+  StartResult r;
+  const std::size_t fixed = 2 * k * sizeof(double) + sizeof r.objective + sizeof r.evaluations;
+  if (b.size() < fixed)
+    throw NumericalError("calibration: a start's result was lost between ranks");
+  std::size_t at = 0;
+  const auto get = [&](void* p, std::size_t n) {
+    std::memcpy(p, b.data() + at, n);
+    at += n;
+  };
+  r.start.resize(k);
+  r.end.resize(k);
+  get(r.start.data(), k * sizeof(double));
+  get(r.end.data(), k * sizeof(double));
+  get(&r.objective, sizeof r.objective);
+  get(&r.evaluations, sizeof r.evaluations);
+  r.method = b.substr(at);
+  return r;
 }
 
 } // namespace
@@ -287,8 +326,16 @@ FitResult calibrate(const CalibrationSetup& setup, const Log* log) {
   std::unique_ptr<Progress> progress;
   if (log) progress = std::make_unique<Progress>(*log, "calibrate", units);
   const std::thread::id caller = std::this_thread::get_id();
+  // Under mpirun each rank runs the starts it owns (mpi::mine, round-robin), on its threads;
+  // then every rank gets every start's result (bytes copied: the same for any rank count) and
+  // goes on with the same cross-check, uncertainty and profiles.
+  std::vector<int> owned;
+  for (int s = 0; s < n_starts; ++s)
+    if (mpi::mine(std::size_t(s))) owned.push_back(s);
+  const int n_owned = int(owned.size());
   const auto worker = [&] {
-    for (int s = next++; s < n_starts; s = next++) {
+    for (int q = next++; q < n_owned; q = next++) {
+      const int s = owned[std::size_t(q)];
       StartResult r = local(setup, y0[std::size_t(s)], lo, hi, evals);
       r.start = y0[std::size_t(s)];
       res.starts[std::size_t(s)] = std::move(r);
@@ -296,13 +343,26 @@ FitResult calibrate(const CalibrationSetup& setup, const Log* log) {
       if (progress && std::this_thread::get_id() == caller) progress->update(done.load());
     }
   };
-  const int nt = std::clamp(setup.optimiser.threads, 1, n_starts);
+  const int nt = std::clamp(setup.optimiser.threads, 1, std::max(1, n_owned));
   std::vector<std::thread> pool;
   for (int t = 1; t < nt; ++t)
     pool.emplace_back(worker);
   worker();
   for (auto& t : pool)
     t.join();
+  if (mpi::size() > 1) {
+    std::vector<std::string> bytes(static_cast<std::size_t>(n_starts));
+    for (int s : owned)
+      bytes[std::size_t(s)] = start_bytes(res.starts[std::size_t(s)]);
+    const std::vector<std::string> all = mpi::combine_bytes(bytes);
+    for (int s = 0; s < n_starts; ++s)
+      res.starts[std::size_t(s)] = start_from_bytes(all[std::size_t(s)], k);
+  }
+  // The evaluations so far: those of the starts, on every rank alike.
+  long start_evals = 0;
+  for (const auto& r : res.starts)
+    start_evals += r.evaluations;
+  evals = start_evals;
 
   if (setup.optimiser.global_check) {
     // CRS2 (controlled random search with local mutation, Kaelo & Ali 2006) over the box,

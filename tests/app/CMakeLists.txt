@@ -112,6 +112,19 @@ if(TARGET clastic_dem)
                        SKIP_REGULAR_EXPRESSION "SKIPPED: the two-rank part")
 endif()
 
+# `clastic calibrate` under mpirun -np 1 and -np 2 gives bitwise the same record: the starts run
+# round-robin on the ranks and every rank gets every start's result (calibration/src/fit.cpp).
+if(TARGET clastic_dem AND TARGET clastic_calibration AND MPIEXEC_EXECUTABLE)
+  add_test(NAME app.calibrate_mpi_one_vs_two_ranks
+           COMMAND ${CMAKE_COMMAND} -DEXE=${CLASTIC_EXE} -DCOMPARE=$<TARGET_FILE:lab_compare_records>
+                   -DMPIEXEC=${MPIEXEC_EXECUTABLE} -DNPFLAG=${MPIEXEC_NUMPROC_FLAG}
+                   -DINPUT=${CMAKE_CURRENT_SOURCE_DIR}/calibrate_mpi.yaml
+                   -DRECORD=${PROJECT_SOURCE_DIR}/tests/calibration/data/lab_demo.h5
+                   -DWORK=${CMAKE_CURRENT_BINARY_DIR}/calibrate_mpi
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/calibrate_mpi.cmake)
+  set_tests_properties(app.calibrate_mpi_one_vs_two_ranks PROPERTIES TIMEOUT 300 PROCESSORS 2)
+endif()
+
 # Bad command lines, inputs and output paths (docs/input-checks.md): exit code 2 for bad input,
 # 1 for I/O, each with a message naming the option or file, the value and what is allowed.
 function(clastic_expect_failure name rc expect)
