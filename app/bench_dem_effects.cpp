@@ -9,6 +9,7 @@
 //   all zero           the three above together
 //   local damping 0.7  on: one more pass over the force components of every ball
 //   energy ledger      on: per-contact and per-ball dissipation sums
+//   background drag    on: set_drag(1e3), one more pass over the balls' forces and torques
 //   bonds              on: every pair within 0.2 r of contact bonded (strong bonds)
 // An effect configured to zero is not enabled (its flag derives from its value), so the first
 // five run the same instantiated passes; their rates differ by the machine's noise only. The
@@ -82,6 +83,7 @@ void run_effects(const Opts& o) {
        }},
       {"local damping 0.7", [](dem::System& s) { s.set_local_damping(0.7); }},
       {"energy ledger", [](dem::System& s) { s.set_energy_tracking(true); }},
+      {"background drag", [](dem::System& s) { s.set_drag(1e3); }},
       {"bonds", [r_min](dem::System& s) {
          for (const auto& [i, j] : dem::pairs_within_gap(s.balls, s.box, 0.2 * r_min)) {
            const dem::Vec3 d = dem::nearest_separation(s.box, s.balls.x[i], s.balls.x[j]);
