@@ -54,6 +54,21 @@ System bonded_lattice() {
 
 TEST(EngineCellBonds, ServoReachesTheTargetOnTheStressThatIncludesBonds) {
   System s = bonded_lattice();
+  // The affine prediction: with kn = ks a bond is an isotropic spring, F = kn u, so an affine
+  // strain eps_a along axis a gives sigma_aa = kn eps_a sum_b d_ba^2 / V over the bonds b
+  // (vectors d_b, nearest image): eps_a = sigma V / (kn sum_b d_ba^2).
+  double sum_d2[3] = {0, 0, 0};
+  {
+    const Vec3 len = s.box.length();
+    for (std::size_t b = 0; b < s.bonds.size(); ++b) {
+      Vec3 d = s.balls.x[s.bonds.i[b]] - s.balls.x[s.bonds.j[b]];
+      for (int c = 0; c < 3; ++c) {
+        d[c] -= len[c] * std::nearbyint(d[c] / len[c]);
+        sum_d2[c] += d[c] * d[c];
+      }
+    }
+  }
+  const double volume0 = std::pow(kN * kA, 3);
   // 20 kPa: an edge strain of sigma a / kn = 4e-3 in the bonds (0.02 N each, far below their
   // 10 N strength). Rate cap 1/s: at least 2000 steps of compression.
   const double target = 20e3;
@@ -68,9 +83,17 @@ TEST(EngineCellBonds, ServoReachesTheTargetOnTheStressThatIncludesBonds) {
   // was 1 %).
   for (int ax = 0; ax < 3; ++ax)
     EXPECT_NEAR(m.stress[ax] / target, 1.0, 1e-12) << "axis " << ax;
-  // The strain it took: sigma = kn eps / a for a simple cubic lattice of bonds.
-  const double eps = 1.0 - s.box.length().x / (kN * kA);
-  EXPECT_NEAR(eps, target * kA / kKn, 0.05 * target * kA / kKn);
+  // The strain it took. For a perfect simple cubic lattice of bonds sigma = kn eps / a; the
+  // jitter (0.05 a) adds to sum_b d_ba^2, and the affine prediction above takes it in: measured
+  // (2026-12-20) eps / (sigma a / kn) = 0.9945 on each axis, eps / eps_affine = 0.9985, 0.9999,
+  // 0.9998. The rest is the balls' non-affine relaxation in the jittered lattice and the finite
+  // strain (second order: eps / 2 = 2e-3): 3e-3 bounds it; the perfect lattice's form to 1 %.
+  for (int ax = 0; ax < 3; ++ax) {
+    const double eps = 1.0 - s.box.length()[ax] / (kN * kA);
+    const double eps_affine = target * volume0 / (kKn * sum_d2[ax]);
+    EXPECT_NEAR(eps / eps_affine, 1.0, 3e-3) << "axis " << ax;
+    EXPECT_NEAR(eps / (target * kA / kKn), 1.0, 1e-2) << "axis " << ax;
+  }
 
   // Work ledger: the cell's work is the bonds' strain energy, the kinetic energy and the local
   // damping (the balls start at rest; the jitter makes them move a little). The ledger takes the
