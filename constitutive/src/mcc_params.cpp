@@ -150,26 +150,29 @@ MaterialModel mcc_model() {
 }
 
 const ParamTable& integrator_param_table() {
-  static const ParamTable t(
-      "integrator", "Stress integration at the material point (docs/constitutive.md).",
-      {
-          choice("method", {"implicit", "explicit"}, "implicit",
-                 "implicit closest-point return (Borja & Lee 1990) or explicit modified Euler "
-                 "with error control (Sloan et al. 2001)"),
-          real("tolerance", "-", 1e-8, 1e-14, 0.1,
-               "explicit: relative local error STOL; implicit: relative residual tolerance", true,
-               false),
-          integer("max_iterations", 25, 1, 1000, "implicit: local Newton iterations"),
-          integer("max_substeps", 100000, 1, 100000000, "explicit: substeps before failing"),
-          real("drift_tolerance", "-", 1e-9, 1e-15, 1e-2,
-               "explicit: accepted |f| / (M pc)^2 after drift correction", true, false),
-      });
+  static const ParamTable t =
+      ParamTable(
+          "integrator", "Stress integration at the material point (docs/constitutive.md).",
+          {
+              choice("scheme", {"implicit", "explicit"}, "implicit",
+                     "implicit closest-point return (Borja & Lee 1990) or explicit modified "
+                     "Euler with error control (Sloan et al. 2001)"),
+              real("tolerance", "-", 1e-8, 1e-14, 0.1,
+                   "explicit: relative local error STOL; implicit: relative residual tolerance",
+                   true, false),
+              integer("max_iterations", 25, 1, 1000, "implicit: local Newton iterations"),
+              integer("max_substeps", 100000, 1, 100000000, "explicit: substeps before failing"),
+              real("drift_tolerance", "-", 1e-9, 1e-15, 1e-2,
+                   "explicit: accepted |f| / (M pc)^2 after drift correction", true, false),
+          })
+          // `method` is the glossary's optimisation method of a calibration start.
+          .renamed("method", "scheme");
   return t;
 }
 
 StepOptions step_options_from(const ParamValues& v) {
   StepOptions o;
-  o.integrator = v.text("method") == "implicit" ? Integrator::Implicit : Integrator::Explicit;
+  o.integrator = v.text("scheme") == "implicit" ? Integrator::Implicit : Integrator::Explicit;
   o.tolerance = v.real("tolerance");
   o.max_iterations = static_cast<int>(v.integer("max_iterations"));
   o.max_substeps = static_cast<int>(v.integer("max_substeps"));

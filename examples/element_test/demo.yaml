@@ -10,7 +10,7 @@ material:
   elasticity: constant_poisson
   nu: 0.25
 integrator:
-  method: implicit
+  scheme: implicit
 initial:
   p0: 5.0e6
   ocr: 1.0

@@ -5,7 +5,7 @@
 #   clastic fem specimen_path_axisym.yaml
 mesh: {dim: 2, axisymmetric: true, degree: 2, nx: 2, ny: 2}
 material: {model: mcc, M: 1.25, lambda: 0.2, kappa: 0.02, elasticity: constant_poisson, nu: 0.25}
-integrator: {method: implicit}
+integrator: {scheme: implicit}
 initial_stress: {kind: isotropic, p0: 20.0e6, ocr: 2.0, e0: 0.6}
 loading: {load_factor_end: 1, load_step: 0.005, load_step_max: 0.005, growth: 1}
 output: {directory: out, basename: specimen_path_axisym, monitor_face: y1}

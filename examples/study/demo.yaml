@@ -78,7 +78,7 @@ fem:
     # A strip footing on the fitted MCC (examples/fem/footing.yaml without its material).
     input:
       mesh: {dim: 2, degree: 2, shape: footing, lx: 8, ly: 6, nx: 16, ny: 12, footing_half_width: 1.0}
-      integrator: {method: implicit}
+      integrator: {scheme: implicit}
       initial_stress: {kind: geostatic, unit_weight: 1.0e4, surcharge: 2.0e4, k0: 0.5, ocr: 1.5, e0: 0.6}
       loading: {load_factor_end: 1, load_step: 0.02, load_step_max: 0.05, load_step_min: 1.0e-5}
       solver: {tolerance: 1.0e-9}

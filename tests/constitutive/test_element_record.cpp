@@ -86,7 +86,7 @@ TEST(ElementRecord, StagesParametersAndProvenance) {
   EXPECT_EQ(r.attribute("/parameters", "material.M"), "1.2");
   EXPECT_EQ(r.attribute("/parameters", "initial.ocr"), "1.5");
   EXPECT_EQ(r.attribute("/parameters", "stages[1].until"), "eps_a");
-  EXPECT_EQ(r.attribute("/parameters", "integrator.method"), "implicit"); // defaults recorded too
+  EXPECT_EQ(r.attribute("/parameters", "integrator.scheme"), "implicit"); // defaults recorded too
   EXPECT_EQ(r.attribute("/stages", "goal_1"), "eps_a change 0.02");
 }
 

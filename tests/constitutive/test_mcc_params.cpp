@@ -47,3 +47,20 @@ TEST(MccParams, HyperelasticReadsKappaStar) {
   EXPECT_DOUBLE_EQ(p.g_ratio, 40);
   EXPECT_GT(p.pc_floor, p.p_floor); // defaults satisfy the relation
 }
+
+// The integrator's `method` is now `scheme` (`method` is the glossary's optimisation method of a
+// calibration start): the old key names the new one, the new one reads.
+TEST(MccParams, IntegratorMethodWasRenamedScheme) {
+  auto bad = InputFile::parse("integrator:\n  method: explicit\n", "int.yaml");
+  try {
+    (void)bad->root().child("integrator").read(integrator_param_table());
+    ADD_FAILURE() << "integrator.method was accepted";
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "int.yaml:2: integrator.method: this key was renamed to "
+                           "integrator.scheme");
+  }
+  auto good = InputFile::parse("integrator:\n  scheme: explicit\n", "int.yaml");
+  const StepOptions o =
+      step_options_from(good->root().child("integrator").read(integrator_param_table()));
+  EXPECT_EQ(o.integrator, Integrator::Explicit);
+}

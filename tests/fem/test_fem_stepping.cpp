@@ -61,7 +61,7 @@ TEST(FemStepping, RejectedStepsAreRolledBack) {
   const auto rep =
       run_yaml(fmt::format("mesh: {{dim: 3, degree: 1, nx: 1, ny: 1, nz: 1}}\n"
                            "material: {{model: mcc, M: 1.25, lambda: 0.2, kappa: 0.02, nu: 0.25}}\n"
-                           "integrator: {{method: implicit, max_iterations: 1}}\n"
+                           "integrator: {{scheme: implicit, max_iterations: 1}}\n"
                            "initial_stress: {{kind: isotropic, p0: {}, ocr: {}, e0: {}}}\n"
                            "loading: {{load_factor_end: 0.25, load_step: 0.25, load_step_max: "
                            "0.25, growth: 2, load_step_min: 1.0e-6}}\n"
