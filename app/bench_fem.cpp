@@ -33,7 +33,7 @@ material: {{model: mcc, M: 1.25, lambda: 0.2, kappa: 0.02, nu: 0.25}}
 initial_stress: {{kind: geostatic, unit_weight: 1.0e4, surcharge: 2.0e4, k0: 0.5, ocr: 1.5}}
 loading: {{load_factor_end: 1, load_step: {}, load_step_max: {}, growth: 1}}
 solver: {{tolerance: 1.0e-8, linear_tolerance: 1.0e-8, amg_rebuild: {}}}
-output: {{monitor_face: footing, vtu: false, record: false}}
+output: {{monitor_face: footing, vtu: false, write_record: false}}
 boundary:
   - {{face: x0, kind: displacement, component: x}}
   - {{face: y0, kind: displacement, component: y}}

@@ -34,7 +34,7 @@ void add_fem_command(CLI::App& app) {
     const auto cfg = fem::read_fem_config(input->root(), &values);
     // The output folder is checked writable on every rank before the run (an unwritable one
     // would otherwise surface as a deal.II exception after the first step).
-    if (cfg.output.vtu || cfg.output.record)
+    if (cfg.output.vtu || cfg.output.write_record)
       check_writable_folder(cfg.output.directory, "fem output folder (output.directory)");
     std::vector<const ParamValues*> pv;
     for (const auto& v : values)

@@ -20,7 +20,7 @@ FemReport run_yaml(const std::string& yaml, MPI_Comm comm, bool files) {
   auto cfg = config_from(yaml);
   if (!files) {
     cfg.output.vtu = false;
-    cfg.output.record = false;
+    cfg.output.write_record = false;
   }
   return run_fem(cfg, comm, quiet);
 }

@@ -141,3 +141,12 @@ TEST(FemInput, OldLoadingKeysNameTheirNewNames) {
         input_error("mesh: {dim: 2}\n" + elastic + "loading:\n  growth: 1\n  " + from + ": 0.5\n"),
         {"test.yaml:5", "loading." + from, "this key was renamed to loading." + to});
 }
+
+// output.record (a flag) was named as the glossary's `record` (the path of a record): it is now
+// write_record, and the old key names it.
+TEST(FemInput, OutputRecordWasRenamedWriteRecord) {
+  expect_has(input_error("mesh: {dim: 2}\n" + elastic + "output:\n  vtu: false\n  record: false\n"),
+             {"test.yaml:5", "output.record", "this key was renamed to output.write_record"});
+  EXPECT_FALSE(config_from("mesh: {dim: 2}\n" + elastic + "output:\n  write_record: false\n")
+                   .output.write_record);
+}

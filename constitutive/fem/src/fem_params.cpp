@@ -151,20 +151,23 @@ const ParamTable& solver_param_table() {
 }
 
 const ParamTable& output_param_table() {
-  static const ParamTable t(
-      "fem.output", "The `output:` section: VTU/PVTU fields and the HDF5 record of the curve.",
-      {
-          text("directory", ".", "where outputs go (created if missing)"),
-          text("basename", "fem", "file stem of VTU/PVTU/PVD and the record <basename>.h5"),
-          boolean("vtu", true, "write VTU/PVTU (last converged state always, when true)"),
-          integer("vtu_every", 0, 0, 1000000, "also every n converged steps (0: off)"),
-          boolean("record", true, "write the HDF5 record (rank 0)"),
-          text("monitor_face", "",
-               "face whose resultant force and mean displacement are "
-               "recorded as load and settlement (empty: none)"),
-          choice("monitor_component", {"normal", "x", "y", "z"}, "normal",
-                 "component of load and settlement; normal: into the body"),
-      });
+  static const ParamTable t =
+      ParamTable(
+          "fem.output", "The `output:` section: VTU/PVTU fields and the HDF5 record of the curve.",
+          {
+              text("directory", ".", "where outputs go (created if missing)"),
+              text("basename", "fem", "file stem of VTU/PVTU/PVD and the record <basename>.h5"),
+              boolean("vtu", true, "write VTU/PVTU (last converged state always, when true)"),
+              integer("vtu_every", 0, 0, 1000000, "also every n converged steps (0: off)"),
+              boolean("write_record", true, "write the HDF5 record (rank 0)"),
+              text("monitor_face", "",
+                   "face whose resultant force and mean displacement are "
+                   "recorded as load and settlement (empty: none)"),
+              choice("monitor_component", {"normal", "x", "y", "z"}, "normal",
+                     "component of load and settlement; normal: into the body"),
+          })
+          // `record` is the glossary's path of a record.
+          .renamed("record", "write_record");
   return t;
 }
 
@@ -501,7 +504,7 @@ FemConfig read_fem_config(const Section& root, std::vector<ParamValues>* values)
   c.output.stem = ov.text("basename");
   c.output.vtu = ov.boolean("vtu");
   c.output.vtu_every = static_cast<int>(ov.integer("vtu_every"));
-  c.output.record = ov.boolean("record");
+  c.output.write_record = ov.boolean("write_record");
   c.output.monitor_face = ov.text("monitor_face");
   const auto& mc = ov.text("monitor_component");
   c.output.monitor_component = mc == "normal" ? -1 : mc[0] - 'x';

@@ -353,11 +353,11 @@ FemReport Solver<dim>::run(const InputFile* input,
   rep.amg_seconds = Utilities::MPI::max(amg_seconds_, comm_);
   rep.wall_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  if (cfg_.output.record) write_record(rep, input, parameters, command_line);
+  if (cfg_.output.write_record) write_record(rep, input, parameters, command_line);
   if (rank0_) {
     if (cfg_.output.vtu)
       rep.files.push_back(cfg_.output.directory + "/" + cfg_.output.stem + ".pvd");
-    if (cfg_.output.record)
+    if (cfg_.output.write_record)
       rep.files.push_back(cfg_.output.directory + "/" + cfg_.output.stem + ".h5");
   }
   return rep;

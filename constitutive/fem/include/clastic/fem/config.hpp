@@ -141,7 +141,7 @@ struct OutputConfig {
   std::string stem = "fem";    ///< file stem (input key: basename)
   int vtu_every = 0;           ///< write VTU every n steps (0: only at the end)
   bool vtu = true;
-  bool record = true;         ///< HDF5 record <stem>.h5 (rank 0)
+  bool write_record = true;   ///< HDF5 record <stem>.h5 (rank 0)
   std::string monitor_face;   ///< face whose resultant force and mean displacement are the curve
   int monitor_component = -1; ///< component of load/settlement (-1: the face's outward normal)
 };
