@@ -233,7 +233,7 @@ ElementTestResult run_element_test(const StepFunction& material, const MaterialS
     const double u_start = stage.undrained ? u : 0.0;
     const double lateral_start = lateral(state.stress);
 
-    const double df_nominal = 1.0 / stage.steps;
+    const double df_nominal = 1.0 / stage.increments;
     const double df_min = std::ldexp(df_nominal, -opt.max_cuts);
     double f = 0, df = df_nominal;
     int cuts = 0;

@@ -18,9 +18,15 @@ namespace {
 
 constexpr double inf = std::numeric_limits<double>::infinity();
 
-ParamSpec steps_spec() {
-  return integer("steps", 100, 1, 10000000,
+ParamSpec increments_spec() {
+  return integer("increments", 100, 1, 10000000,
                  "nominal increments over the stage (the driver halves an increment that fails)");
+}
+// A stage kind's table: `steps` (the glossary's time steps of a DEM stage) was the key of the
+// increments.
+ParamTable stage_table(std::string section, std::string doc, std::vector<ParamSpec> specs) {
+  return ParamTable(std::move(section), std::move(doc), std::move(specs))
+      .renamed("steps", "increments");
 }
 ParamSpec value_spec() {
   return real("value", "Pa or -", std::nullopt, -inf, inf,
@@ -43,55 +49,55 @@ const std::map<std::string, Target>& target_names() {
 
 // The table of each stage kind, built once.
 struct StageTables {
-  ParamTable isotropic{
+  ParamTable isotropic = stage_table(
       "stages.isotropic",
       "`type: isotropic`: equal changes of the three normal stresses (loading or unloading).",
-      {until_spec({"p", "eps_v"}, "what the stage drives to"), value_spec(), steps_spec()}};
-  ParamTable oedometric{
+      {until_spec({"p", "eps_v"}, "what the stage drives to"), value_spec(), increments_spec()});
+  ParamTable oedometric = stage_table(
       "stages.oedometric",
       "`type: oedometric`: one-dimensional (K0) compression or unloading, no lateral strain.",
       {until_spec({"eps_a", "p", "q", "sigma_a"}, "what the stage drives to"), value_spec(),
-       steps_spec()}};
-  ParamTable drained_triaxial{
+       increments_spec()});
+  ParamTable drained_triaxial = stage_table(
       "stages.drained_triaxial",
       "`type: drained_triaxial`: constant cell pressure (lateral stresses held); compression "
       "for a positive eps_a / q change, extension for a negative one.",
       {until_spec({"eps_a", "eps_q", "eps_v", "p", "q", "eta", "sigma_a"},
                   "what the stage drives to"),
-       value_spec(), steps_spec()}};
-  ParamTable undrained_triaxial{
+       value_spec(), increments_spec()});
+  ParamTable undrained_triaxial = stage_table(
       "stages.undrained_triaxial",
       "`type: undrained_triaxial`: no volume change at constant cell pressure; records the "
       "excess pore pressure u.",
       {until_spec({"eps_a", "eps_q", "p", "q", "eta", "sigma_a"}, "what the stage drives to"),
-       value_spec(), steps_spec()}};
-  ParamTable constant_p{
+       value_spec(), increments_spec()});
+  ParamTable constant_p = stage_table(
       "stages.constant_p",
       "`type: constant_p`: shear at constant mean effective stress, lateral stresses equal.",
       {until_spec({"eps_q", "eps_a", "q", "eta"}, "what the stage drives to"), value_spec(),
-       steps_spec()}};
-  ParamTable stress_path{
+       increments_spec()});
+  ParamTable stress_path = stage_table(
       "stages.stress_path",
       "`type: stress_path`: a straight drained path dq/dp = slope from the current state, "
       "lateral stresses equal.",
       {real("slope", "-", std::nullopt, -inf, inf, "dq/dp of the path"),
        until_spec({"q", "p", "eta", "eps_q", "eps_v", "eps_a"}, "what the stage drives to"),
-       value_spec(), steps_spec()}};
-  ParamTable mixed{
+       value_spec(), increments_spec()});
+  ParamTable mixed = stage_table(
       "stages.mixed",
       "`type: mixed`: `control: [c1, c2, c3]` (principal axes, shear strains held) or six "
       "entries (Voigt xx yy zz yz xz xy), each `strain` or `stress`; `change: [...]` the change "
       "of each controlled component over the stage [- or Pa].",
-      {steps_spec()}};
-  ParamTable simple_shear{
-      "stages.simple_shear",
-      "`type: simple_shear`: gamma_xy driven with normal x; no strain along y and z.",
-      {real("gamma", "-", std::nullopt, -1.0, 1.0,
-            "change of the engineering shear strain "
-            "gamma_xy over the stage"),
-       choice("normal", {"constant_stress", "constant_height"}, "constant_stress",
-              "the normal (x) direction: stress held or strain held"),
-       steps_spec()}};
+      {increments_spec()});
+  ParamTable simple_shear =
+      stage_table("stages.simple_shear",
+                  "`type: simple_shear`: gamma_xy driven with normal x; no strain along y and z.",
+                  {real("gamma", "-", std::nullopt, -1.0, 1.0,
+                        "change of the engineering shear strain "
+                        "gamma_xy over the stage"),
+                   choice("normal", {"constant_stress", "constant_height"}, "constant_stress",
+                          "the normal (x) direction: stress held or strain held"),
+                   increments_spec()});
 };
 
 const StageTables& tables() {
@@ -152,7 +158,7 @@ Stage read_stage(const Section& item, std::vector<ParamValues>& values) {
   const auto principal = [&](const ParamTable& table, auto make) {
     ParamValues v = item.read(table, {"type"});
     const auto [t, value] = read_target(v);
-    Stage s = make(t, value, int(v.integer("steps")));
+    Stage s = make(t, value, int(v.integer("increments")));
     values.push_back(std::move(v));
     return s;
   };
@@ -165,14 +171,14 @@ Stage read_stage(const Section& item, std::vector<ParamValues>& values) {
   if (type == "stress_path") {
     ParamValues v = item.read(T.stress_path, {"type"});
     const auto [t, value] = read_target(v);
-    Stage s = stress_path_stage(v.real("slope"), t, value, int(v.integer("steps")));
+    Stage s = stress_path_stage(v.real("slope"), t, value, int(v.integer("increments")));
     values.push_back(std::move(v));
     return s;
   }
   if (type == "simple_shear") {
     ParamValues v = item.read(T.simple_shear, {"type"});
     Stage s = simple_shear_stage(v.real("gamma"), v.text("normal") == "constant_stress",
-                                 int(v.integer("steps")));
+                                 int(v.integer("increments")));
     values.push_back(std::move(v));
     return s;
   }
@@ -193,7 +199,7 @@ Stage read_stage(const Section& item, std::vector<ParamValues>& values) {
       item.fail("control", fmt::format("<{} entries>", stress.size()), "wrong number of entries",
                 "3 (principal axes) or 6 (Voigt components)");
     const std::vector<double> change = item.reals("change", stress.size());
-    Stage s = mixed_stage(stress, change, int(v.integer("steps")));
+    Stage s = mixed_stage(stress, change, int(v.integer("increments")));
     values.push_back(std::move(v));
     return s;
   }
@@ -321,11 +327,11 @@ initial:
   ocr: 1.0
   e0: 0.85
 stages:
-  - {type: isotropic, until: p, value: 40.0e6, steps: 100}
-  - {type: isotropic, until: p, value: 20.0e6, steps: 50}
-  - {type: drained_triaxial, until: eps_a, value: 0.15, steps: 300}
-  - {type: drained_triaxial, until: q, value: 0.0, steps: 50}
-  - {type: undrained_triaxial, until: eps_a, value: 0.10, steps: 300}
+  - {type: isotropic, until: p, value: 40.0e6, increments: 100}
+  - {type: isotropic, until: p, value: 20.0e6, increments: 50}
+  - {type: drained_triaxial, until: eps_a, value: 0.15, increments: 300}
+  - {type: drained_triaxial, until: q, value: 0.0, increments: 50}
+  - {type: undrained_triaxial, until: eps_a, value: 0.10, increments: 300}
 )";
   return text;
 }

@@ -74,7 +74,7 @@ Condition driving(Target t, double value) {
 }
 
 Stage principal(StageKind kind, const char* name, Condition c0, Condition c1, Target until,
-                double value, int steps, std::initializer_list<Target> allowed) {
+                double value, int increments, std::initializer_list<Target> allowed) {
   if (std::find(allowed.begin(), allowed.end(), until) == allowed.end()) {
     std::string list;
     for (Target t : allowed)
@@ -82,7 +82,7 @@ Stage principal(StageKind kind, const char* name, Condition c0, Condition c1, Ta
     throw std::invalid_argument(
         fmt::format("{} stage: cannot drive to {}; allowed: {}", name, target_name(until), list));
   }
-  if (steps < 1) throw std::invalid_argument("stage: steps must be >= 1");
+  if (increments < 1) throw std::invalid_argument("stage: increments must be >= 1");
   Stage s;
   s.kind = kind;
   s.name = name;
@@ -90,7 +90,7 @@ Stage principal(StageKind kind, const char* name, Condition c0, Condition c1, Ta
   s.goal = fmt::format("{} {} {}", target_name(until), abs ? "=" : "change", value);
   s.conditions = {
       c0, c1, driving(until, value), on_strain(unit(3)), on_strain(unit(4)), on_strain(unit(5))};
-  s.steps = steps;
+  s.increments = increments;
   return s;
 }
 
@@ -116,58 +116,59 @@ const char* target_name(Target t) {
   return "?";
 }
 
-Stage isotropic_stage(Target until, double value, int steps) {
+Stage isotropic_stage(Target until, double value, int increments) {
   // Equal increments of the three normal stresses: s_x - s_y and s_x - s_z held.
   return principal(StageKind::Isotropic, "isotropic", on_stress(unit(0) - unit(1)),
-                   on_stress(unit(0) - unit(2)), until, value, steps, {Target::P, Target::EpsV});
+                   on_stress(unit(0) - unit(2)), until, value, increments,
+                   {Target::P, Target::EpsV});
 }
 
-Stage oedometric_stage(Target until, double value, int steps) {
+Stage oedometric_stage(Target until, double value, int increments) {
   // One-dimensional compression: no lateral strain.
   return principal(StageKind::Oedometric, "oedometric", on_strain(unit(1)), on_strain(unit(2)),
-                   until, value, steps, {Target::EpsA, Target::P, Target::Q, Target::SigmaA});
+                   until, value, increments, {Target::EpsA, Target::P, Target::Q, Target::SigmaA});
 }
 
-Stage drained_triaxial_stage(Target until, double value, int steps) {
+Stage drained_triaxial_stage(Target until, double value, int increments) {
   // Constant cell pressure: the lateral effective stresses are held (drained: u = 0).
   return principal(StageKind::DrainedTriaxial, "drained_triaxial", on_stress(unit(1)),
-                   on_stress(unit(2)), until, value, steps,
+                   on_stress(unit(2)), until, value, increments,
                    {Target::EpsA, Target::EpsQ, Target::EpsV, Target::P, Target::Q, Target::Eta,
                     Target::SigmaA});
 }
 
-Stage undrained_triaxial_stage(Target until, double value, int steps) {
+Stage undrained_triaxial_stage(Target until, double value, int increments) {
   // No volume change; the total lateral stress is the constant cell pressure, so both lateral
   // effective stresses change by -du alike: s_y - s_z held.
   Stage s =
       principal(StageKind::UndrainedTriaxial, "undrained_triaxial", on_strain(w_vol),
-                on_stress(unit(1) - unit(2)), until, value, steps,
+                on_stress(unit(1) - unit(2)), until, value, increments,
                 {Target::EpsA, Target::EpsQ, Target::P, Target::Q, Target::Eta, Target::SigmaA});
   s.undrained = true;
   return s;
 }
 
-Stage constant_p_stage(Target until, double value, int steps) {
+Stage constant_p_stage(Target until, double value, int increments) {
   return principal(StageKind::ConstantP, "constant_p", on_stress(w_p), on_stress(unit(1) - unit(2)),
-                   until, value, steps, {Target::EpsQ, Target::EpsA, Target::Q, Target::Eta});
+                   until, value, increments, {Target::EpsQ, Target::EpsA, Target::Q, Target::Eta});
 }
 
-Stage stress_path_stage(double slope, Target until, double value, int steps) {
+Stage stress_path_stage(double slope, Target until, double value, int increments) {
   // dq - k dp = 0: a straight line in p-q from the current state.
   Stage s =
       principal(StageKind::StressPath, "stress_path", on_stress(w_q - slope * w_p),
-                on_stress(unit(1) - unit(2)), until, value, steps,
+                on_stress(unit(1) - unit(2)), until, value, increments,
                 {Target::P, Target::Q, Target::Eta, Target::EpsQ, Target::EpsV, Target::EpsA});
   s.goal += fmt::format(" along dq/dp = {}", slope);
   return s;
 }
 
 Stage mixed_stage(const std::vector<bool>& stress_controlled, const std::vector<double>& change,
-                  int steps) {
+                  int increments) {
   const std::size_t n = stress_controlled.size();
   if ((n != 3 && n != 6) || change.size() != n)
     throw std::invalid_argument("mixed stage: need 3 (principal) or 6 (tensor) controls");
-  if (steps < 1) throw std::invalid_argument("stage: steps must be >= 1");
+  if (increments < 1) throw std::invalid_argument("stage: increments must be >= 1");
   Stage s;
   s.kind = StageKind::Mixed;
   s.name = "mixed";
@@ -180,12 +181,12 @@ Stage mixed_stage(const std::vector<bool>& stress_controlled, const std::vector<
       s.goal += fmt::format("{}{} {} change {}", s.goal.empty() ? "" : ", ",
                             stress_controlled[i] ? "sigma" : "eps", comp[i], change[i]);
   }
-  s.steps = steps;
+  s.increments = increments;
   return s;
 }
 
-Stage simple_shear_stage(double gamma, bool constant_normal_stress, int steps) {
-  if (steps < 1) throw std::invalid_argument("stage: steps must be >= 1");
+Stage simple_shear_stage(double gamma, bool constant_normal_stress, int increments) {
+  if (increments < 1) throw std::invalid_argument("stage: increments must be >= 1");
   Stage s;
   s.kind = StageKind::SimpleShear;
   s.name = "simple_shear";
@@ -198,7 +199,7 @@ Stage simple_shear_stage(double gamma, bool constant_normal_stress, int steps) {
                   on_strain(unit(4)),
                   on_strain(unit(5))};
   s.conditions[5].value = gamma;
-  s.steps = steps;
+  s.increments = increments;
   return s;
 }
 

@@ -19,6 +19,6 @@ initial:
   p0: 1.0e5
   e0: 0.45
 stages:
-  - {type: isotropic, until: p, value: 40.0e6, steps: 200}
-  - {type: isotropic, until: p, value: 20.0e6, steps: 50}
-  - {type: drained_triaxial, until: eps_a, value: 0.2, steps: 400}
+  - {type: isotropic, until: p, value: 40.0e6, increments: 200}
+  - {type: isotropic, until: p, value: 20.0e6, increments: 50}
+  - {type: drained_triaxial, until: eps_a, value: 0.2, increments: 400}

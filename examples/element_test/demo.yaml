@@ -16,8 +16,8 @@ initial:
   ocr: 1.0
   e0: 0.85
 stages:
-  - {type: isotropic, until: p, value: 40.0e6, steps: 100}
-  - {type: isotropic, until: p, value: 20.0e6, steps: 50}
-  - {type: drained_triaxial, until: eps_a, value: 0.15, steps: 300}
-  - {type: drained_triaxial, until: q, value: 0.0, steps: 50}
-  - {type: undrained_triaxial, until: eps_a, value: 0.10, steps: 300}
+  - {type: isotropic, until: p, value: 40.0e6, increments: 100}
+  - {type: isotropic, until: p, value: 20.0e6, increments: 50}
+  - {type: drained_triaxial, until: eps_a, value: 0.15, increments: 300}
+  - {type: drained_triaxial, until: q, value: 0.0, increments: 50}
+  - {type: undrained_triaxial, until: eps_a, value: 0.10, increments: 300}

@@ -9,6 +9,6 @@ initial:
   ocr: 2.0
   e0: 0.5
 stages:
-  - {type: drained_triaxial, until: eps_a, value: -0.05, steps: 500}
-  - {type: drained_triaxial, until: q, value: 0.0, steps: 100}
-  - {type: stress_path, slope: 1.5, until: eta, value: 1.1, steps: 1000}
+  - {type: drained_triaxial, until: eps_a, value: -0.05, increments: 500}
+  - {type: drained_triaxial, until: q, value: 0.0, increments: 100}
+  - {type: stress_path, slope: 1.5, until: eta, value: 1.1, increments: 1000}

@@ -10,5 +10,5 @@ initial:
   p0: 1.0e6
   e0: 0.9
 stages:
-  - {type: oedometric, until: sigma_a, value: 40.0e6, steps: 2000}
-  - {type: oedometric, until: sigma_a, value: 10.0e6, steps: 500}
+  - {type: oedometric, until: sigma_a, value: 40.0e6, increments: 2000}
+  - {type: oedometric, until: sigma_a, value: 10.0e6, increments: 500}

@@ -11,8 +11,8 @@ initial:
   ocr: 1.2
   e0: 0.7
 stages:
-  - {type: simple_shear, gamma: 0.2, normal: constant_stress, steps: 2000}
+  - {type: simple_shear, gamma: 0.2, normal: constant_stress, increments: 2000}
   - type: mixed
     control: [stress, strain, strain, strain, strain, strain]
     change: [0, 0, 0, 0, 0, -0.05]
-    steps: 500
+    increments: 500

@@ -10,4 +10,4 @@ initial:
   p0: 10.0e6
   e0: 0.8
 stages:
-  - {type: drained_triaxial, until: q, value: 25.0e6, steps: 200}
+  - {type: drained_triaxial, until: q, value: 25.0e6, increments: 200}

@@ -11,6 +11,6 @@ initial:
   ocr: 1.0
   e0: 0.6
 stages:
-  - {type: isotropic, until: p, value: 20.0e6, steps: 50}
-  - {type: undrained_triaxial, until: eps_a, value: 0.03, steps: 3000}
-  - {type: undrained_triaxial, until: eps_a, value: 0.12, steps: 1000}
+  - {type: isotropic, until: p, value: 20.0e6, increments: 50}
+  - {type: undrained_triaxial, until: eps_a, value: 0.03, increments: 3000}
+  - {type: undrained_triaxial, until: eps_a, value: 0.12, increments: 1000}

@@ -59,7 +59,7 @@ TEST(ElementInput, GoodInputReads) {
   EXPECT_DOUBLE_EQ(s.pc0, 1e6); // ocr defaults to 1
   ASSERT_EQ(s.stages.size(), 1u);
   EXPECT_EQ(s.stages[0].kind, StageKind::Isotropic);
-  EXPECT_EQ(s.stages[0].steps, 100);
+  EXPECT_EQ(s.stages[0].increments, 100);
 }
 
 TEST(ElementInput, UnknownKey) {
@@ -77,8 +77,8 @@ TEST(ElementInput, UnknownSection) {
 TEST(ElementInput, WrongType) {
   expect_error(replace(good, "M: 1.25", "M: steep"),
                "bad.yaml:2: material.M = 'steep': not a number; allowed: (0, 3]");
-  expect_error(replace(good, "    value: 2.0e6", "    value: 2.0e6\n    steps: 10.5"),
-               "bad.yaml:11: stages[0].steps = '10.5': not an integer");
+  expect_error(replace(good, "    value: 2.0e6", "    value: 2.0e6\n    increments: 10.5"),
+               "bad.yaml:11: stages[0].increments = '10.5': not an integer");
 }
 
 TEST(ElementInput, OutOfRange) {
@@ -116,8 +116,24 @@ TEST(ElementInput, TargetNotAllowedForTheStage) {
   expect_error(
       replace(good, "    value: 2.0e6", "    value: -2.0e6"),
       "bad.yaml:10: stages[0].value = '-2000000': p must be a compressive (positive) stress");
-  expect_error(replace(good, "    value: 2.0e6", "    steps: 10"),
+  expect_error(replace(good, "    value: 2.0e6", "    increments: 10"),
                "stages[0].value: required parameter is missing");
+}
+
+// A stage's `steps` (the glossary's time steps of a DEM stage) is now `increments`, and the
+// integrator's `method` (the glossary's optimisation method) `scheme`: the old keys name the new.
+TEST(ElementInput, OldKeysNameTheirNewNames) {
+  expect_error(replace(good, "    value: 2.0e6", "    value: 2.0e6\n    steps: 10"),
+               "bad.yaml:11: stages[0].steps: this key was renamed to stages[0].increments");
+  expect_error(good + "integrator:\n  method: explicit\n",
+               "bad.yaml:12: integrator.method: this key was renamed to integrator.scheme");
+  const auto in =
+      InputFile::parse(replace(good, "    value: 2.0e6", "    value: 2.0e6\n    increments: 10") +
+                           "integrator:\n  scheme: explicit\n",
+                       "good.yaml");
+  const ElementTestSetup s = read_element_test(*in);
+  EXPECT_EQ(s.stages.at(0).increments, 10);
+  EXPECT_EQ(s.integrator.integrator, Integrator::Explicit);
 }
 
 TEST(ElementInput, InitialStateRelations) {

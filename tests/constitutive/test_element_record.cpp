@@ -19,8 +19,8 @@ namespace {
 const char* input_text = R"(material: {M: 1.2, lambda: 0.2, kappa: 0.02}
 initial: {p0: 1.0e6, ocr: 1.5, e0: 0.8}
 stages:
-  - {type: isotropic, until: p, value: 2.0e6, steps: 10}
-  - {type: undrained_triaxial, until: eps_a, value: 0.02, steps: 20}
+  - {type: isotropic, until: p, value: 2.0e6, increments: 10}
+  - {type: undrained_triaxial, until: eps_a, value: 0.02, increments: 20}
 )";
 
 struct Recorded {

@@ -158,12 +158,13 @@ TEST(MaterialRegistry, BreakageCamClayBadInputs) {
 
 // An element-test input with the breakage model: the record carries its internal variables.
 TEST(MaterialRegistry, ElementTestWithTheBreakageModel) {
-  const auto in = InputFile::parse("material: {model: breakage_cam_clay, M_yield: 1.0, p_B: 1.8e8,"
-                                   " n_B: 0.7}\n"
-                                   "initial: {p0: 1.0e6, e0: 0.6}\n"
-                                   "stages:\n"
-                                   "  - {type: isotropic, until: p, value: 4.0e7, steps: 50}\n",
-                                   "breakage.yaml");
+  const auto in =
+      InputFile::parse("material: {model: breakage_cam_clay, M_yield: 1.0, p_B: 1.8e8,"
+                       " n_B: 0.7}\n"
+                       "initial: {p0: 1.0e6, e0: 0.6}\n"
+                       "stages:\n"
+                       "  - {type: isotropic, until: p, value: 4.0e7, increments: 50}\n",
+                       "breakage.yaml");
   const ElementTestSetup setup = read_element_test(*in);
   const ElementTestResult r =
       run_element_test(*setup.material, initial_state(setup), setup.stages, setup.driver);

@@ -27,9 +27,9 @@ OEDOMETER_YAML = """\
 material: {M: 1.25, lambda: 0.2, kappa: 0.02, nu: 0.25}
 initial: {p0: 1.0e6, e0: 0.9}
 stages:
-  - {type: isotropic, until: p, value: 2.0e6, steps: 50}
-  - {type: oedometric, until: sigma_a, value: 40.0e6, steps: 200}
-  - {type: oedometric, until: sigma_a, value: 10.0e6, steps: 100}
+  - {type: isotropic, until: p, value: 2.0e6, increments: 50}
+  - {type: oedometric, until: sigma_a, value: 40.0e6, increments: 200}
+  - {type: oedometric, until: sigma_a, value: 10.0e6, increments: 100}
 """
 
 FEM_YAML = """\

@@ -66,25 +66,25 @@ struct Stage {
   std::string name; ///< input name of the kind, e.g. "drained_triaxial"
   std::string goal; ///< what it drives to, for messages, e.g. "eps_a change 0.1"
   std::array<Condition, 6> conditions;
-  int steps = 100;        ///< nominal increments (more where the driver cuts)
+  int increments = 100;   ///< nominal increments (more where the driver cuts)
   bool undrained = false; ///< track the excess pore pressure u (constant total lateral stress)
 };
 
 /// Stages on principal axes (shear strains held at zero). `until` must be one the kind allows
 /// (docs/element-test.md); std::invalid_argument otherwise.
-Stage isotropic_stage(Target until, double value, int steps);          ///< p or eps_v
-Stage oedometric_stage(Target until, double value, int steps);         ///< eps_a, p, q, sigma_a
-Stage drained_triaxial_stage(Target until, double value, int steps);   ///< constant cell stress
-Stage undrained_triaxial_stage(Target until, double value, int steps); ///< eps_v = 0
-Stage constant_p_stage(Target until, double value, int steps);
-Stage stress_path_stage(double slope_dq_dp, Target until, double value, int steps);
+Stage isotropic_stage(Target until, double value, int increments);        ///< p or eps_v
+Stage oedometric_stage(Target until, double value, int increments);       ///< eps_a, p, q, sigma_a
+Stage drained_triaxial_stage(Target until, double value, int increments); ///< constant cell stress
+Stage undrained_triaxial_stage(Target until, double value, int increments); ///< eps_v = 0
+Stage constant_p_stage(Target until, double value, int increments);
+Stage stress_path_stage(double slope_dq_dp, Target until, double value, int increments);
 /// Each of the 3 principal axes (or all 6 Voigt components) strain- or stress-controlled,
 /// `change` the change of that strain or stress component over the stage.
 Stage mixed_stage(const std::vector<bool>& stress_controlled, const std::vector<double>& change,
-                  int steps);
+                  int increments);
 /// Simple shear in the x-y plane, normal x: gamma_xy changes by `gamma`, e_y = e_z = 0, the
 /// normal held at constant height (e_x = 0) or constant normal stress.
-Stage simple_shear_stage(double gamma, bool constant_normal_stress, int steps);
+Stage simple_shear_stage(double gamma, bool constant_normal_stress, int increments);
 
 /// The name of a target as in the input files and the glossary ("p", "eps_a", ...).
 const char* target_name(Target t);
