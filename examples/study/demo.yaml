@@ -71,7 +71,7 @@ calibration:
     contours: {basis: points, levels: [0.005, 0.01]}
 comparison:
   element_test: {increments: 200}
-  specimen: {paths: [isotropic/f, isotropic/g], fits: [mcc, breakage], steps: 50}
+  specimen: {paths: [isotropic/f, isotropic/g], fits: [mcc, breakage], increments: 50}
 fem:
   footing:
     fit: mcc

@@ -224,7 +224,7 @@ const Stage* find(const StudySpec& spec, StageKind kind, const std::string& name
 
 std::string specimen_input(const Stage& st, const std::string& lab_record,
                            const std::string& material_yaml, const std::string& fit_input,
-                           const std::string& study_file, int steps, double p_min) {
+                           const std::string& study_file, int increments, double p_min) {
   calibration::Selection sel;
   {
     const RecordReader r(lab_record);
@@ -262,9 +262,9 @@ std::string specimen_input(const Stage& st, const std::string& lab_record,
   std::istringstream mat(material_yaml);
   for (std::string l; std::getline(mat, l);)
     if (!l.empty() && l[0] != '#') out += l + "\n";
-  const double load_step = 1.0 / steps; // of the load factor (pseudo-time)
+  const double load_step = 1.0 / increments; // of the load factor (pseudo-time)
   out += fmt::format(
-      "integrator: {{method: implicit}}\n"
+      "integrator: {{scheme: implicit}}\n"
       "initial_stress: {{kind: isotropic, p0: {:.17g}, ocr: {:.17g}, e0: {:.17g}}}\n"
       "loading: {{load_factor_end: 1, load_step: {:.17g}, load_step_max: {:.17g}, growth: 1}}\n"
       "output: {{directory: ., basename: specimen, monitor_face: y1}}\n"

@@ -85,11 +85,15 @@ const ParamTable& element_test_compare_table() {
 }
 
 const ParamTable& specimen_compare_table() {
-  static const ParamTable t(
-      "comparison.specimen",
-      "The deal.II axisymmetric specimen on chosen DEM paths (`paths: [run/path]`) with the "
-      "chosen fits (`fits: [...]`; default all), from the path's start state, driven like it.",
-      {integer("steps", 100, 5, 100000, "load steps per specimen")});
+  static const ParamTable t =
+      ParamTable(
+          "comparison.specimen",
+          "The deal.II axisymmetric specimen on chosen DEM paths (`paths: [run/path]`) with the "
+          "chosen fits (`fits: [...]`; default all), from the path's start state, driven like it.",
+          {integer("increments", 100, 5, 100000,
+                   "load increments per specimen (fem.loading.load_step = 1 / increments)")})
+          // `steps` is the glossary's time steps of a DEM stage.
+          .renamed("steps", "increments");
   return t;
 }
 
@@ -344,7 +348,7 @@ StudySpec read_study(const InputFile& input) {
     if (cs.has("specimen")) {
       const Section sp = cs.child("specimen");
       const ParamValues v = sp.read(specimen_compare_table(), {"paths", "fits"});
-      spec.specimen.steps = static_cast<int>(v.integer("steps"));
+      spec.specimen.increments = static_cast<int>(v.integer("increments"));
       spec.specimen.paths = name_list(sp, "paths");
       spec.specimen.fits = name_list(sp, "fits");
       if (spec.specimen.fits.empty()) spec.specimen.fits = spec.fits;
@@ -364,8 +368,8 @@ StudySpec read_study(const InputFile& input) {
           st.path = p.substr(slash + 1);
           st.fit = f;
           st.name = st.run + "-" + st.path + "-" + f;
-          st.canonical =
-              fmt::format("{{specimen: {}, fit: {}, steps: {}}}", p, f, spec.specimen.steps);
+          st.canonical = fmt::format("{{specimen: {}, fit: {}, increments: {}}}", p, f,
+                                     spec.specimen.increments);
           st.deps = {fit_index.at(f)};
           if (lab_index.count(st.run)) st.deps.insert(st.deps.begin(), lab_index.at(st.run));
           spec.stages.push_back(std::move(st));

@@ -409,7 +409,7 @@ StudyResult run_study(StudySpec& spec, const StudyOptions& opt, const Log& log) 
       const fs::path fd = fit_dir(st.fit);
       text = specimen_input(st, record_of(st.run, StageKind::Lab).string(),
                             read_bytes(fd / "material.yaml"), read_bytes(fd / "input.yaml"),
-                            spec.file, spec.specimen.steps, spec.p_min);
+                            spec.file, spec.specimen.increments, spec.p_min);
       args = {"fem", "input.yaml", "-q"};
       break;
     }

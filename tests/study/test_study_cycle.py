@@ -294,6 +294,11 @@ bad_input("bad_lab.yaml", "pressure: 6.0e+6", "pressure: -6.0e+6",
 bad_input("bad_flow.yaml", "  isotropic:\n    lab: {measure_every: 20, servo_v_max: 1.0}\n",
           "  isotropic: {lab: {measure_every: 20}}\n  other:\n    lab: {measure_every: 20}\n",
           r"bad_flow.yaml:\d+.*block mapping")
+# The specimen's load increments were `steps` (the glossary's DEM time steps): the old key names
+# the new one.
+bad_input("bad_steps.yaml", "increments: 20}", "steps: 20}",
+          rf"bad_steps.yaml:{line_of('increments: 20}')}: comparison.specimen.steps: this key was "
+          r"renamed to comparison.specimen.increments")
 
 # 7. The laboratory run given as a record: no sample, no DEM stage, the same comparison.
 sections = re.split(r"(?m)^(?=[a-z_]+:)", text)

@@ -33,4 +33,4 @@ calibration:
       - {run: isotropic, stages: [load, unload], probes: [a, g]}
     optimiser: {starts: 2, seed: 1, threads: 1, global_check: false, profiles: false}
 comparison:
-  specimen: {paths: [isotropic/g], steps: 20}
+  specimen: {paths: [isotropic/g], increments: 20}

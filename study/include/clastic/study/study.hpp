@@ -52,7 +52,7 @@ struct Stage {
 struct SpecimenSpec {
   std::vector<std::string> paths; ///< "run/path"
   std::vector<std::string> fits;
-  int steps = 100;
+  int increments = 100; ///< FE load increments (load_step = 1 / increments)
 };
 
 struct StudySpec {
@@ -114,7 +114,7 @@ void write_comparison(const StudySpec& spec, const std::vector<std::string>& dir
 /// state, driven like the DEM path, with the fitted material (study_compare.cpp).
 std::string specimen_input(const Stage& st, const std::string& lab_record,
                            const std::string& material_yaml, const std::string& fit_input,
-                           const std::string& study_file, int steps, double p_min);
+                           const std::string& study_file, int increments, double p_min);
 
 /// A path from its first row at `p_min` or above (the part of a test before any force acts
 /// between grains is left out): strains from there, its start state there, the history's
