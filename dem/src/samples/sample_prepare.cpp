@@ -345,7 +345,7 @@ public:
     const bool relax_t = sp_.relax_friction > 0;
     const ContactLaw relax_law =
         relax_t ? with_friction(mat.contact, sp_.relax_friction) : without_tangential(mat.contact);
-    const double kn = free_stiffness(mat.contact, 0.5 * gs.ball_diameter);
+    const double kn = ball_kn();
     g.set_contact_law(relax_law);
     g.walls = cube_walls(edge, kn, 0, 0);
     g.box.lo = {};
@@ -419,6 +419,15 @@ private:
   const CompactionProgress& on_evaluation_;
   PrepareHistory* hist_; ///< where check() writes: the sample's, or an evaluation's
 
+  /// The free normal and shear stiffness of the grains' balls (contact_law.hpp; linear: kn,
+  /// ks): the walls' stiffnesses and the rest criterion's force scale.
+  double ball_kn() const {
+    return free_stiffness(su_.grain.material.contact, 0.5 * su_.grain.ball_diameter);
+  }
+  double ball_ks() const {
+    return free_shear_stiffness(su_.grain.material.contact, 0.5 * su_.grain.ball_diameter);
+  }
+
   /// Stage 4 at ball friction `friction`: the grains' contact law with it, the walls servo-
   /// controlled to the initial stress (or fixed with initial_stress 0), cycled until every wall
   /// is within stress_tolerance of the target and the sample is at rest.
@@ -426,7 +435,7 @@ private:
     const GrainMaterial& mat = su_.grain.material;
     g.set_contact_law(with_friction(mat.contact, friction));
     const bool servo = sp_.initial_stress > 0;
-    const double ks = free_shear_stiffness(mat.contact, 0.5 * su_.grain.ball_diameter);
+    const double ks = ball_ks();
     for (auto& w : g.walls) {
       w.ks = ks;
       w.friction = sp_.wall_friction;
@@ -443,18 +452,15 @@ private:
 
   void cycle_at_stress(System& g, StageReport& rep) {
     const bool servo = sp_.initial_stress > 0;
-    const double d = su_.grain.ball_diameter;
-    cycle(g, kInitialStress, d, free_stiffness(su_.grain.material.contact, 0.5 * d), rep,
-          [&](const Measures& m) {
-            if (servo) {
-              for (const auto& ws : g.wall_states())
-                if (std::abs(ws.stress - sp_.initial_stress) >
-                    sp_.stress_tolerance * sp_.initial_stress)
-                  return false;
-              if (m.n_contacts == 0) return false;
-            }
-            return at_rest(m, rep);
-          });
+    cycle(g, kInitialStress, su_.grain.ball_diameter, ball_kn(), rep, [&](const Measures& m) {
+      if (servo) {
+        for (const auto& ws : g.wall_states())
+          if (std::abs(ws.stress - sp_.initial_stress) > sp_.stress_tolerance * sp_.initial_stress)
+            return false;
+        if (m.n_contacts == 0) return false;
+      }
+      return at_rest(m, rep);
+    });
   }
 
   /// The grains' own friction back on a sample compacted at another: the contact law changed in
